@@ -1,0 +1,61 @@
+"""What the animation produces: a sequence of :class:`Pose` values at a fixed frame rate.
+
+Pure: numpy only.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from kiosk.sketch.model import JOINT_NAMES, LEG_NAMES
+
+__all__ = ["Animation", "Pose"]
+
+
+@dataclass(frozen=True, eq=False)
+class Pose:
+    """The skeleton at one instant.
+
+    ``joints`` is ``(26, 2) float`` in :data:`~kiosk.sketch.model.JOINT_NAMES`
+    order and ``ends`` ``(6, 2) float`` in ``END_NAMES`` order, in drawing
+    coordinates. ``contacts`` maps each of the four legs to whether its foot is
+    planted. ``segment`` is the index of the segment being played (-1 before
+    the first). ``angles`` may carry the joint angles the pose came from.
+    """
+
+    t: float
+    segment: int
+    joints: np.ndarray
+    ends: np.ndarray
+    contacts: dict[str, bool]
+    angles: np.ndarray | None = None
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "t": round(float(self.t), 6),
+            "segment": int(self.segment),
+            "joints": {n: [float(v) for v in self.joints[i]] for i, n in enumerate(JOINT_NAMES)},
+            "contacts": {leg: bool(self.contacts.get(leg, False)) for leg in LEG_NAMES},
+        }
+
+
+@dataclass(eq=False)
+class Animation:
+    """The whole animation of one doodle: ``frames`` at ``fps``, ``duration`` seconds."""
+
+    fps: float
+    duration: float
+    ground_y: float
+    frames: list[Pose] = field(default_factory=list)
+
+    def to_json(self, bones: list[tuple[str, str]]) -> dict[str, Any]:
+        return {
+            "fps": self.fps,
+            "duration": float(self.duration),
+            "ground_y": float(self.ground_y),
+            "bones": [[a, b] for a, b in bones],
+            "frames": [f.to_json() for f in self.frames],
+        }

@@ -1,0 +1,98 @@
+"""The ``motion-doodles`` command: a thin argparse shell over the library.
+
+Each sub-command lives in its own module here with ``register(subparsers)``,
+which adds its parser and sets ``handler`` to a function ``(args) -> int``.
+This module only dispatches and turns errors into the contract's exit codes:
+2 for unusable input (one line on stderr), 3 for a drawing that cannot be
+interpreted (one sentence; with ``--json`` also ``{"error", "code"}`` on
+stdout). No traceback ever reaches the shell: anything unexpected is one line
+and exit code 1.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import logging
+import sys
+from collections.abc import Sequence
+from typing import NoReturn
+
+from kiosk import __version__
+from kiosk.errors import NotInterpretable, UnusableInput
+
+__all__ = ["main"]
+
+#: Sub-command modules, in the order ``--help`` lists them.
+COMMANDS: tuple[str, ...] = (
+    "recognize",
+    "interpret",
+    "animate",
+    "render",
+    "convert",
+    "run",
+    "replay",
+    "devices",
+    "record",
+)
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports a usage problem as one line and exit code 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="motion-doodles",
+        description="Draw a quadruped in twelve strokes, doodle its motion, watch it move.",
+    )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    parser.add_argument(
+        "--log-level",
+        default="WARNING",
+        choices=["DEBUG", "INFO", "WARNING", "ERROR"],
+        help="how much to log on stderr (default WARNING)",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for name in COMMANDS:
+        importlib.import_module(f"kiosk.cli.{name}").register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    logging.basicConfig(
+        level=getattr(logging, args.log_level),
+        format="%(asctime)s %(levelname)s %(name)s: %(message)s",
+        stream=sys.stderr,
+    )
+    handler = getattr(args, "handler", None)
+    if handler is None:
+        parser.print_help(sys.stderr)
+        return 2
+    try:
+        return int(handler(args) or 0)
+    except NotInterpretable as error:
+        if getattr(args, "json", False):
+            print(json.dumps({"error": error.message, "code": error.code}))
+        print(error.message, file=sys.stderr)
+        return 3
+    except UnusableInput as error:
+        print(f"motion-doodles {args.command}: {error.message}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        return 130
+    except BrokenPipeError:
+        return 0
+    except Exception as error:  # the last line of defence: never a traceback
+        logging.getLogger("kiosk.cli").debug("unexpected error", exc_info=True)
+        print(
+            f"motion-doodles {args.command}: internal error: {type(error).__name__}: {error}",
+            file=sys.stderr,
+        )
+        return 1

@@ -1,0 +1,209 @@
+"""The vocabulary of a recognised drawing: part names, joint names, bones, :class:`Character`.
+
+Names are those of the outside contract (``shared/spec/contract.md``). A side
+view shows one foreleg and one rear leg, the *near* legs; the *far* legs are
+made from them. Names do not depend on which way the animal faces.
+
+Pure: numpy only.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+
+from kiosk.strokes import Stroke
+
+__all__ = [
+    "BONES",
+    "END_NAMES",
+    "END_PARENTS",
+    "JOINT_INDEX",
+    "JOINT_NAMES",
+    "LEG_NAMES",
+    "PART_NAMES",
+    "Character",
+]
+
+#: The twelve links of the drawing, in the contract's order.
+PART_NAMES: tuple[str, ...] = (
+    "head",
+    "neck",
+    "torso",
+    "tail",
+    "fore_upper",
+    "fore_lower",
+    "fore_heel",
+    "fore_toes",
+    "rear_upper",
+    "rear_lower",
+    "rear_heel",
+    "rear_toes",
+)
+
+#: The 26 joints, in a fixed order (also the row order of pose arrays).
+JOINT_NAMES: tuple[str, ...] = (
+    "root",
+    "spine_1",
+    "spine_2",
+    "spine_3",
+    "neck",
+    "head",
+    "tail_1",
+    "tail_2",
+    "tail_3",
+    "tail_4",
+    "fore_near_shoulder",
+    "fore_near_elbow",
+    "fore_near_wrist",
+    "fore_near_toe",
+    "fore_far_shoulder",
+    "fore_far_elbow",
+    "fore_far_wrist",
+    "fore_far_toe",
+    "rear_near_hip",
+    "rear_near_knee",
+    "rear_near_hock",
+    "rear_near_toe",
+    "rear_far_hip",
+    "rear_far_knee",
+    "rear_far_hock",
+    "rear_far_toe",
+)
+
+JOINT_INDEX: dict[str, int] = {name: i for i, name in enumerate(JOINT_NAMES)}
+
+#: The four legs, as named in ``contacts`` of the animate command.
+LEG_NAMES: tuple[str, ...] = ("fore_near", "fore_far", "rear_near", "rear_far")
+
+#: The skeleton as a tree of (parent, child) joint pairs rooted at ``root``: 25
+#: bones for 26 joints. ``spine_3 -> neck`` and ``root -> tail_1`` are the
+#: report's two fake bones; the shoulders hang from ``spine_3`` and the hips
+#: from ``root``.
+BONES: tuple[tuple[str, str], ...] = (
+    ("root", "spine_1"),
+    ("spine_1", "spine_2"),
+    ("spine_2", "spine_3"),
+    ("spine_3", "neck"),
+    ("neck", "head"),
+    ("root", "tail_1"),
+    ("tail_1", "tail_2"),
+    ("tail_2", "tail_3"),
+    ("tail_3", "tail_4"),
+    *(
+        pair
+        for side in ("near", "far")
+        for pair in (
+            ("spine_3", f"fore_{side}_shoulder"),
+            (f"fore_{side}_shoulder", f"fore_{side}_elbow"),
+            (f"fore_{side}_elbow", f"fore_{side}_wrist"),
+            (f"fore_{side}_wrist", f"fore_{side}_toe"),
+        )
+    ),
+    *(
+        pair
+        for side in ("near", "far")
+        for pair in (
+            ("root", f"rear_{side}_hip"),
+            (f"rear_{side}_hip", f"rear_{side}_knee"),
+            (f"rear_{side}_knee", f"rear_{side}_hock"),
+            (f"rear_{side}_hock", f"rear_{side}_toe"),
+        )
+    ),
+)
+
+#: Free ends of the end links, which are not joints of the contract but are
+#: needed to draw and animate them: the tip of the head, of the tail and of
+#: each foot's toes. Each hangs from the joint in :data:`END_PARENTS`.
+END_NAMES: tuple[str, ...] = (
+    "head_end",
+    "tail_end",
+    "fore_near_toes_end",
+    "fore_far_toes_end",
+    "rear_near_toes_end",
+    "rear_far_toes_end",
+)
+END_PARENTS: dict[str, str] = {
+    "head_end": "head",
+    "tail_end": "tail_4",
+    "fore_near_toes_end": "fore_near_toe",
+    "fore_far_toes_end": "fore_far_toe",
+    "rear_near_toes_end": "rear_near_toe",
+    "rear_far_toes_end": "rear_far_toe",
+}
+
+Facing = Literal["right", "left"]
+
+
+@dataclass(eq=False)
+class Character:
+    """A recognised quadruped.
+
+    ``strokes`` are all the strokes of the drawing in file order; ``parts``
+    maps each of the twelve part names to the index of its stroke;
+    ``annotations`` maps every other stroke index to the part it is bound to.
+    ``joints`` is ``(26, 2) float`` in :data:`JOINT_NAMES` order, in the
+    drawing's coordinates; ``bones`` lists (parent, child) joint-name pairs
+    (normally :data:`BONES`). ``ends`` is ``(6, 2) float`` in
+    :data:`END_NAMES` order. ``standing_height`` is the contract's H and
+    ``torso_length`` the length of the torso bone (``root`` to ``spine_3``),
+    both in pixels. ``extra`` is free for the recogniser's diagnostics.
+
+    The far legs are copies of the near legs (same joint positions in the
+    rest pose); the animation gives them their own phase.
+    """
+
+    strokes: Sequence[Stroke]
+    parts: dict[str, int]
+    annotations: dict[int, str]
+    facing: Facing
+    joints: np.ndarray
+    ends: np.ndarray
+    ground_y: float
+    standing_height: float
+    torso_length: float
+    bones: list[tuple[str, str]] = field(default_factory=lambda: list(BONES))
+    jump_line_factor: float = 1.0
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def jump_line_y(self) -> float:
+        return self.ground_y - self.jump_line_factor * self.standing_height
+
+    @property
+    def direction(self) -> float:
+        """+1.0 when the animal faces right (moves toward +x), -1.0 when it faces left."""
+        return 1.0 if self.facing == "right" else -1.0
+
+    def joint(self, name: str) -> np.ndarray:
+        """``(2,) float`` position of the joint called ``name``."""
+        return self.joints[JOINT_INDEX[name]]
+
+    def end(self, name: str) -> np.ndarray:
+        """``(2,) float`` position of the free end called ``name`` (see :data:`END_NAMES`)."""
+        return self.ends[END_NAMES.index(name)]
+
+    def joint_dict(self) -> dict[str, list[float]]:
+        return {n: [float(v) for v in self.joints[i]] for i, n in enumerate(JOINT_NAMES)}
+
+    def to_json(self) -> dict[str, Any]:
+        """The ``recognize --json`` object of the contract."""
+        return {
+            "parts": {name: int(self.parts[name]) for name in PART_NAMES},
+            "annotations": [
+                {"stroke": int(i), "part": p} for i, p in sorted(self.annotations.items())
+            ],
+            "facing": self.facing,
+            "joints": self.joint_dict(),
+            "bones": [[a, b] for a, b in self.bones],
+            "ground_y": float(self.ground_y),
+            "jump_line_y": float(self.jump_line_y),
+        }
+
+
+def joints_array(joints: Mapping[str, Sequence[float]]) -> np.ndarray:
+    """``(26, 2) float`` from a name -> (x, y) mapping that names every joint."""
+    return np.array([joints[n] for n in JOINT_NAMES], dtype=np.float64)
