@@ -1,4 +1,4 @@
-"""Decoded but unmapped pen state: :class:`RawPenFrame` in device units, and the device's :class:`AxisRanges`.
+"""Decoded but unmapped pen state: :class:`RawPenFrame` in device units, and :class:`AxisRanges`.
 
 Every decoder (HID report formats, serial packets, evdev frames) produces
 these; :mod:`drivers.mapping` turns them into :class:`~drivers.sample.PenSample`
@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["AxisRanges", "RawPenFrame"]
+__all__ = ["AxisRanges", "RawPenFrame", "Recording"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -45,3 +45,19 @@ class RawPenFrame:
     tilt_y: float | None = None
     buttons: int = 0
     eraser: bool = False
+
+
+@dataclass(frozen=True, slots=True)
+class Recording:
+    """A device recording decoded to frames: what ``.hid`` and evemu files hold.
+
+    ``name`` is the device's name, ``vendor_id``/``product_id`` its USB ids
+    (0 when unknown), ``ranges`` its declared axes, ``frames`` every pen
+    frame in order (times in seconds from the recording's own clock).
+    """
+
+    name: str
+    vendor_id: int
+    product_id: int
+    ranges: AxisRanges
+    frames: tuple[RawPenFrame, ...]
