@@ -26,12 +26,13 @@ them. It must not touch devices, clocks or pygame.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 from drivers.raw import AxisRanges, RawPenFrame
 from drivers.sample import PenSample
 
-__all__ = ["ROTATIONS", "PressureCurve", "SurfaceMapping"]
+__all__ = ["ROTATIONS", "MappingFactory", "PressureCurve", "SurfaceMapping", "mapping_factory"]
 
 #: The rotations a tablet can be placed in, degrees clockwise.
 ROTATIONS: tuple[int, ...] = (0, 90, 180, 270)
@@ -248,3 +249,34 @@ class SurfaceMapping:
             eraser=frame.eraser,
             source=source,
         )
+
+
+#: Builds the mapping for a device once its ranges are known (discovery and
+#: hot-plug open devices whose ranges they learn only when they open them).
+MappingFactory = Callable[[AxisRanges], SurfaceMapping]
+
+
+def mapping_factory(
+    surface: tuple[float, float],
+    area: Sequence[float] = (0.0, 0.0, 1.0, 1.0),
+    rotation: int = 0,
+    keep_aspect: bool = True,
+    pressure_gamma: float = 1.0,
+    tip_threshold: float = 0.02,
+) -> MappingFactory:
+    """A :data:`MappingFactory` from the configuration's numbers.
+
+    The arguments are ``DisplaySettings`` (width, height), ``TabletSettings``
+    (area, rotation, keep_aspect) and ``InputSettings`` (pressure_gamma,
+    tip_threshold). They are checked now, so a bad configuration fails at
+    start rather than when a tablet is plugged in.
+    """
+    curve = PressureCurve(gamma=pressure_gamma, tip_threshold=tip_threshold)
+    fractions = tuple(float(value) for value in area)
+    # Validate once against a unit device.
+    SurfaceMapping(AxisRanges(0, 1, 0, 1, 1), surface, fractions, rotation, keep_aspect, curve)
+
+    def build(ranges: AxisRanges) -> SurfaceMapping:
+        return SurfaceMapping(ranges, surface, fractions, rotation, keep_aspect, curve)
+
+    return build

@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from drivers.mapping import ROTATIONS, PressureCurve, SurfaceMapping
+from drivers.mapping import ROTATIONS, PressureCurve, SurfaceMapping, mapping_factory
 from drivers.raw import AxisRanges, RawPenFrame
 
 WIDE = AxisRanges(x_min=0, x_max=32000, y_min=0, y_max=18000, pressure_max=2047)
@@ -247,3 +247,12 @@ def test_to_sample_without_pressure_axis_uses_the_tip_switch() -> None:
     up = mapping.to_sample(RawPenFrame(0.0, 50, 50, 0, False, True), "x")
     assert down.tip_down and down.pressure == 1.0
     assert not up.tip_down and up.pressure == 0.0
+
+
+def test_mapping_factory_builds_per_device_and_checks_early() -> None:
+    build = mapping_factory((800, 600), area=(0.0, 0.0, 0.5, 1.0), rotation=180, pressure_gamma=2.0)
+    mapping = build(WIDE)
+    assert mapping.rotation == 180 and mapping.area == (0.0, 0.0, 0.5, 1.0)
+    assert mapping.pressure.gamma == 2.0
+    with pytest.raises(ValueError):
+        mapping_factory((800, 600), rotation=45)
