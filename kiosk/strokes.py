@@ -11,7 +11,8 @@ Pure: numpy only; time comes in with the samples, never from a clock.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import math
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -79,12 +80,162 @@ class Stroke:
 
 
 class StrokeSegmenter:
-    """Pen-down to pen-up segmentation of a sample stream (implemented in issue 2)."""
+    """Pen-down to pen-up segmentation of a live sample stream.
 
-    def __init__(self) -> None:
-        raise NotImplementedError
+    Feed samples in arrival order with :meth:`feed`; it returns a
+    :class:`Stroke` when one is complete. The pen is *down* when the driver
+    says ``tip_down`` and the pressure has reached ``press_threshold``; it
+    stays down until the tip lifts or the pressure falls below
+    ``release_threshold`` (hysteresis, so a pressure hovering at one threshold
+    does not toggle). A device that has never reported a pressure above zero
+    (a mouse, a pressureless digitizer) is taken at its ``tip_down`` alone, and
+    its points get pressure 1.
+
+    A pen-up is only final once the pen has stayed up for ``min_up_time``
+    seconds of sample time: a tip that chatters at the threshold (up for a
+    few milliseconds, then down again) continues the same stroke, so a stroke
+    is returned by the first sample that arrives ``min_up_time`` after the
+    lift, or by :meth:`flush`.
+
+    Tolerated: hover samples (they only advance the clock), duplicated
+    samples (same time and position as the previous one: dropped), dropped
+    samples (nothing to repair), a clock that steps back slightly (clamped to
+    the last time seen, so times stay non-decreasing) and non-finite
+    coordinates (the sample is ignored).
+    """
+
+    def __init__(
+        self,
+        press_threshold: float = 0.02,
+        release_threshold: float = 0.01,
+        min_up_time: float = 0.03,
+    ) -> None:
+        if not 0.0 <= release_threshold <= press_threshold:
+            raise ValueError("need 0 <= release_threshold <= press_threshold")
+        if min_up_time < 0.0:
+            raise ValueError("min_up_time must not be negative")
+        self.press_threshold = press_threshold
+        self.release_threshold = release_threshold
+        self.min_up_time = min_up_time
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget everything, including a stroke in progress."""
+        self._points: list[tuple[float, float]] = []
+        self._times: list[float] = []
+        self._pressure: list[float] = []
+        self._down = False
+        # Time of the first sample with the pen up after a stroke, while the
+        # lift may still turn out to be chatter; None when no stroke is pending.
+        self._up_since: float | None = None
+        self._last_time: float | None = None
+        self._last_key: tuple[float, float, float, bool] | None = None
+        self._has_pressure = False
+
+    @property
+    def pen_down(self) -> bool:
+        """True while the pen is down by the hysteresis rule (chatter not yet settled)."""
+        return self._down
+
+    @property
+    def in_stroke(self) -> bool:
+        """True while a stroke is being drawn or its pen-up has not yet settled."""
+        return bool(self._points)
+
+    def _is_down(self, sample: PenSample) -> bool:
+        if not sample.tip_down or not sample.in_range:
+            return False
+        if not self._has_pressure:
+            return True
+        threshold = self.release_threshold if self._down else self.press_threshold
+        return sample.pressure >= threshold
+
+    def feed(self, sample: PenSample) -> Stroke | None:
+        """Take one sample; return the stroke it completes, if any."""
+        if not (math.isfinite(sample.x) and math.isfinite(sample.y) and math.isfinite(sample.time)):
+            return None
+        time = sample.time
+        if self._last_time is not None and time < self._last_time:
+            time = self._last_time
+        key = (time, sample.x, sample.y, sample.tip_down)
+        if key == self._last_key:
+            return None
+        self._last_key = key
+        self._last_time = time
+        if sample.pressure > 0.0:
+            self._has_pressure = True
+
+        down = self._is_down(sample)
+        finished: Stroke | None = None
+        if down:
+            if (
+                self._up_since is not None
+                and time - self._up_since >= self.min_up_time
+                and self._points
+            ):
+                finished = self._finish()
+            self._up_since = None
+            self._down = True
+            self._points.append((sample.x, sample.y))
+            self._times.append(time)
+            self._pressure.append(
+                min(1.0, max(0.0, sample.pressure)) if self._has_pressure else 1.0
+            )
+            return finished
+        if self._down:
+            self._down = False
+            self._up_since = time
+        if (
+            self._up_since is not None
+            and self._points
+            and time - self._up_since >= self.min_up_time
+        ):
+            finished = self._finish()
+        return finished
+
+    def _finish(self) -> Stroke:
+        stroke = Stroke(
+            np.array(self._points, dtype=np.float64).reshape(-1, 2),
+            np.array(self._times, dtype=np.float64),
+            np.array(self._pressure, dtype=np.float64),
+        )
+        self._points, self._times, self._pressure = [], [], []
+        self._up_since = None
+        return stroke
+
+    def current_points(self) -> np.ndarray:
+        """The stroke in progress as ``(N, 2) float`` (N = 0 when none), for live drawing."""
+        return np.array(self._points, dtype=np.float64).reshape(-1, 2)
+
+    def current_pressure(self) -> np.ndarray:
+        """Pressures ``(N,) float`` of the stroke in progress, matching :meth:`current_points`."""
+        return np.array(self._pressure, dtype=np.float64)
+
+    def current_stroke(self) -> Stroke | None:
+        """The stroke in progress (or awaiting its settled pen-up) as a Stroke, or None."""
+        if not self._points:
+            return None
+        return Stroke(self.current_points(), np.array(self._times), self.current_pressure())
+
+    def flush(self) -> Stroke | None:
+        """End the stream: return the stroke in progress (if any) as complete."""
+        self._down = False
+        if not self._points:
+            self._up_since = None
+            return None
+        return self._finish()
 
 
-def strokes_from_samples(samples: Sequence[PenSample]) -> list[Stroke]:
-    """Every complete stroke in ``samples`` (implemented in issue 2)."""
-    raise NotImplementedError
+def strokes_from_samples(
+    samples: Iterable[PenSample],
+    press_threshold: float = 0.02,
+    release_threshold: float = 0.01,
+    min_up_time: float = 0.03,
+) -> list[Stroke]:
+    """Every stroke in ``samples`` (in order), the last one ended by the end of the stream."""
+    segmenter = StrokeSegmenter(press_threshold, release_threshold, min_up_time)
+    strokes = [s for s in (segmenter.feed(sample) for sample in samples) if s is not None]
+    last = segmenter.flush()
+    if last is not None:
+        strokes.append(last)
+    return strokes
