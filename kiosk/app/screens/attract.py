@@ -1,0 +1,225 @@
+"""Attract mode: an invitation to draw, the twelve parts drawn one by one, the gallery.
+
+The demonstration cat is built in (its twelve links along a hand-placed
+skeleton, in a unit box) so attract mode has something to show on a fresh
+machine; visitors' animations from the gallery loop beside it.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+import pygame
+
+from kiosk.app.draw import draw_stroke
+from kiosk.app.screens.common import BACKGROUND, BAR, GROUND, INK, LIVE_INK, MOTION_COLORS, Painter
+from kiosk.sketch.model import PART_NAMES
+
+if TYPE_CHECKING:
+    from kiosk.app.visit import KioskApp
+
+#: Seconds per part in the demonstration, and the pause after the twelfth.
+PART_SECONDS = 0.45
+DOODLE_SECONDS = 2.0
+HOLD_SECONDS = 1.5
+
+# The demonstration cat in a 1.0 x 0.6 box (x right, y down), facing right.
+_J = {
+    "root": (0.25, 0.30),
+    "spine_3": (0.70, 0.30),
+    "neck": (0.72, 0.27),
+    "head": (0.80, 0.15),
+    "head_end": (0.95, 0.18),
+    "tail_1": (0.22, 0.28),
+    "tail_end": (0.05, 0.10),
+    "fore_shoulder": (0.67, 0.30),
+    "fore_elbow": (0.67, 0.45),
+    "fore_wrist": (0.66, 0.56),
+    "fore_toe": (0.67, 0.60),
+    "fore_toes_end": (0.73, 0.60),
+    "rear_hip": (0.28, 0.30),
+    "rear_knee": (0.32, 0.45),
+    "rear_hock": (0.27, 0.56),
+    "rear_toe": (0.28, 0.60),
+    "rear_toes_end": (0.34, 0.60),
+}
+_LINKS = {
+    "head": ("head", "head_end"),
+    "neck": ("neck", "head"),
+    "torso": ("root", "spine_3"),
+    "tail": ("tail_1", "tail_end"),
+    "fore_upper": ("fore_shoulder", "fore_elbow"),
+    "fore_lower": ("fore_elbow", "fore_wrist"),
+    "fore_heel": ("fore_wrist", "fore_toe"),
+    "fore_toes": ("fore_toe", "fore_toes_end"),
+    "rear_upper": ("rear_hip", "rear_knee"),
+    "rear_lower": ("rear_knee", "rear_hock"),
+    "rear_heel": ("rear_hock", "rear_toe"),
+    "rear_toes": ("rear_toe", "rear_toes_end"),
+}
+#: The order a visitor is shown: body first, then head, tail and legs.
+DEMO_ORDER = (
+    "torso", "neck", "head", "tail",
+    "fore_upper", "fore_lower", "fore_heel", "fore_toes",
+    "rear_upper", "rear_lower", "rear_heel", "rear_toes",
+)  # fmt: skip
+assert sorted(DEMO_ORDER) == sorted(PART_NAMES)
+
+
+@lru_cache(maxsize=1)
+def demo_strokes() -> dict[str, np.ndarray]:
+    """Each part's polyline ``(N, 2) float`` in the unit box."""
+    out: dict[str, np.ndarray] = {}
+    for part, (a_name, b_name) in _LINKS.items():
+        a, b = np.array(_J[a_name]), np.array(_J[b_name])
+        if part in ("torso", "head"):
+            angle = np.linspace(0, 2 * np.pi, 48)
+            centre = (a + b) / 2
+            half = np.linalg.norm(b - a) / 2 + (0.04 if part == "torso" else 0.0)
+            tall = 0.09 if part == "torso" else 0.05
+            out[part] = np.c_[centre[0] + half * np.cos(angle), centre[1] + tall * np.sin(angle)]
+        else:
+            out[part] = a + np.outer(np.linspace(0, 1, 12), b - a)
+    return out
+
+
+def _demo_doodle() -> np.ndarray:
+    """Three walking bumps then a jump, in the unit box coordinates (ground at 0.6)."""
+    x = np.linspace(0.0, 1.0, 200)
+    bumps = 0.6 - 0.06 * np.abs(np.sin(x * 3 * np.pi / 0.6))
+    jump = 0.6 - 0.45 * np.sin(np.clip((x - 0.6) / 0.4, 0, 1) * np.pi)
+    y = np.where(x < 0.6, bumps, jump)
+    return np.c_[x, y]
+
+
+def _draw_demo(
+    surface: pygame.Surface, app: KioskApp, painter: Painter, box: pygame.Rect, t: float
+) -> None:
+    strokes = demo_strokes()
+    scale = min(box.width, box.height / 0.62)
+    origin = np.array([box.centerx - scale * 0.5, box.top + (box.height - 0.62 * scale) / 2])
+    ground_y = origin[1] + 0.605 * scale
+    pygame.draw.line(surface, GROUND, (box.left, ground_y), (box.right, ground_y), painter.px(3))
+    parts_time = PART_SECONDS * len(DEMO_ORDER)
+    shown = min(len(DEMO_ORDER), int(t / PART_SECONDS) + 1)
+    width = max(3.0, app.config.display.stroke_width * 0.8)
+    for index, part in enumerate(DEMO_ORDER[:shown]):
+        points = origin + strokes[part] * scale
+        if index == shown - 1 and t < parts_time:
+            fraction = (t - index * PART_SECONDS) / PART_SECONDS
+            points = points[: max(2, int(len(points) * min(1.0, fraction * 1.4)))]
+        draw_stroke(surface, points, None, INK, width)
+    if t < parts_time:
+        part = DEMO_ORDER[shown - 1]
+        label = f"{shown}. {app.texts.part(part)}"
+        painter.texts.blit_centered(
+            surface,
+            label,
+            painter.px(44),
+            LIVE_INK,
+            (box.centerx, box.bottom - painter.px(10)),
+            bold=True,
+        )
+        caption = app.texts.get("attract.demo")
+    else:
+        doodle = origin + _demo_doodle() * scale
+        fraction = min(1.0, (t - parts_time) / DOODLE_SECONDS)
+        count = max(2, int(len(doodle) * fraction))
+        draw_stroke(surface, doodle[:count], None, MOTION_COLORS["walk"], width)
+        caption = app.texts.get("attract.demo_motion")
+    painter.texts.blit_centered(
+        surface, caption, painter.px(38), INK, (box.centerx, box.top - painter.px(10))
+    )
+
+
+def demo_duration() -> float:
+    return PART_SECONDS * len(DEMO_ORDER) + DOODLE_SECONDS + HOLD_SECONDS
+
+
+class _GalleryFrames:
+    """Gallery animations as pygame surfaces, a few at a time (memory stays bounded)."""
+
+    def __init__(self) -> None:
+        self.cache: dict[Path, list[pygame.Surface]] = {}
+
+    def frames(self, app: KioskApp, entry: Path) -> list[pygame.Surface]:
+        if entry not in self.cache:
+            assert app.gallery is not None
+            loaded = app.gallery.load(entry)
+            surfaces = []
+            if loaded is not None:
+                surfaces = [pygame.image.frombytes(f, loaded.size, "RGB") for f in loaded.frames]
+            while len(self.cache) >= 3:
+                self.cache.pop(next(iter(self.cache)))
+            self.cache[entry] = surfaces
+        return self.cache[entry]
+
+
+def _draw_gallery(
+    surface: pygame.Surface, app: KioskApp, painter: Painter, box: pygame.Rect, t: float
+) -> bool:
+    gallery = app.gallery
+    if gallery is None or not app.attract_gallery_ok:
+        return False
+    cached: tuple[int, list[Path]] | None = getattr(painter, "_gallery_entries", None)
+    if cached is None or cached[0] != gallery.version:
+        cached = (gallery.version, gallery.entries()[:12])
+        painter._gallery_entries = cached  # type: ignore[attr-defined]
+    entries = cached[1]
+    if not entries:
+        return False
+    loader: _GalleryFrames = getattr(painter, "_gallery_frames", None) or _GalleryFrames()
+    painter._gallery_frames = loader  # type: ignore[attr-defined]
+    seconds = app.config.gallery.attract_seconds
+    entry = entries[int(t / seconds) % len(entries)]
+    frames = loader.frames(app, entry)
+    if not frames:
+        return False
+    frame = frames[int(t * app.config.gallery.gif_fps) % len(frames)]
+    scale = min(box.width / frame.get_width(), box.height / frame.get_height())
+    size = (max(1, int(frame.get_width() * scale)), max(1, int(frame.get_height() * scale)))
+    shown = pygame.transform.scale(frame, size)
+    rect = shown.get_rect(center=box.center)
+    surface.blit(shown, rect)
+    pygame.draw.rect(surface, BAR, rect.inflate(6, 6), 3)
+    painter.texts.blit_centered(
+        surface,
+        app.texts.get("attract.gallery"),
+        painter.px(34),
+        INK,
+        (box.centerx, box.top - painter.px(10)),
+    )
+    return True
+
+
+def render(surface: pygame.Surface, app: KioskApp, painter: Painter) -> None:
+    layout = app.layout
+    surface.fill(BACKGROUND)
+    t = app.now - app.attract_since
+    painter.title_bar(surface, app.texts.get("attract.title"))
+    canvas = layout.canvas
+    margin = painter.px(60)
+    half = pygame.Rect(
+        canvas.left + margin,
+        canvas.top + margin * 2,
+        canvas.width // 2 - 2 * margin,
+        canvas.height - 3 * margin,
+    )
+    right = half.move(canvas.width // 2, 0)
+    if not _draw_gallery(surface, app, painter, right, t):
+        half = pygame.Rect(
+            canvas.left + canvas.width // 4, half.top, canvas.width // 2, half.height
+        )
+    _draw_demo(surface, app, painter, half, t % demo_duration())
+    # The invitation, gently pulsing, over the whole bottom.
+    bar = layout.bottom_bar
+    pygame.draw.rect(surface, BAR, bar)
+    pulse = 0.5 + 0.5 * math.sin(t * 2 * math.pi / 2.0)
+    color = (255, int(200 + 55 * pulse), int(120 + 100 * pulse))
+    painter.texts.blit_centered(
+        surface, app.texts.get("attract.invitation"), painter.px(56), color, bar.center, bold=True
+    )

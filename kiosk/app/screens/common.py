@@ -1,0 +1,134 @@
+"""What the screens share: colours, the text cache, bars, the ink layer, lines and labels."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+import pygame
+
+from kiosk.app.draw import draw_stroke
+from kiosk.app.widgets import TextCache, draw_button
+from kiosk.strokes import Stroke
+
+if TYPE_CHECKING:
+    from kiosk.app.visit import KioskApp
+
+Color = tuple[int, int, int]
+
+BACKGROUND: Color = (250, 248, 240)
+BAR: Color = (40, 60, 90)
+BAR_TEXT: Color = (255, 255, 255)
+INK: Color = (25, 25, 35)
+LIVE_INK: Color = (40, 90, 200)
+FAINT: Color = (150, 150, 160)
+GROUND: Color = (110, 160, 90)
+JUMP_LINE: Color = (90, 140, 220)
+HINT: Color = (200, 60, 40)
+GOOD: Color = (40, 150, 70)
+PANEL: Color = (236, 236, 228)
+
+#: Doodle segments by motion type.
+MOTION_COLORS: dict[str, Color] = {
+    "stand": (120, 120, 130),
+    "walk": (40, 150, 70),
+    "trot": (230, 140, 20),
+    "gallop": (210, 50, 50),
+    "jump": (60, 110, 230),
+    "sit": (150, 70, 190),
+}
+
+_KEY: Color = (255, 0, 255)
+
+
+class Painter:
+    """Per-app drawing helpers with their caches (text surfaces, the ink layer)."""
+
+    def __init__(self, app: KioskApp) -> None:
+        self.texts = TextCache()
+        self.layout = app.layout
+        self._ink: pygame.Surface | None = None
+        self._ink_key: tuple[int, str] | None = None
+
+    @classmethod
+    def of(cls, app: KioskApp) -> Painter:
+        painter = getattr(app, "_painter", None)
+        if painter is None:
+            painter = cls(app)
+            app._painter = painter  # type: ignore[attr-defined]
+        return painter
+
+    def px(self, value: float) -> int:
+        return self.layout.px(value)
+
+    def title_bar(self, surface: pygame.Surface, text: str) -> None:
+        bar = self.layout.top_bar
+        pygame.draw.rect(surface, BAR, bar)
+        size = self.px(54)
+        while size > 20 and self.texts.font(size).size(text)[0] > bar.width - self.px(220):
+            size -= 2
+        self.texts.blit_centered(surface, text, size, BAR_TEXT, bar.center, bold=True)
+
+    def bottom_bar(self, surface: pygame.Surface) -> None:
+        pygame.draw.rect(surface, (225, 222, 212), self.layout.bottom_bar)
+
+    def buttons(self, surface: pygame.Surface, app: KioskApp) -> None:
+        pressed = app.pressed_button()
+        for button in app.buttons():
+            draw_button(
+                surface, button, app.texts.get(button.text), self.texts, button.name == pressed
+            )
+
+    def ink_layer(
+        self, surface: pygame.Surface, app: KioskApp, strokes: Sequence[Stroke], tag: str
+    ) -> None:
+        """The strokes, drawn once into a cached layer and blitted every frame."""
+        key = (app.ink_version, tag)
+        if self._ink is None or self._ink.get_size() != surface.get_size() or self._ink_key != key:
+            if self._ink is None or self._ink.get_size() != surface.get_size():
+                self._ink = pygame.Surface(surface.get_size())
+                self._ink.set_colorkey(_KEY)
+            self._ink.fill(_KEY)
+            for stroke in strokes:
+                draw_stroke(
+                    self._ink, stroke.points, stroke.pressure, INK, app.config.display.stroke_width
+                )
+            self._ink_key = key
+        surface.blit(self._ink, (0, 0))
+
+    def live_ink(self, surface: pygame.Surface, app: KioskApp, color: Color = LIVE_INK) -> None:
+        if not app.live:
+            return
+        points = np.array([(x, y) for x, y, _ in app.live])
+        pressure = np.array([max(p, 0.5) for _, _, p in app.live])
+        draw_stroke(surface, points, pressure, color, app.config.display.stroke_width)
+
+    def dashed_line(
+        self, surface: pygame.Surface, color: Color, y: float, x0: int, x1: int, width: int = 3
+    ) -> None:
+        dash = self.px(24)
+        for x in range(x0, x1, 2 * dash):
+            pygame.draw.line(surface, color, (x, y), (min(x + dash, x1), y), width)
+
+    def line_label(self, surface: pygame.Surface, text: str, color: Color, y: float) -> None:
+        rendered = self.texts.render(text, self.px(30), color)
+        surface.blit(rendered, (self.px(16), round(y) - rendered.get_height() - self.px(4)))
+
+    def wrapped(
+        self,
+        surface: pygame.Surface,
+        text: str,
+        size: int,
+        color: Color,
+        rect: pygame.Rect,
+        center: bool = False,
+    ) -> int:
+        """``text`` wrapped into ``rect`` from its top; the y below the last line."""
+        y = rect.top
+        for line in self.texts.wrap(text, size, rect.width):
+            rendered = self.texts.render(line, size, color)
+            x = rect.centerx - rendered.get_width() // 2 if center else rect.left
+            surface.blit(rendered, (x, y))
+            y += rendered.get_height() + size // 6
+        return y

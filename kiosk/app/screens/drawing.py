@@ -1,0 +1,106 @@
+"""Draw the animal (and decorate it): the ink, the ground line, the counter and checklist."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import pygame
+
+from kiosk.app.screens.common import (
+    BACKGROUND,
+    FAINT,
+    GOOD,
+    GROUND,
+    HINT,
+    INK,
+    PANEL,
+    Painter,
+)
+from kiosk.sketch.model import PART_NAMES
+
+if TYPE_CHECKING:
+    from kiosk.app.visit import KioskApp
+
+
+def render(surface: pygame.Surface, app: KioskApp, painter: Painter) -> None:
+    from kiosk.app.visit import Phase
+
+    layout = app.layout
+    texts = app.texts
+    surface.fill(BACKGROUND)
+    decorating = app.phase is Phase.DECORATE
+    painter.title_bar(surface, texts.get("decorate.title" if decorating else "draw.title"))
+    panel = layout.panel
+    canvas = layout.canvas
+
+    # The ground line: the recognised one, or where we suggest standing the animal.
+    if app.character is not None:
+        ground_y = app.character.ground_y
+        pygame.draw.line(surface, GROUND, (0, ground_y), (panel.left, ground_y), painter.px(4))
+    else:
+        ground_y = layout.guide_ground_y
+        painter.dashed_line(surface, GROUND, ground_y, 0, panel.left, painter.px(3))
+    painter.line_label(surface, texts.get("draw.ground"), GROUND, ground_y)
+
+    # The checklist panel.
+    pygame.draw.rect(surface, PANEL, panel)
+    progress = app.progress
+    x = panel.left + painter.px(24)
+    y = panel.top + painter.px(20)
+    counter = texts.get("draw.counter", count=progress.count, total=progress.total)
+    rendered = painter.texts.render(
+        counter, painter.px(84), GOOD if progress.count >= 12 else INK, True
+    )
+    surface.blit(rendered, (x, y))
+    y += rendered.get_height() + painter.px(10)
+    if progress.count >= progress.total:
+        y = painter.wrapped(
+            surface,
+            texts.get("draw.all_there"),
+            painter.px(34),
+            GOOD,
+            pygame.Rect(x, y, panel.width - painter.px(40), 200),
+        )
+    else:
+        surface.blit(painter.texts.render(texts.get("draw.missing"), painter.px(32), INK), (x, y))
+        y += painter.px(40)
+        missing = set(progress.missing)
+        size = painter.px(29)
+        for part in PART_NAMES:
+            done = part not in missing
+            mark = "+" if done else "-"
+            color = FAINT if done else INK
+            line = painter.texts.render(f"{mark} {texts.part(part)}", size, color)
+            surface.blit(line, (x + painter.px(8), y))
+            y += size + painter.px(3)
+    y += painter.px(14)
+    if progress.parts and app.strokes:
+        last = progress.parts[-1] if len(progress.parts) >= len(app.strokes) else None
+        said = (
+            texts.get("draw.probable", part=texts.part(last))
+            if last
+            else texts.get("draw.annotation")
+            if len(app.strokes) > progress.total
+            else None
+        )
+        if said:
+            y = painter.wrapped(
+                surface,
+                said,
+                painter.px(30),
+                INK,
+                pygame.Rect(x, y, panel.width - painter.px(40), 200),
+            )
+    if app.hint:
+        painter.wrapped(
+            surface,
+            app.hint,
+            painter.px(30),
+            HINT,
+            pygame.Rect(x, y + painter.px(10), panel.width - painter.px(40), canvas.bottom - y),
+        )
+
+    painter.ink_layer(surface, app, app.strokes, "drawing")
+    painter.live_ink(surface, app)
+    painter.bottom_bar(surface)
+    painter.buttons(surface, app)

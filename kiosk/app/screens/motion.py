@@ -1,0 +1,89 @@
+"""Draw the motion: the animal, its ground and jump lines, the doodle coloured by segment."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+import pygame
+
+from kiosk.app.draw import draw_stroke
+from kiosk.app.screens.common import (
+    BACKGROUND,
+    FAINT,
+    GROUND,
+    HINT,
+    INK,
+    JUMP_LINE,
+    MOTION_COLORS,
+    Painter,
+)
+from kiosk.doodle.model import Segment
+
+if TYPE_CHECKING:
+    from kiosk.app.visit import KioskApp
+
+
+def draw_segments(
+    surface: pygame.Surface, app: KioskApp, painter: Painter, segments: Sequence[Segment]
+) -> None:
+    """Each segment's part of the doodle in its motion's colour, with a small label."""
+    width = app.config.display.stroke_width + 2
+    for segment in segments:
+        color = MOTION_COLORS.get(segment.type, INK)
+        path = segment.path
+        if len(path) >= 2:
+            draw_stroke(surface, path, None, color, width)
+            top = path[int(np.argmin(path[:, 1]))]
+            anchor = (int(np.mean(path[:, 0])), int(top[1]) - painter.px(28))
+        else:
+            y = app.character.ground_y if app.character is not None else 0.0
+            anchor = (int((segment.x_start + segment.x_end) / 2), int(y) + painter.px(30))
+        painter.texts.blit_centered(
+            surface, app.texts.motion(segment.type), painter.px(30), color, anchor, bold=True
+        )
+
+
+def render(surface: pygame.Surface, app: KioskApp, painter: Painter) -> None:
+    texts = app.texts
+    layout = app.layout
+    surface.fill(BACKGROUND)
+    painter.title_bar(surface, texts.get("motion.title"))
+    character = app.character
+    if character is not None:
+        ground_y = character.ground_y
+        jump_y = app.config.doodle.jump_line_factor
+        jump_y = ground_y - jump_y * character.standing_height
+        pygame.draw.line(surface, GROUND, (0, ground_y), (layout.width, ground_y), painter.px(4))
+        painter.line_label(surface, texts.get("motion.ground"), GROUND, ground_y)
+        painter.dashed_line(surface, JUMP_LINE, jump_y, 0, layout.width, painter.px(3))
+        painter.line_label(surface, texts.get("motion.jump_line"), JUMP_LINE, jump_y)
+        painter.ink_layer(surface, app, character.strokes, "character")
+    for stroke in app.doodle:
+        draw_stroke(surface, stroke.points, None, FAINT, app.config.display.stroke_width)
+    draw_segments(surface, app, painter, app.segments)
+    if app.live:
+        painter.live_ink(surface, app)
+        draw_segments(surface, app, painter, app.partial_segments)
+    canvas = layout.canvas
+    message = app.hint or (texts.get("motion.soon") if app.play_at is not None else None)
+    if message is None and not app.doodle and not app.live:
+        message = texts.get("motion.hint")
+    if message:
+        color = HINT if app.hint else INK
+        painter.wrapped(
+            surface,
+            message,
+            painter.px(36),
+            color,
+            pygame.Rect(
+                canvas.left + painter.px(40),
+                canvas.top + painter.px(20),
+                canvas.width - painter.px(80),
+                200,
+            ),
+            center=True,
+        )
+    painter.bottom_bar(surface)
+    painter.buttons(surface, app)

@@ -1,0 +1,77 @@
+"""What shows on top of any screen: the idle countdown, a friendly message, the PIN keypad."""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import pygame
+
+from kiosk.app.screens.common import BAR, HINT, INK, Painter
+from kiosk.app.widgets import draw_button
+
+if TYPE_CHECKING:
+    from kiosk.app.visit import KioskApp
+
+
+def _dim(surface: pygame.Surface) -> None:
+    shade = pygame.Surface(surface.get_size(), pygame.SRCALPHA)
+    shade.fill((0, 0, 0, 120))
+    surface.blit(shade, (0, 0))
+
+
+def _box(surface: pygame.Surface, painter: Painter, width: int, height: int) -> pygame.Rect:
+    rect = pygame.Rect(0, 0, width, height)
+    rect.center = surface.get_rect().center
+    pygame.draw.rect(surface, (255, 255, 255), rect, border_radius=painter.px(24))
+    pygame.draw.rect(surface, BAR, rect, painter.px(5), border_radius=painter.px(24))
+    return rect
+
+
+def message(surface: pygame.Surface, app: KioskApp, painter: Painter, text: str) -> None:
+    rect = _box(surface, painter, min(surface.get_width() - 40, painter.px(1100)), painter.px(260))
+    inner = rect.inflate(-painter.px(60), -painter.px(60))
+    painter.wrapped(surface, text, painter.px(50), INK, inner, center=True)
+
+
+def countdown(surface: pygame.Surface, app: KioskApp, painter: Painter, left: float) -> None:
+    _dim(surface)
+    rect = _box(surface, painter, min(surface.get_width() - 40, painter.px(1100)), painter.px(380))
+    inner = rect.inflate(-painter.px(60), -painter.px(60))
+    y = painter.wrapped(
+        surface, app.texts.get("idle.still_there"), painter.px(50), INK, inner, center=True
+    )
+    seconds = max(0, math.ceil(left))
+    text = app.texts.get("idle.countdown", seconds=seconds)
+    painter.texts.blit_centered(
+        surface, text, painter.px(64), HINT, (rect.centerx, y + painter.px(70)), bold=True
+    )
+
+
+def keypad(surface: pygame.Surface, app: KioskApp, painter: Painter) -> None:
+    assert app.keypad is not None
+    _dim(surface)
+    panel = app.layout.keypad_panel
+    pygame.draw.rect(surface, (255, 255, 255), panel, border_radius=painter.px(18))
+    pygame.draw.rect(surface, BAR, panel, painter.px(4), border_radius=painter.px(18))
+    title = app.keypad_message or app.texts.get("lockdown.title")
+    color = HINT if app.keypad_message else INK
+    painter.texts.blit_centered(
+        surface, title, painter.px(34), color, (panel.centerx, panel.top + painter.px(34))
+    )
+    dots = "*" * len(app.keypad.entered)
+    painter.texts.blit_centered(
+        surface, dots or " ", painter.px(50), INK, (panel.centerx, panel.top + painter.px(82))
+    )
+    for button in app.layout.keypad_buttons():
+        draw_button(surface, button, app.texts.get(button.text), painter.texts)
+
+
+def render(surface: pygame.Surface, app: KioskApp, painter: Painter) -> None:
+    left = app.countdown_left()
+    if left is not None:
+        countdown(surface, app, painter, left)
+    if app.message is not None:
+        message(surface, app, painter, app.message)
+    if app.keypad is not None:
+        keypad(surface, app, painter)

@@ -1,0 +1,86 @@
+"""On-screen texts in the configured language, from ``config/locale/<language>.toml``.
+
+Keys are ``section.name`` (``draw.counter``); values may hold ``{placeholders}``
+filled by :meth:`Texts.get`. A key missing in a language falls back to English,
+and a key missing in English shows as the key itself, so a gap in a
+translation never breaks a screen. Reasons from the recogniser are looked up by
+their ``code`` under ``reasons.``; an unknown code shows the recogniser's own
+sentence.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+from typing import Any
+
+from kiosk.settings import ConfigError
+
+__all__ = ["LOCALE_DIR", "Texts", "load_texts"]
+
+#: ``config/locale`` beside the package (the checkout or the installed tree).
+LOCALE_DIR = Path(__file__).resolve().parents[2] / "config" / "locale"
+
+
+def _flatten(table: dict[str, Any], prefix: str = "") -> dict[str, str]:
+    out: dict[str, str] = {}
+    for key, value in table.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            out.update(_flatten(value, name + "."))
+        else:
+            out[name] = str(value)
+    return out
+
+
+def _read(path: Path) -> dict[str, str]:
+    try:
+        with path.open("rb") as handle:
+            return _flatten(tomllib.load(handle))
+    except FileNotFoundError:
+        return {}
+    except (OSError, tomllib.TOMLDecodeError, UnicodeDecodeError) as error:
+        raise ConfigError(f"config: texts file {path} is broken ({error})") from None
+
+
+class Texts:
+    """Look-ups of on-screen texts; ``language`` is the configured one."""
+
+    def __init__(self, language: str, table: dict[str, str], fallback: dict[str, str]) -> None:
+        self.language = language
+        self._table = table
+        self._fallback = fallback
+
+    def get(self, key: str, **values: Any) -> str:
+        text = self._table.get(key) or self._fallback.get(key) or key
+        if values:
+            try:
+                return text.format(**values)
+            except (KeyError, IndexError, ValueError):
+                return text
+        return text
+
+    def part(self, name: str) -> str:
+        return self.get(f"parts.{name}") if f"parts.{name}" in self else name
+
+    def motion(self, name: str) -> str:
+        return self.get(f"motions.{name}") if f"motions.{name}" in self else name
+
+    def reason(self, code: str | None, sentence: str) -> str:
+        """The translated reason for ``code``, or ``sentence`` when there is none."""
+        if code and f"reasons.{code}" in self:
+            return self.get(f"reasons.{code}")
+        return sentence
+
+    def __contains__(self, key: str) -> bool:
+        return key in self._table or key in self._fallback
+
+    def keys(self) -> set[str]:
+        return set(self._table) | set(self._fallback)
+
+
+def load_texts(language: str, directory: Path = LOCALE_DIR) -> Texts:
+    """The texts for ``language`` (``en``, ``de``, ``fr``), English filling the gaps."""
+    english = _read(directory / "en.toml")
+    table = english if language == "en" else _read(directory / f"{language}.toml")
+    return Texts(language, table, english)

@@ -1,0 +1,718 @@
+"""One visitor's visit as a state machine: attract, draw, decorate, motion, play, and back.
+
+:class:`KioskApp` is the :class:`~kiosk.app.application.Application` the loop
+runs. Time only comes in through :meth:`KioskApp.update` (``now``, seconds),
+so the whole visit can be driven by synthetic pen samples in a test, with no
+display and no clock. Drawing is the screens' job (``kiosk.app.screens``);
+this module decides what state they show.
+
+The pen alone drives it: a stroke that starts on a button is a press of that
+button (it acts when the pen lifts on it), a stroke that starts in the
+top-left corner is a tap for the hidden quit gesture, anything else is ink.
+Touching the screen in attract mode starts a visit at once, and that first
+stroke counts.
+
+Staying up: every call from the loop is guarded. An exception anywhere
+(recogniser, doodle interpreter, animation controller, renderer) is logged as
+one structured line, the visit's recording is kept in the gallery's
+``diagnostics/``, the visitor sees a friendly message and the kiosk goes back
+to attract. Nothing a visitor does makes it exit.
+
+Privacy: an idle reset or "new animal" drops the drawing from memory and the
+screen and deletes the unfinished recording; only a finished animation is
+kept, and only when ``gallery.keep_visitor_drawings`` allows.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import shutil
+import traceback
+from enum import Enum
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pygame
+
+from drivers.sample import PenSample
+from kiosk.animation.model import Animation, Pose
+from kiosk.app.pipeline import Pipeline, Progress, SessionRecorder, StrokeFeeder
+from kiosk.app.screens.layout import Layout
+from kiosk.app.texts import Texts, load_texts
+from kiosk.app.widgets import Button, button_at
+from kiosk.config import KioskConfig
+from kiosk.doodle.model import Segment
+from kiosk.errors import NotInterpretable
+from kiosk.gallery import Gallery, GalleryFrames
+from kiosk.lockdown import CornerGesture, PinOutcome, PinPad, event_requests_quit
+from kiosk.service import Notifier
+from kiosk.sketch.model import PART_NAMES, Character
+from kiosk.strokes import Stroke
+
+__all__ = ["KioskApp", "Phase"]
+
+log = logging.getLogger(__name__)
+
+#: Seconds the pen may be up before a stroke the segmenter still holds is taken as done.
+STROKE_SETTLE = 0.15
+#: Seconds between re-reading an unfinished doodle to colour it.
+PARTIAL_INTERVAL = 0.1
+#: Most GIF frames kept for the gallery (memory stays bounded on a long doodle).
+MAX_GIF_FRAMES = 150
+
+
+class Phase(Enum):
+    ATTRACT = "attract"
+    DRAW = "draw"
+    DECORATE = "decorate"
+    MOTION = "motion"
+    PLAY = "play"
+
+
+class KioskApp:
+    """The kiosk: visit state, pen routing, idle reset, lockdown, gallery, recovery.
+
+    ``surface_size`` is the drawing surface in pixels (pen samples arrive in
+    these coordinates); ``now`` the loop's clock at start. ``notifier`` gets
+    READY once the first frame has been shown and watchdog pings from every
+    update; ``gallery`` keeps finished animations (none kept without one);
+    ``session_dir`` overrides where recordings in progress are written.
+    ``pipeline`` replaces the real stages (tests); ``source`` names the pen
+    device (for the recording and the cursor); ``kiosk_mode`` defaults to
+    ``display.fullscreen``; with ``finish_after_play`` :attr:`finished`
+    becomes true once an animation has played through (replays).
+    """
+
+    def __init__(
+        self,
+        config: KioskConfig,
+        surface_size: tuple[int, int],
+        *,
+        now: float,
+        notifier: Notifier | None = None,
+        gallery: Gallery | None = None,
+        session_dir: Path | None = None,
+        pipeline: Pipeline | None = None,
+        texts: Texts | None = None,
+        source: str = "",
+        kiosk_mode: bool | None = None,
+        finish_after_play: bool = False,
+    ) -> None:
+        self.config = config
+        self.size = surface_size
+        self.layout = Layout(surface_size[0], surface_size[1], config.display.ui_scale)
+        self.notifier = notifier if notifier is not None else Notifier(None)
+        self.gallery = gallery
+        self.session_dir = session_dir
+        self.pipeline = pipeline if pipeline is not None else Pipeline()
+        self.texts = texts if texts is not None else load_texts(config.display.language)
+        self.source = source
+        self.kiosk_mode = config.display.fullscreen if kiosk_mode is None else kiosk_mode
+        self.finish_after_play = finish_after_play
+        self.gesture = CornerGesture.from_settings(config.lockdown)
+
+        self.now = now
+        self.phase = Phase.ATTRACT
+        self.phase_since = now
+        self.attract_since = now
+        self.quit_requested = False
+        self.visits = 0
+        self.failures = 0
+        self.message: str | None = None
+        self.message_until = 0.0
+        self.keypad: PinPad | None = None
+        self.keypad_message: str | None = None
+        self.rendered_frames = 0
+        self.ink_version = 0  # bumped whenever the strokes on screen change
+        self.attract_gallery_ok = True
+
+        # Pen routing.
+        self._segmenter: StrokeFeeder = self.pipeline.make_segmenter()
+        self._segmenter_pending = False
+        self._pen_down = False
+        self._target: str | None = None  # "canvas", "corner", "button:NAME", "swallow"
+        self._down_at = (0.0, 0.0)
+        self._last_pen = (0.0, 0.0)
+        self._pen_up_since: float | None = None
+        self._pressed: str | None = None
+        self._input_seen = False
+        self.last_input = now
+        self.live: list[tuple[float, float, float]] = []
+
+        self._wipe()
+
+    # --- the visit's state ---------------------------------------------------------------
+
+    def _wipe(self) -> None:
+        """Forget everything the visitor drew (screen and memory)."""
+        self.strokes: list[Stroke] = []
+        self.progress = Progress(parts=[], count=0, missing=list(PART_NAMES))
+        self.character: Character | None = None
+        self.skin: Any = None
+        self.hint: str | None = None
+        self.doodle: list[Stroke] = []
+        self.segments: list[Segment] = []
+        self.partial_segments: list[Segment] = []
+        self._partial_at = 0.0
+        self.play_at: float | None = None
+        self.animation: Animation | None = None
+        self.play_started = 0.0
+        self.played_through = False
+        self._saved_this_animation = False
+        self._gif_frames: list[bytes] = []
+        self._gif_size = (0, 0)
+        self._last_capture = -1e9
+        self.live = []
+        self._recorder: SessionRecorder | None = None
+        self.recording: Path | None = None
+        self.ink_version += 1
+        # A stroke half-held by the segmenter is part of the drawing too.
+        self._segmenter = self.pipeline.make_segmenter()
+        self._segmenter_pending = False
+
+    def _set_phase(self, phase: Phase) -> None:
+        if phase is self.phase:
+            return
+        self.phase = phase
+        self.phase_since = self.now
+        if phase is Phase.ATTRACT:
+            self.attract_since = self.now
+        self.notifier.status(phase.value)
+        if self._recorder is not None and phase is not Phase.ATTRACT:
+            recorder_phase = {Phase.DRAW: "character", Phase.MOTION: "motion"}.get(phase)
+            if recorder_phase is not None:
+                self._guard("recording", self._recorder.phase, recorder_phase)
+
+    def _start_visit(self) -> None:
+        self._wipe()
+        self.visits += 1
+        self.message = None
+        self._open_recording()
+        self._set_phase(Phase.DRAW)
+        if self._recorder is not None:
+            self._guard("recording", self._recorder.phase, "character")
+
+    def _open_recording(self) -> None:
+        path: Path | None = None
+        if self.session_dir is not None:
+            if self.gallery is None or self.gallery.keep_recordings_enabled():
+                self.session_dir.mkdir(parents=True, exist_ok=True)
+                path = self.session_dir / f"visit-{self.visits:06d}.jsonl"
+        elif self.gallery is not None:
+            path = self.gallery.new_recording()
+        if path is None:
+            return
+        try:
+            self._recorder = self.pipeline.open_session(path, self.source or "unknown", self.size)
+            self.recording = path
+        except Exception:
+            log.exception("cannot open the session recording", extra={"path": str(path)})
+            self._recorder = None
+            self.recording = None
+
+    def _close_recording(self) -> Path | None:
+        recording = self.recording
+        if self._recorder is not None:
+            try:
+                self._recorder.close()
+            except Exception:
+                log.exception("closing the session recording failed")
+        self._recorder = None
+        self.recording = None
+        return recording
+
+    def _end_visit(self) -> None:
+        """The visitor is gone (idle, reset, new animal): nothing unfinished is kept."""
+        recording = self._close_recording()
+        if recording is not None:
+            if self.gallery is not None:
+                self.gallery.discard(recording)
+            elif self.session_dir is None:
+                recording.unlink(missing_ok=True)
+        self._wipe()
+
+    def reset(self) -> None:
+        """Back to attract, the drawing wiped."""
+        self._end_visit()
+        self.keypad = None
+        self._set_phase(Phase.ATTRACT)
+
+    # --- guarded entry points -----------------------------------------------------------
+
+    def _guard(self, where: str, function: Any, *args: Any) -> Any:
+        try:
+            return function(*args)
+        except Exception as error:
+            self._fail(where, error)
+            return None
+
+    def _fail(self, where: str, error: BaseException) -> None:
+        """Log, keep the recording for diagnosis, tell the visitor, go back to attract."""
+        self.failures += 1
+        phase = self.phase.value
+        with contextlib.suppress(Exception):
+            log.error(
+                "visit failed in %s during %s",
+                where,
+                phase,
+                exc_info=(type(error), error, error.__traceback__),
+                extra={"where": where, "phase": phase, "visit": self.visits},
+            )
+        kept: Path | None = None
+        try:
+            recording = self._close_recording()
+            text = "".join(traceback.format_exception(error)).rstrip()
+            if self.gallery is not None:
+                kept = self.gallery.keep_diagnostic(recording, f"{where} during {phase}\n{text}")
+            else:
+                kept = recording
+        except Exception:
+            log.exception("keeping the recording for diagnosis failed")
+        self.last_diagnostic = kept
+        try:
+            self._wipe()
+        except Exception:
+            self.strokes, self.doodle, self.character = [], [], None
+        if self.phase is Phase.ATTRACT:
+            self.attract_gallery_ok = False  # the gallery is the likely cause; show the demo
+        self._set_phase(Phase.ATTRACT)
+        self._target = "swallow" if self._pen_down else None
+        self.keypad = None
+        self.message = self.texts.get("error.sorry")
+        self.message_until = self.now + self.config.idle.message_time
+
+    last_diagnostic: Path | None = None
+
+    # --- Application protocol --------------------------------------------------------------
+
+    @property
+    def finished(self) -> bool:
+        return self.quit_requested
+
+    def handle_sample(self, sample: PenSample) -> None:
+        self._guard("pen input", self._handle_sample, sample)
+
+    def handle_event(self, event: pygame.event.Event) -> None:
+        kind = (
+            "quit" if event.type == pygame.QUIT else "key" if event.type == pygame.KEYDOWN else ""
+        )
+        key = pygame.key.name(event.key) if event.type == pygame.KEYDOWN else None
+        if event_requests_quit(kind, key, self.kiosk_mode):
+            self.quit_requested = True
+
+    def command(self, name: str) -> None:
+        self._guard(f"command {name}", self._command, name)
+
+    def update(self, now: float, dt: float) -> None:
+        self.now = now
+        if self.rendered_frames and not self.notifier.ready_sent:
+            self.notifier.ready()  # the frame rendered before this tick is on the screen
+        self.notifier.watchdog()
+        self._guard("update", self._update, now)
+
+    def render(self, surface: pygame.Surface) -> None:
+        from kiosk.app import screens
+
+        try:
+            screens.render(surface, self)
+            self._capture(surface)
+        except Exception as error:
+            self._fail("render", error)
+            try:
+                screens.render_fallback(surface, self)
+            except Exception:
+                surface.fill((250, 248, 240))
+        self.rendered_frames += 1
+
+    # --- commands -----------------------------------------------------------------------
+
+    def _command(self, name: str) -> None:
+        if name == "reset":
+            self.reset()
+        elif name == "quit":
+            self.quit_requested = True
+        elif name == "motion":
+            self._flush_stroke()
+            if self.phase is Phase.ATTRACT:
+                return
+            if self.character is None:
+                self._recognize(force=True)
+            if self.character is not None:
+                self._go_to_motion()
+        elif name == "play":
+            self._flush_stroke()
+            if self.phase is Phase.MOTION and self.segments:
+                self._start_play()
+        else:
+            log.warning("unknown command %r", name)
+
+    # --- pen routing --------------------------------------------------------------------
+
+    def _handle_sample(self, sample: PenSample) -> None:
+        self._input_seen = True
+        x, y = sample.x, sample.y
+        if sample.tip_down and not self._pen_down:
+            self._pen_down = True
+            self._pen_up_since = None
+            self._on_pen_down(x, y)
+        elif not sample.tip_down and self._pen_down:
+            self._pen_down = False
+            self._pen_up_since = self.now
+            end = (x, y) if sample.in_range else self._last_pen
+            self._on_pen_up(*end)
+        if sample.tip_down:
+            self._last_pen = (x, y)
+        if self._recorder is not None:
+            self._recorder.sample(sample)
+        if self._target == "canvas" or self._segmenter_pending:
+            if sample.tip_down and self._target == "canvas":
+                self.live.append((x, y, sample.pressure))
+            stroke = self._segmenter.feed(sample)
+            self._segmenter_pending = True
+            if stroke is not None:
+                self._segmenter_pending = False
+                self._on_stroke(stroke)
+        elif sample.tip_down and self._target and self._target.startswith("button:"):
+            name = self._target.split(":", 1)[1]
+            self._pressed = name if self._button_named(name, x, y) else None
+
+    def buttons(self) -> list[Button]:
+        """The buttons of the current screen (what the screens draw and the pen can hit)."""
+        if self.keypad is not None:
+            return self.layout.keypad_buttons()
+        if self.phase is Phase.DRAW:
+            return self.layout.draw_buttons(bool(self.strokes))
+        if self.phase is Phase.DECORATE:
+            return self.layout.decorate_buttons()
+        if self.phase is Phase.MOTION:
+            return self.layout.motion_buttons(bool(self.segments), bool(self.doodle or self.live))
+        if self.phase is Phase.PLAY:
+            return self.layout.play_buttons()
+        return []
+
+    def _button_named(self, name: str, x: float, y: float) -> bool:
+        return any(b.name == name and b.contains(x, y) for b in self.buttons())
+
+    def pressed_button(self) -> str | None:
+        return self._pressed if self._pen_down else None
+
+    def countdown_left(self) -> float | None:
+        """Seconds until the idle reset while the countdown shows, else ``None``."""
+        if self.phase is Phase.ATTRACT or self.keypad is not None:
+            return None
+        idle = self.config.idle
+        limit = idle.play_warning_after if self.phase is Phase.PLAY else idle.warning_after
+        quiet = self.now - self.last_input
+        if self._pen_down or quiet < limit:
+            return None
+        return max(0.0, limit + idle.countdown - quiet)
+
+    def _on_pen_down(self, x: float, y: float) -> None:
+        self._down_at = (x, y)
+        self._pressed = None
+        if self._segmenter_pending and self._target == "canvas-up":
+            self._target = "canvas"
+            return  # the tip chattered: the segmenter decides whether this is the same stroke
+        if self._segmenter_pending:
+            self._flush_stroke()
+        if self.keypad is not None:
+            self._target = "swallow"
+            button = button_at(self.layout.keypad_buttons(), x, y)
+            if button is not None:
+                self._press_key(button.name.split(":", 1)[1])
+            return
+        if self.countdown_left() is not None:
+            self._target = "swallow"  # "still here": the touch only cancels the countdown
+            return
+        if self.message is not None:
+            self.message = None
+        if self.gesture.in_corner(x, y):
+            self._target = "corner"
+            return
+        button = button_at(self.buttons(), x, y)
+        if button is not None:
+            self._target = f"button:{button.name}"
+            self._pressed = button.name
+            return
+        if self.phase is Phase.PLAY:
+            self._target = "swallow"
+            return
+        if self.phase is Phase.ATTRACT:
+            self._start_visit()
+        if self.phase is Phase.MOTION:
+            self.play_at = None  # the visitor goes on drawing: play waits
+        self._target = "canvas"
+        self.live = []
+
+    def _on_pen_up(self, x: float, y: float) -> None:
+        target = self._target
+        if target == "corner":
+            self._target = None
+            moved = np.hypot(x - self._down_at[0], y - self._down_at[1])
+            if moved < self.gesture.corner_size and self.gesture.tap(x, y, self.now):
+                self._open_keypad()
+        elif target is not None and target.startswith("button:"):
+            self._target = None
+            self._pressed = None
+            name = target.split(":", 1)[1]
+            if self._button_named(name, x, y):
+                self._press(name)
+        elif target == "swallow":
+            self._target = None
+        elif target == "canvas":
+            self._target = "canvas-up"  # the segmenter still gets samples until it settles
+
+    def _flush_stroke(self) -> None:
+        if not self._segmenter_pending:
+            return
+        self._segmenter_pending = False
+        stroke = self._segmenter.flush()
+        if stroke is not None:
+            self._on_stroke(stroke)
+        self.live = []
+
+    def _on_stroke(self, stroke: Stroke) -> None:
+        self.live = []
+        if self.phase in (Phase.DRAW, Phase.DECORATE):
+            self.strokes.append(stroke)
+            self.ink_version += 1
+            self._after_strokes_changed()
+        elif self.phase is Phase.MOTION:
+            self.doodle.append(stroke)
+            self.ink_version += 1
+            self._interpret_doodle()
+
+    # --- buttons ------------------------------------------------------------------------
+
+    def _press(self, name: str) -> None:
+        if name == "undo" and self.strokes:
+            self.strokes.pop()
+            self.ink_version += 1
+            self._after_strokes_changed()
+        elif name == "start_over":
+            self.strokes = []
+            self.ink_version += 1
+            self._after_strokes_changed()
+        elif name in ("clear_motion", "change_motion") or (
+            name == "make_it_move" and self.character is not None
+        ):
+            self._go_to_motion()
+        elif name == "new_animal":
+            self._end_visit()
+            self._start_visit()
+        elif name == "play" and self.segments:
+            self._start_play()
+        elif name == "play_again" and self.animation is not None:
+            self.play_started = self.now
+            self.played_through = False
+
+    def _open_keypad(self) -> None:
+        if not self.config.lockdown.pin:
+            return  # no PIN configured: the kiosk cannot be quit from the screen
+        self.keypad = PinPad(
+            self.config.lockdown.pin, self.now, self.config.lockdown.keypad_timeout
+        )
+        self.keypad_message = None
+
+    def _press_key(self, key: str) -> None:
+        if self.keypad is None:
+            return
+        outcome = self.keypad.press(key, self.now)
+        if outcome is PinOutcome.ACCEPTED:
+            log.info("quit with the PIN from the screen")
+            self.keypad = None
+            self.quit_requested = True
+        elif outcome is PinOutcome.WRONG:
+            self.keypad_message = self.texts.get("lockdown.wrong")
+        elif outcome is PinOutcome.CANCELLED:
+            self.keypad = None
+        else:
+            self.keypad_message = None
+
+    # --- drawing the animal -------------------------------------------------------------
+
+    def _after_strokes_changed(self) -> None:
+        self.progress = self.pipeline.progress(self.strokes)
+        self.hint = self.progress.hint
+        if self.progress.hint and self.progress.hint_code:
+            self.hint = self.texts.reason(self.progress.hint_code, self.progress.hint)
+        self._recognize(force=False)
+
+    def _recognize(self, force: bool) -> None:
+        if len(self.strokes) < len(PART_NAMES) and not force:
+            self.character = None
+            self.skin = None
+            if self.phase is Phase.DECORATE:
+                self._set_phase(Phase.DRAW)
+            return
+        if not self.strokes:
+            return
+        try:
+            character = self.pipeline.recognize(self.strokes)
+        except NotInterpretable as reason:
+            self.hint = self.texts.reason(reason.code, reason.message)
+            if self.phase is Phase.DECORATE and self.character is not None:
+                return  # keep the animal recognised before this stroke
+            self.character = None
+            self._set_phase(Phase.DRAW)
+            return
+        self.character = character
+        self.skin = self.pipeline.skin(character)
+        self.hint = None
+        if self.phase is Phase.DRAW:
+            self._set_phase(Phase.DECORATE)
+
+    # --- the motion ---------------------------------------------------------------------
+
+    def _go_to_motion(self) -> None:
+        self.doodle = []
+        self.segments = []
+        self.partial_segments = []
+        self.play_at = None
+        self.animation = None
+        self.hint = None
+        self.ink_version += 1
+        self._set_phase(Phase.MOTION)
+
+    def _interpret_doodle(self) -> None:
+        assert self.character is not None
+        self.partial_segments = []
+        try:
+            self.segments = self.pipeline.interpret(self.doodle, self.character, self.config.doodle)
+        except NotInterpretable as reason:
+            self.segments = []
+            self.hint = self.texts.reason(reason.code, reason.message)
+            return
+        if self.segments:
+            self.hint = None
+            self.play_at = self.now + self.config.animation.play_delay
+        else:
+            self.hint = self.texts.get("motion.nothing")
+
+    def _interpret_live(self) -> None:
+        if self.character is None or len(self.live) < 3:
+            return
+        points = np.array([(x, y) for x, y, _ in self.live])
+        stroke = Stroke.from_points(points)
+        try:
+            self.partial_segments = self.pipeline.interpret_partial(
+                [*self.doodle, stroke], self.character, self.config.doodle
+            )
+        except NotInterpretable:
+            self.partial_segments = []
+
+    # --- playing ------------------------------------------------------------------------
+
+    def _start_play(self) -> None:
+        assert self.character is not None
+        animation = self.config.animation
+        self.play_at = None
+        self.animation = self.pipeline.animate(
+            self.character, self.segments, animation.fps, animation.speed
+        )
+        self.play_started = self.now
+        self.played_through = False
+        self._saved_this_animation = False
+        self._gif_frames = []
+        self._last_capture = -1e9
+        self._set_phase(Phase.PLAY)
+
+    def current_pose(self) -> Pose | None:
+        """The animation's pose now (the last one once it has played ``loops`` times)."""
+        animation = self.animation
+        if animation is None or not animation.frames:
+            return None
+        elapsed = self.now - self.play_started
+        duration = max(animation.duration, len(animation.frames) / animation.fps)
+        loops = self.config.animation.loops
+        if elapsed >= duration * loops:
+            return animation.frames[-1]
+        index = int((elapsed % duration) * animation.fps)
+        return animation.frames[min(max(index, 0), len(animation.frames) - 1)]
+
+    def _play_tick(self) -> None:
+        animation = self.animation
+        if animation is None:
+            return
+        duration = max(animation.duration, len(animation.frames) / animation.fps)
+        elapsed = self.now - self.play_started
+        if elapsed >= duration and not self._saved_this_animation:
+            self._saved_this_animation = True
+            self._save_to_gallery()
+        if elapsed >= duration * self.config.animation.loops:
+            self.played_through = True
+            if self.finish_after_play:
+                self.quit_requested = True
+
+    def _capture(self, surface: pygame.Surface) -> None:
+        """Keep a small copy of the stage for the gallery GIF during the first play-through."""
+        if (
+            self.phase is not Phase.PLAY
+            or self._saved_this_animation
+            or self.gallery is None
+            or not self.gallery.keeps_animations
+            or len(self._gif_frames) >= MAX_GIF_FRAMES
+            or self.now - self._last_capture < 1.0 / self.config.gallery.gif_fps - 1e-9
+        ):
+            return
+        self._last_capture = self.now
+        stage = surface.subsurface(self.layout.canvas.clip(surface.get_rect()))
+        width = self.config.gallery.gif_width
+        height = max(1, round(stage.get_height() * width / stage.get_width()))
+        small = pygame.transform.smoothscale(stage, (width, height))
+        self._gif_size = (width, height)
+        self._gif_frames.append(pygame.image.tobytes(small, "RGB"))
+
+    def _save_to_gallery(self) -> None:
+        if self.gallery is None or not self.gallery.keeps_animations:
+            self._gif_frames = []
+            return
+        copy: Path | None = None
+        if self.recording is not None and self.recording.exists():
+            copy = self.recording.with_name(self.recording.stem + "-kept.jsonl")
+            shutil.copyfile(self.recording, copy)
+        frames = GalleryFrames(self._gif_size, self.config.gallery.gif_fps, self._gif_frames)
+        self._gif_frames = []
+        if frames.frames:
+            self.gallery.save_async(frames, copy)
+        elif copy is not None:
+            copy.unlink(missing_ok=True)
+
+    # --- the tick -----------------------------------------------------------------------
+
+    def _update(self, now: float) -> None:
+        if self._input_seen:
+            self._input_seen = False
+            self.last_input = now
+        if (
+            self._segmenter_pending
+            and not self._pen_down
+            and self._pen_up_since is not None
+            and now - self._pen_up_since >= STROKE_SETTLE
+        ):
+            self._flush_stroke()
+        if self.keypad is not None and self.keypad.expired(now):
+            self.keypad = None
+        if self.message is not None and now >= self.message_until:
+            self.message = None
+        left = self.countdown_left()
+        if left is not None and left <= 0.0:
+            log.info("idle: back to attract", extra={"phase": self.phase.value})
+            self.reset()
+            return
+        if self.phase is Phase.MOTION:
+            if (
+                self._pen_down
+                and self._target == "canvas"
+                and now - self._partial_at >= PARTIAL_INTERVAL
+            ):
+                self._partial_at = now
+                self._interpret_live()
+            if self.play_at is not None and not self._pen_down and now >= self.play_at:
+                self._flush_stroke()
+                if self.play_at is not None and self.segments:
+                    self._start_play()
+        elif self.phase is Phase.PLAY:
+            self._play_tick()
