@@ -26,6 +26,7 @@ __all__ = [
     "LEG_NAMES",
     "PART_NAMES",
     "Character",
+    "RecognitionSettings",
 ]
 
 #: The twelve links of the drawing, in the contract's order.
@@ -207,3 +208,61 @@ class Character:
 def joints_array(joints: Mapping[str, Sequence[float]]) -> np.ndarray:
     """``(26, 2) float`` from a name -> (x, y) mapping that names every joint."""
     return np.array([joints[n] for n in JOINT_NAMES], dtype=np.float64)
+
+
+def _meta(doc: str, low: float, high: float) -> dict[str, Any]:
+    return {"doc": doc, "range": (low, high)}
+
+
+@dataclass(frozen=True)
+class RecognitionSettings:
+    """Thresholds of the sketch recogniser (section ``[sketch]`` of the configuration).
+
+    Lengths are fractions of the torso link's length (the longer side of its
+    oriented bounding box), so a drawing reads the same at any scale.
+    """
+
+    gap_tolerance: float = field(
+        default=0.22,
+        metadata=_meta("Two links at most this many torso lengths apart may be joined.", 0.01, 1.0),
+    )
+    parallel_angle: float = field(
+        default=20.0,
+        metadata=_meta(
+            "Links whose axes are within this many degrees of parallel join at the midpoint"
+            " of their nearest ends instead of where their axes cross.",
+            0.0,
+            60.0,
+        ),
+    )
+    round_ratio: float = field(
+        default=0.7,
+        metadata=_meta(
+            "A link whose box is at least this wide for its length has no reliable axis.",
+            0.3,
+            1.0,
+        ),
+    )
+    ground_tolerance: float = field(
+        default=0.2,
+        metadata=_meta(
+            "Both feet must end within this many standing heights of each other.", 0.01, 1.0
+        ),
+    )
+    annotation_inside: float = field(
+        default=0.6,
+        metadata=_meta(
+            "A stroke with at least this fraction of itself inside the head or torso box"
+            " is read as an annotation (ear, stripe, eye), not a link.",
+            0.1,
+            1.0,
+        ),
+    )
+    spine_fractions: tuple[float, ...] = field(
+        default=(1.0 / 3.0, 2.0 / 3.0),
+        metadata={"doc": "Where spine_1 and spine_2 split the torso bone, root to spine_3."},
+    )
+    tail_fractions: tuple[float, ...] = field(
+        default=(0.25, 0.5, 0.75),
+        metadata={"doc": "Where tail_2, tail_3 and tail_4 split the tail bone."},
+    )

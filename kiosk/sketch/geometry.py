@@ -1,0 +1,214 @@
+"""Geometry of the links of a drawing: principal axes, oriented boxes, and where links touch.
+
+Section 5.1 of the report, step 1: for each stroke the principal axes (PCA of
+its points) and an oriented bounding box along them. Every stroke is first
+resampled evenly along its path, so the axes depend on the shape drawn and not
+on how fast the pen moved, and the result is the same whichever way or in
+whichever order the strokes were drawn.
+
+:func:`contact_table` measures, for every pair of strokes, how far apart they
+are and where they meet. A closed or filled stroke (an ellipse, a scribble)
+stands for the area it encloses, so a leg that starts inside the body's
+ellipse touches it; an open stroke (a line, an arc) is only its points.
+
+Pure: numpy and scipy only; never changes the strokes it is given.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.distance import cdist
+
+from kiosk.strokes import Stroke
+
+__all__ = ["SAMPLES_PER_LINK", "Contacts", "LinkGeometry", "contact_table", "link_geometry"]
+
+#: Points each stroke is resampled to, evenly along its path.
+SAMPLES_PER_LINK = 40
+
+#: A stroke whose path is at least this many times its box length covers an area.
+_AREA_PATH_RATIO = 1.8
+
+
+@dataclass(frozen=True, eq=False)
+class LinkGeometry:
+    """Principal axes and oriented bounding box of one stroke.
+
+    ``samples`` is ``(SAMPLES_PER_LINK, 2) float``, the stroke resampled evenly
+    along its path; ``centre`` the ``(2,)`` centre of the box; ``axis`` the
+    ``(2,)`` unit major axis (sign fixed: pointing to +x, or +y when vertical);
+    ``normal`` the unit minor axis; ``half_length`` and ``half_width`` the
+    box's half extents along them. ``area_like`` is true for closed loops,
+    scribbles and fills, which stand for the area they cover.
+    """
+
+    samples: np.ndarray
+    centre: np.ndarray
+    axis: np.ndarray
+    normal: np.ndarray
+    half_length: float
+    half_width: float
+    path_length: float
+    area_like: bool
+
+    @property
+    def length(self) -> float:
+        """Length of the box along the major axis."""
+        return 2.0 * self.half_length
+
+    @property
+    def ends(self) -> np.ndarray:
+        """``(2, 2) float``: the two major-axis endpoints of the box."""
+        step = self.axis * self.half_length
+        return np.stack([self.centre - step, self.centre + step])
+
+    @property
+    def roundness(self) -> float:
+        """Width over length of the box: 0 for a line, 1 for a circle."""
+        return self.half_width / self.half_length if self.half_length > 0 else 1.0
+
+    @property
+    def degenerate(self) -> bool:
+        """True for a dot: a stroke with no extent."""
+        return self.half_length <= 1e-9
+
+    def local(self, points: np.ndarray) -> np.ndarray:
+        """``(K, 2) float`` coordinates (along the axis, across it) of ``(K, 2)`` points."""
+        offset = np.asarray(points, dtype=np.float64) - self.centre
+        return np.stack([offset @ self.axis, offset @ self.normal], axis=-1)
+
+    def area_distance(self, points: np.ndarray) -> np.ndarray:
+        """``(K,) float`` distance of each point to the ellipse inscribed in the box (0 inside)."""
+        halves = np.array([[self.half_length, self.half_width]])
+        return _ellipse_distance(self.local(points)[:, None, :], halves)[:, 0]
+
+    def nearest_end(self, point: np.ndarray) -> np.ndarray:
+        """``(2,) float``: the major-axis endpoint closest to ``point``."""
+        ends = self.ends
+        return ends[int(np.argmin(np.linalg.norm(ends - point, axis=1)))]
+
+    def furthest_end(self, point: np.ndarray) -> np.ndarray:
+        """``(2,) float``: the major-axis endpoint furthest from ``point``."""
+        ends = self.ends
+        return ends[int(np.argmax(np.linalg.norm(ends - point, axis=1)))]
+
+
+def resample(points: np.ndarray, count: int = SAMPLES_PER_LINK) -> np.ndarray:
+    """``(count, 2) float``: ``(N, 2)`` points evenly spaced along their path."""
+    steps = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    along = np.concatenate([[0.0], np.cumsum(steps)])
+    if along[-1] <= 0.0:
+        return np.repeat(points[:1], count, axis=0)
+    targets = np.linspace(0.0, along[-1], count)
+    return np.stack(
+        [np.interp(targets, along, points[:, 0]), np.interp(targets, along, points[:, 1])],
+        axis=-1,
+    )
+
+
+def link_geometry(stroke: Stroke) -> LinkGeometry:
+    """Principal axes and oriented bounding box of ``stroke`` (any number of points >= 1)."""
+    points = np.asarray(stroke.points, dtype=np.float64).reshape(-1, 2)
+    samples = resample(points)
+    mean = samples.mean(axis=0)
+    centred = samples - mean
+    covariance = centred.T @ centred / len(samples)
+    values, vectors = np.linalg.eigh(covariance)
+    axis = vectors[:, 1]
+    # A fixed sign, so reversing a stroke cannot flip its frame.
+    if axis[0] < -1e-12 or (abs(axis[0]) <= 1e-12 and axis[1] < 0):
+        axis = -axis
+    if values[1] <= 1e-18:
+        axis = np.array([1.0, 0.0])
+    normal = np.array([-axis[1], axis[0]])
+    along = centred @ axis
+    across = centred @ normal
+    low = np.array([along.min(), across.min()])
+    high = np.array([along.max(), across.max()])
+    middle = (low + high) / 2.0
+    centre = mean + middle[0] * axis + middle[1] * normal
+    half_length, half_width = (high - low) / 2.0
+    path = float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum()) if len(points) > 1 else 0.0
+    area_like = bool(half_length > 0 and path >= _AREA_PATH_RATIO * 2.0 * half_length)
+    return LinkGeometry(
+        samples=samples,
+        centre=centre,
+        axis=axis,
+        normal=normal,
+        half_length=float(half_length),
+        half_width=float(half_width),
+        path_length=path,
+        area_like=area_like,
+    )
+
+
+def _ellipse_distance(local: np.ndarray, halves: np.ndarray) -> np.ndarray:
+    """``(P, L) float``: distance of ``(P, L, 2)`` local points to ``(L, 2)`` ellipses, 0 inside.
+
+    Measured along the ray from the centre, which is exact on the axes and
+    close enough elsewhere for telling touching links from distant ones. A
+    closed stroke is modelled by the ellipse inscribed in its box rather than
+    the box, so that a leg near the end of an oval body is not taken as inside
+    the box's empty corner.
+    """
+    safe = np.maximum(halves, 1e-9)[None, :, :]
+    radius = np.sqrt(((local / safe) ** 2).sum(axis=-1))  # 1 on the ellipse
+    reach = np.linalg.norm(local, axis=-1)
+    return np.where(radius > 1.0, reach * (1.0 - 1.0 / np.maximum(radius, 1e-12)), 0.0)
+
+
+@dataclass(frozen=True, eq=False)
+class Contacts:
+    """How every pair of links of a drawing touches.
+
+    ``gap`` is ``(L, L) float``: the distance between links a and b (0 when
+    they touch or overlap). ``meeting`` is ``(L, L, 2) float``, the point
+    where they come closest (symmetric). ``position`` is ``(L, L) float``:
+    where the meeting point of a with b lies along a's major axis, -1 at one
+    end, +1 at the other. ``inside`` is ``(L, L) float``, the fraction of a's
+    samples inside the ellipse of b's box. ``point_distance`` is ``(L, M, L) float``: the
+    distance of sample i of link a to link b.
+    """
+
+    gap: np.ndarray
+    meeting: np.ndarray
+    position: np.ndarray
+    inside: np.ndarray
+    point_distance: np.ndarray
+
+
+def contact_table(links: Sequence[LinkGeometry]) -> Contacts:
+    """Gaps, meeting points and positions along the axes for every pair of ``links``."""
+    count = len(links)
+    samples = np.stack([link.samples for link in links])  # (L, M, 2)
+    per_link = samples.shape[1]
+    flat = samples.reshape(-1, 2)
+    nearest = cdist(flat, flat).reshape(count, per_link, count, per_link).min(axis=3)
+    distance = nearest.copy()  # (L, M, L): sample (a, i) to link b
+    centres = np.stack([link.centre for link in links])
+    frames = np.stack([np.stack([link.axis, link.normal]) for link in links])  # (L, 2, 2)
+    halves = np.array([[link.half_length, link.half_width] for link in links])
+    offsets = flat[:, None, :] - centres[None, :, :]  # (LM, L, 2)
+    local = np.einsum("pbk,bjk->pbj", offsets, frames)
+    box = _ellipse_distance(local, halves).reshape(count, per_link, count)
+    area = np.array([link.area_like for link in links])
+    distance[:, :, area] = np.minimum(distance[:, :, area], box[:, :, area])
+    inside = (box <= 1e-9).mean(axis=1)
+    one_way = distance.min(axis=1)  # (L, L): a's closest sample to b
+    gap = np.minimum(one_way, one_way.T)
+    lengths = np.array([link.length for link in links])
+    slack = 0.04 * np.minimum(lengths[:, None], lengths[None, :]) + 1e-6
+    near = distance <= (gap + slack)[:, None, :]  # (L, M, L)
+    sums = np.einsum("aib,aik->abk", near, samples)
+    counts = near.sum(axis=1).astype(np.float64)
+    total = counts + counts.T
+    meeting = (sums + sums.transpose(1, 0, 2)) / np.maximum(total, 1.0)[:, :, None]
+    along = np.einsum("abk,ak->ab", meeting - centres[:, None, :], frames[:, 0, :])
+    position = along / np.maximum(halves[:, :1], 1e-9)
+    np.fill_diagonal(gap, np.inf)
+    return Contacts(
+        gap=gap, meeting=meeting, position=position, inside=inside, point_distance=distance
+    )

@@ -1,0 +1,152 @@
+"""Read twelve strokes (and any annotations) into a labelled 26-joint :class:`Character`.
+
+:func:`recognize` is the one entry point: geometry of every stroke
+(:mod:`kiosk.sketch.geometry`), the labelling by structure
+(:mod:`kiosk.sketch.labels`), the skeleton (:mod:`kiosk.sketch.skeleton`),
+then checks that the animal stands: feet on one ground line, legs that do not
+cross. Degenerate input raises :class:`~kiosk.errors.UnusableInput`; a drawing
+with no consistent reading raises :class:`~kiosk.errors.NotInterpretable`
+with a sentence the visitor can act on. The strokes are never changed: the
+visitor can add a stroke or undo one and try again.
+
+Pure: numpy and scipy only; no files, no clocks.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from kiosk.errors import NotInterpretable, UnusableInput
+from kiosk.sketch.geometry import Contacts, LinkGeometry, contact_table, link_geometry
+from kiosk.sketch.labels import LINK_COUNT, Labelling, find_duplicates, label_links, parts_so_far
+from kiosk.sketch.model import Character, RecognitionSettings
+from kiosk.sketch.skeleton import build_character
+from kiosk.strokes import Stroke
+
+__all__ = ["check_strokes", "link_candidates", "recognize"]
+
+
+def check_strokes(strokes: Sequence[Stroke]) -> None:
+    """Raise :class:`UnusableInput` for input nothing can be read from."""
+    if len(strokes) == 0:
+        raise UnusableInput("the drawing has no strokes")
+    for index, stroke in enumerate(strokes):
+        points = np.asarray(stroke.points, dtype=np.float64)
+        if points.ndim != 2 or points.shape[1] != 2 or len(points) == 0:
+            raise UnusableInput(f"stroke {index} has no points")
+        if not np.all(np.isfinite(points)):
+            raise UnusableInput(f"stroke {index} has NaN or infinite coordinates")
+    if all(stroke.path_length <= 0.0 for stroke in strokes):
+        raise UnusableInput("every stroke is a single point: there is nothing to recognise")
+
+
+def link_candidates(
+    links: Sequence[LinkGeometry], contacts: Contacts
+) -> tuple[list[int], list[tuple[int, int]]]:
+    """Strokes that may be links (not dots, not a copy of another), and the copies found."""
+    extent = max(link.length for link in links)
+    candidates = [i for i, link in enumerate(links) if link.length > 0.01 * extent]
+    duplicates = find_duplicates(links, contacts, candidates)
+    for a, b in duplicates:
+        # Keep the longer of the two as the link; the other is read as an annotation.
+        drop = a if links[a].length < links[b].length else b
+        if drop in candidates:
+            candidates.remove(drop)
+    return candidates, duplicates
+
+
+def _duplicate_message(links: Sequence[LinkGeometry], pair: tuple[int, int]) -> NotInterpretable:
+    middle = np.mean([link.centre[1] for link in links])
+    if all(links[i].centre[1] > middle for i in pair):
+        return NotInterpretable("These two strokes look like the same leg.", "same_leg")
+    return NotInterpretable(
+        "These two strokes are drawn over each other; undo one of them.", "duplicate_stroke"
+    )
+
+
+def _check_standing(
+    character: Character,
+    links: Sequence[LinkGeometry],
+    contacts: Contacts,
+    labelling: Labelling,
+    settings: RecognitionSettings,
+) -> None:
+    parts = labelling.parts
+    strokes = character.strokes
+    fore_low = float(np.max(strokes[parts["fore_toes"]].points[:, 1]))
+    rear_low = float(np.max(strokes[parts["rear_toes"]].points[:, 1]))
+    height = character.standing_height
+    torso_axis = links[parts["torso"]].axis
+    if (
+        height <= 0
+        or abs(fore_low - rear_low) > settings.ground_tolerance * height
+        or abs(torso_axis[1]) > np.sin(np.radians(45.0))
+    ):
+        raise NotInterpretable("Draw the legs standing on the ground.", "not_standing")
+    direction = character.direction
+    fore_toe = character.joint("fore_near_toe")[0] * direction
+    rear_toe = character.joint("rear_near_toe")[0] * direction
+    fore_top = character.joint("spine_3")[0] * direction
+    rear_top = character.joint("root")[0] * direction
+    crossing = (fore_toe - rear_toe) * (fore_top - rear_top) < 0
+    if not crossing:
+        tolerance = 0.02 * links[parts["torso"]].length
+        fore = [parts[f"fore_{s}"] for s in ("lower", "heel", "toes")]
+        rear = [parts[f"rear_{s}"] for s in ("lower", "heel", "toes")]
+        crossing = bool(np.min(contacts.gap[np.ix_(fore, rear)]) <= tolerance)
+    if crossing:
+        raise NotInterpretable(
+            "The front and back legs cross; draw them apart, each under its end of the body.",
+            "crossed_legs",
+        )
+
+
+def recognize(
+    strokes: Sequence[Stroke],
+    settings: RecognitionSettings | None = None,
+    jump_line_factor: float = 1.0,
+) -> Character:
+    """The labelled skeleton of a drawing of a quadruped in side view.
+
+    ``strokes`` in drawing order: twelve links in any order and direction,
+    plus any annotations drawn at any moment. Raises
+    :class:`~kiosk.errors.UnusableInput` for degenerate input (no strokes,
+    NaN coordinates, only single points) and
+    :class:`~kiosk.errors.NotInterpretable` (with a ``code``) for a drawing
+    with no consistent reading.
+    """
+    settings = settings or RecognitionSettings()
+    check_strokes(strokes)
+    links = [link_geometry(stroke) for stroke in strokes]
+    contacts = contact_table(links)
+    candidates, duplicates = link_candidates(links, contacts)
+    if len(candidates) < LINK_COUNT:
+        if duplicates and len(candidates) + len(duplicates) >= LINK_COUNT:
+            raise _duplicate_message(links, duplicates[0])
+        raise NotInterpretable(parts_so_far(len(candidates)), "too_few_parts")
+    try:
+        labelling = label_links(links, contacts, candidates, settings)
+    except NotInterpretable:
+        if duplicates:
+            raise _duplicate_message(links, duplicates[0]) from None
+        raise
+    character = build_character(strokes, links, contacts, labelling, settings, jump_line_factor)
+    _check_standing(character, links, contacts, labelling, settings)
+    character.annotations = bind_annotations(labelling, contacts)
+    character.extra["duplicates"] = duplicates
+    return character
+
+
+def bind_annotations(labelling: Labelling, contacts: Contacts) -> dict[int, str]:
+    """Each annotation stroke -> the part it is closest to."""
+    part_names = list(labelling.parts)
+    part_strokes = np.array([labelling.parts[p] for p in part_names])
+    bound: dict[int, str] = {}
+    for stroke in labelling.annotations:
+        gaps = contacts.gap[stroke, part_strokes]
+        # Ties (touching several parts) go to the part the stroke lies most inside.
+        order = np.lexsort((-contacts.inside[stroke, part_strokes], gaps))
+        bound[int(stroke)] = part_names[int(order[0])]
+    return bound
