@@ -1,0 +1,10 @@
+"""HID tablets: report descriptors, the generic digitizer, vendor formats, profiles, devices.
+
+Modules: :mod:`~drivers.hid.descriptor` (report descriptor parser),
+:mod:`~drivers.hid.usages` (usage tables, data), :mod:`~drivers.hid.digitizer`
+(standard HID pens and touch), :mod:`~drivers.hid.wacom` and
+:mod:`~drivers.hid.uclogic` (vendor report formats), :mod:`~drivers.hid.profiles`
+(``config/tablets`` files), :mod:`~drivers.hid.parsers` (the parser registry)
+and :mod:`~drivers.hid.device` (live tablets through hidapi). Nothing here
+imports the application.
+"""

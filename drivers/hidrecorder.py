@@ -1,0 +1,243 @@
+"""hid-recorder files: read them as fake devices, write them from live ones.
+
+What it is for: a ``.hid`` recording (the format of freedesktop's hid-tools
+``hid-recorder``) holds the raw reports of one or more HID interfaces. This
+module reads one into a :class:`~drivers.raw.Recording` through the same
+decoders that read live tablets (a vendor parser when a profile matches the
+recorded vendor and product id, else the generic digitizer parser), and writes
+the format from a live device for ``motion-doodles record``. It must not map
+coordinates or open devices itself (the writer is handed a report source).
+
+The format, line by line (hid-tools ``hid-recorder``, as in the recordings of
+the HID device database):
+
+- ``# text``: a comment (hid-recorder writes the device, the kernel's
+  decoding of each report, and feature requests here).
+- ``D: n``: the following lines are about interface ``n`` (``D:1`` also
+  appears without the space). A file without ``D:`` lines has interface 0.
+- ``R: length b0 b1 ...``: the interface's report descriptor, bytes in hex.
+- ``N: name``; ``P: physical path``; ``I: bus vendor product`` (hex).
+- ``E: seconds.microseconds length b0 b1 ...``: one input report as read
+  from hidraw (report id first when the descriptor uses ids), time from the
+  start of the recording.
+
+Lines the reader does not know are skipped, and so is a cut-off last line, so
+a recording interrupted by a crash still reads.
+"""
+
+from __future__ import annotations
+
+import re
+import time as clock
+from collections.abc import Callable, Iterable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TextIO
+
+from drivers.raw import RawPenFrame, Recording
+
+__all__ = [
+    "HidRecordedInterface",
+    "HidRecordingError",
+    "HidRecordingWriter",
+    "decode_interface",
+    "parse_hid_recording",
+    "read_hid_recording",
+]
+
+
+class HidRecordingError(ValueError):
+    """The file is not a usable hid-recorder recording (message says why)."""
+
+
+@dataclass
+class HidRecordedInterface:
+    """One ``D:`` section: what it declared and the reports it sent."""
+
+    index: int
+    name: str = ""
+    phys: str = ""
+    bus: int = 0
+    vendor_id: int = 0
+    product_id: int = 0
+    descriptor: bytes = b""
+    reports: list[tuple[float, bytes]] = field(default_factory=list)
+
+    @property
+    def usb_interface(self) -> int:
+        """The USB interface number from the phys path (``.../input1``), else the index."""
+        match = re.search(r"input(\d+)$", self.phys)
+        return int(match.group(1)) if match else self.index
+
+
+def _hex_bytes(words: list[str], declared: str) -> bytes:
+    data = bytes(int(word, 16) for word in words)
+    if int(declared) != len(data):
+        raise ValueError("length does not match")
+    return data
+
+
+def parse_hid_recording(lines: Iterable[str]) -> list[HidRecordedInterface]:
+    """All interfaces of a recording, in index order. Malformed lines are skipped."""
+    interfaces: dict[int, HidRecordedInterface] = {}
+    current = interfaces.setdefault(0, HidRecordedInterface(0))
+    for line in lines:
+        tag, _, rest = line.partition(":")
+        rest = rest.strip()
+        try:
+            if tag == "E":
+                words = rest.split()
+                current.reports.append((float(words[0]), _hex_bytes(words[2:], words[1])))
+            elif tag == "D":
+                index = int(rest)
+                current = interfaces.setdefault(index, HidRecordedInterface(index))
+            elif tag == "R":
+                words = rest.split()
+                current.descriptor = _hex_bytes(words[1:], words[0])
+            elif tag == "N":
+                current.name = rest
+            elif tag == "P":
+                current.phys = rest
+            elif tag == "I":
+                bus, vendor, product = rest.split()[:3]
+                current.bus, current.vendor_id, current.product_id = (
+                    int(bus, 16),
+                    int(vendor, 16),
+                    int(product, 16),
+                )
+        except (ValueError, IndexError):
+            continue  # a malformed or cut-off line: skip it, keep reading
+    return [interfaces[index] for index in sorted(interfaces) if _declared(interfaces[index])]
+
+
+def _declared(interface: HidRecordedInterface) -> bool:
+    return bool(interface.descriptor or interface.reports or interface.name)
+
+
+def decode_interface(interface: HidRecordedInterface) -> Recording | None:
+    """Decode one interface's reports to pen frames; None if none are pen frames.
+
+    The parser is the profile's when one matches the interface's vendor and
+    product id (and its descriptor holds the profile's report ids), else the
+    generic digitizer parser built from the recorded descriptor.
+    """
+    from drivers.hid.parsers import parser_for_descriptor
+
+    parser = parser_for_descriptor(
+        interface.vendor_id,
+        interface.product_id,
+        interface.descriptor,
+        interface=interface.usb_interface,
+    )
+    if parser is None:
+        return None
+    frames: list[RawPenFrame] = []
+    decode = parser.decode
+    for timestamp, report in interface.reports:
+        frame = decode(report, timestamp)
+        if frame is not None:
+            frames.append(frame)
+    if not frames:
+        return None
+    return Recording(
+        name=interface.name,
+        vendor_id=interface.vendor_id,
+        product_id=interface.product_id,
+        ranges=parser.ranges,
+        frames=tuple(frames),
+    )
+
+
+def read_hid_recording(path: str | Path) -> Recording:
+    """The pen interface of a ``.hid`` recording, decoded to frames in device units.
+
+    Of several interfaces the one whose reports decode to the most pen
+    frames is chosen. Raises :class:`HidRecordingError` (a ``ValueError``)
+    with a one-line reason when the file cannot be read or has no pen data.
+    """
+    path = Path(path)
+    try:
+        with path.open(encoding="utf-8", errors="replace") as handle:
+            interfaces = parse_hid_recording(handle)
+    except OSError as error:
+        raise HidRecordingError(f"{path}: cannot read: {error.strerror or error}") from error
+    if not interfaces:
+        raise HidRecordingError(f"{path}: not a hid-recorder file (no R:, N: or E: lines)")
+    best: Recording | None = None
+    for interface in interfaces:
+        recording = decode_interface(interface)
+        if recording is not None and (best is None or len(recording.frames) > len(best.frames)):
+            best = recording
+    if best is None:
+        raise HidRecordingError(f"{path}: no interface of this recording reports a pen")
+    return best
+
+
+class HidRecordingWriter:
+    """Writes a live interface in hid-recorder format, one flushed line per report.
+
+    ``header`` lines describe the device; :meth:`report` appends one ``E:``
+    line with the time since the first report. Every line is flushed as it is
+    written, so a crash loses at most the line being written.
+    """
+
+    def __init__(self, stream: TextIO) -> None:
+        self._stream = stream
+        self._start: float | None = None
+
+    def header(
+        self,
+        *,
+        name: str,
+        descriptor: bytes,
+        vendor_id: int,
+        product_id: int,
+        bus: int = 3,
+        phys: str = "",
+        index: int = 0,
+    ) -> None:
+        lines = [
+            f"# {name}",
+            f"D: {index}",
+            f"R: {len(descriptor)} {descriptor.hex(' ')}".rstrip(),
+            f"N: {name}",
+            f"P: {phys}",
+            f"I: {bus:x} {vendor_id:04x} {product_id:04x}",
+        ]
+        self._write("\n".join(lines) + "\n")
+
+    def comment(self, text: str) -> None:
+        self._write(f"# {text}\n")
+
+    def report(self, data: bytes, timestamp: float | None = None) -> None:
+        now = clock.monotonic() if timestamp is None else timestamp
+        if self._start is None:
+            self._start = now
+        elapsed = max(0.0, now - self._start)
+        seconds = int(elapsed)
+        microseconds = round((elapsed - seconds) * 1_000_000)
+        if microseconds >= 1_000_000:
+            seconds, microseconds = seconds + 1, microseconds - 1_000_000
+        self._write(f"E: {seconds}.{microseconds:06d} {len(data)} {data.hex(' ')}\n")
+
+    def _write(self, text: str) -> None:
+        self._stream.write(text)
+        self._stream.flush()
+
+
+def record_reports(
+    read: Callable[[], bytes | None],
+    writer: HidRecordingWriter,
+    *,
+    until: Callable[[], bool],
+) -> Iterator[bytes]:
+    """Pump ``read()`` into ``writer`` until ``until()``; yield each report written.
+
+    ``read`` returns a report, or None on a read timeout; an ``OSError`` (the
+    device went away) ends the recording by propagating to the caller.
+    """
+    while not until():
+        data = read()
+        if data:
+            writer.report(data)
+            yield data

@@ -1,0 +1,124 @@
+"""Every tablet profile under config/tablets: valid, unique, and true to its recording."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from drivers.hid.parsers import PARSERS, build_parser
+from drivers.hid.profiles import (
+    PROFILE_DIRECTORY,
+    ProfileError,
+    load_profile,
+    load_profiles,
+)
+from drivers.hidrecorder import parse_hid_recording
+
+PROFILES = load_profiles()
+
+
+def test_there_are_profiles_for_both_vendor_families() -> None:
+    parsers = {profile.parser for profile in PROFILES}
+    assert {"wacom-bamboo", "wacom-intuos", "uclogic-v2"} <= parsers
+    assert len(PROFILES) == len(list(PROFILE_DIRECTORY.glob("*/*.toml")))
+
+
+@pytest.mark.parametrize("profile", PROFILES, ids=lambda p: Path(p.path).stem)
+def test_profile_is_sound(profile) -> None:  # type: ignore[no-untyped-def]
+    assert profile.parser in PARSERS
+    parser = build_parser(profile.parser, ranges=profile.ranges)
+    assert set(profile.report_ids) <= parser.report_ids
+    assert profile.report_length >= 8
+    assert 0 < profile.max_x < 1 << 24 and 0 < profile.max_y < 1 << 24
+    # Millimetres and units agree on the aspect ratio within 5 %.
+    assert profile.max_x / profile.max_y == pytest.approx(
+        profile.width_mm / profile.height_mm, rel=0.05
+    )
+    assert profile.vendor == Path(profile.path).parent.name
+
+
+def test_no_two_profiles_claim_one_device() -> None:
+    keys = [profile.key for profile in PROFILES]
+    assert len(keys) == len(set(keys))
+
+
+def test_recorded_profiles_decode_their_recordings(shared_data: Path) -> None:
+    recorded = [profile for profile in PROFILES if profile.verified == "recording"]
+    assert len(recorded) == 3
+    for profile in recorded:
+        matches = [
+            path
+            for path in (shared_data / "hid").glob("*.hid")
+            if f"{profile.vendor_id:04x}_{profile.product_id:04x}" in path.stem.lower()
+        ]
+        assert matches, profile.name
+        with matches[0].open() as handle:
+            interface = next(
+                i for i in parse_hid_recording(handle) if i.usb_interface == profile.interface
+            )
+        parser = build_parser(profile.parser, ranges=profile.ranges)
+        lengths = {len(r) for _, r in interface.reports if r[0] in profile.report_ids}
+        assert profile.report_length in lengths
+        frames = [f for t, r in interface.reports if (f := parser.decode(r, t)) is not None]
+        assert sum(f.tip_down for f in frames) > 100
+        assert max(f.x for f in frames) <= profile.max_x
+        assert max(f.y for f in frames) <= profile.max_y
+        assert max(f.pressure for f in frames) <= profile.pressure_max
+
+
+def write(tmp_path: Path, text: str, name: str = "wacom/thing.toml") -> Path:
+    path = tmp_path / name
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text)
+    return path
+
+
+GOOD = """
+name = "Thing"
+vendor_id = 0x056a
+product_id = 0x1234
+interface = 0
+report_length = 10
+parser = "wacom-bamboo"
+report_ids = [2]
+max_x = 1000
+max_y = 500
+width_mm = 100.0
+height_mm = 50.0
+pressure_max = 1023
+init_feature_reports = ["0202"]
+"""
+
+
+def test_a_good_profile_loads(tmp_path: Path) -> None:
+    profile = load_profile(write(tmp_path, GOOD))
+    assert profile.init_feature_reports == (b"\x02\x02",) and profile.vendor == "wacom"
+
+
+@pytest.mark.parametrize(
+    ("change", "key"),
+    [
+        (('parser = "wacom-bamboo"', 'parser = "nope"'), "parser"),
+        (("max_x = 1000", "max_x = 0"), "max_x"),
+        (("vendor_id = 0x056a", "vendor_id = 0x10000"), "vendor_id"),
+        (("width_mm = 100.0", 'width_mm = "wide"'), "width_mm"),
+        (
+            ('init_feature_reports = ["0202"]', 'init_feature_reports = ["02x"]'),
+            "init_feature_reports",
+        ),
+        (("report_ids = [2]", "report_ids = []"), "report_ids"),
+        (("pressure_max = 1023", "pressure_max = 1023\ncolour = 1"), "colour"),
+        (('name = "Thing"', ""), "name"),
+    ],
+)
+def test_bad_profiles_name_the_key(tmp_path: Path, change: tuple[str, str], key: str) -> None:
+    with pytest.raises(ProfileError, match=key):
+        load_profile(write(tmp_path, GOOD.replace(*change)))
+
+
+def test_two_profiles_for_one_device_are_refused(tmp_path: Path) -> None:
+    write(tmp_path, GOOD, "wacom/a.toml")
+    write(tmp_path, GOOD, "wacom/b.toml")
+    with pytest.raises(ProfileError, match="already claimed"):
+        load_profiles(tmp_path)
