@@ -1,0 +1,252 @@
+"""Hot-plug: keep the best pen input running, fall back to the mouse, switch back.
+
+:class:`HotplugInput` owns the current :class:`~drivers.source.PenSource`.
+Each :meth:`HotplugInput.poll` (from the loop every tick, or from the
+monitor thread that :meth:`HotplugInput.start` can run) checks it:
+
+* the device went away (``alive`` False, or it raised
+  :class:`~drivers.source.SourceGone`): if the pen was down, a pen-up is
+  synthesised at the last position so the stroke in progress ends cleanly
+  and nothing drawn is lost; the source is stopped; the fallback (the
+  mouse) takes over and a notice ("Tablet unplugged: using the mouse") is
+  queued for the screen. Detection is as fast as the source notices: at
+  once for USB (evdev, HID), about twice the serial silence timeout for a
+  serial tablet that hangs;
+* while on the fallback, every ``rescan_interval`` seconds the discoverer is
+  run again and the first device candidate that opens and starts takes
+  over, with a notice ("Tablet connected: <name>").
+
+Devices are only rescanned while the fallback runs: probing a device in use
+(serial ports above all) would disturb it. The clock is injectable so tests
+run without waiting. Samples from a source that is no longer current are
+dropped.
+"""
+
+from __future__ import annotations
+
+import logging
+import threading
+import time
+from collections import deque
+from collections.abc import Callable
+from dataclasses import replace
+
+from drivers.sample import PenSample
+from drivers.source import DeviceCandidate, PenSource, SampleSink, SourceGone
+
+__all__ = ["NOTICE_CONNECTED", "NOTICE_UNPLUGGED", "HotplugInput"]
+
+log = logging.getLogger(__name__)
+
+NOTICE_UNPLUGGED = "Tablet unplugged: using the mouse"
+NOTICE_CONNECTED = "Tablet connected: {name}"
+
+
+class HotplugInput:
+    """The current pen source, with fallback and return (see the module docstring).
+
+    ``discover`` returns the candidates best first (normally
+    :func:`drivers.selection.discover` with the configuration bound);
+    candidates of kind ``mouse`` are skipped, since ``fallback`` makes the
+    mouse source. ``put`` receives every sample (the loop's queue);
+    ``on_notice`` is called with each notice as well as queuing it.
+    """
+
+    def __init__(
+        self,
+        discover: Callable[[], list[DeviceCandidate]],
+        put: SampleSink,
+        *,
+        fallback: Callable[[], PenSource],
+        rescan_interval: float = 0.5,
+        clock: Callable[[], float] = time.monotonic,
+        on_notice: Callable[[str], None] | None = None,
+    ) -> None:
+        self._discover = discover
+        self._put = put
+        self._fallback_factory = fallback
+        self.rescan_interval = rescan_interval
+        self._clock = clock
+        self._on_notice = on_notice
+        self.notices: deque[str] = deque(maxlen=32)
+        self._lock = threading.RLock()
+        self._sample_lock = threading.Lock()
+        self._source: PenSource | None = None
+        self._candidate: DeviceCandidate | None = None
+        self._on_fallback = True
+        self._last_sample: PenSample | None = None
+        self._last_scan: float | None = None
+        self._monitor: threading.Thread | None = None
+        self._stopping = threading.Event()
+
+    # --- state -----------------------------------------------------------------
+
+    @property
+    def source(self) -> PenSource | None:
+        return self._source
+
+    @property
+    def candidate(self) -> DeviceCandidate | None:
+        """The device in use, or None while the fallback runs."""
+        return None if self._on_fallback else self._candidate
+
+    @property
+    def on_fallback(self) -> bool:
+        return self._on_fallback
+
+    def drain_notices(self) -> list[str]:
+        """The notices queued since the last call, oldest first."""
+        with self._lock:
+            notices = list(self.notices)
+            self.notices.clear()
+        return notices
+
+    # --- running ---------------------------------------------------------------
+
+    def start(self, monitor: bool = False, monitor_interval: float = 0.1) -> None:
+        """Open the best device (or the fallback); ``monitor`` polls from a thread."""
+        with self._lock:
+            if not self._try_devices(announce=False):
+                self._use_fallback()
+            self._last_scan = self._clock()
+        if monitor:
+            self._monitor = threading.Thread(
+                target=self._monitor_loop, args=(monitor_interval,), name="hotplug", daemon=True
+            )
+            self._monitor.start()
+
+    def _monitor_loop(self, interval: float) -> None:
+        while not self._stopping.wait(interval):
+            try:
+                self.poll()
+            except Exception:  # the monitor must outlive any one driver's failure
+                log.exception("hot-plug poll failed")
+
+    def stop(self) -> None:
+        self._stopping.set()
+        monitor = self._monitor
+        if monitor is not None and monitor is not threading.current_thread():
+            monitor.join(timeout=2.0)
+        with self._lock:
+            self._release()
+
+    def poll(self) -> None:
+        """Check the current source; fall back or switch back as needed."""
+        with self._lock:
+            if self._stopping.is_set():
+                return
+            source = self._source
+            if not self._on_fallback and source is not None and not _is_alive(source):
+                reason = getattr(source, "reason", None)
+                log.warning("%s went away: %s", source.name, reason or "no reason given")
+                self._release()
+                self._use_fallback()
+                self._notice(NOTICE_UNPLUGGED)
+                self._last_scan = self._clock()
+                return
+            if self._on_fallback:
+                now = self._clock()
+                if self._last_scan is None or now - self._last_scan >= self.rescan_interval:
+                    self._last_scan = now
+                    self._try_devices(announce=True)
+
+    # --- internals ---------------------------------------------------------------
+
+    def _forwarder(self, source_id: int) -> SampleSink:
+        def forward(sample: PenSample) -> None:
+            # Only the sample lock: the reader thread must never wait for the
+            # main lock, which is held while its source is being stopped.
+            with self._sample_lock:
+                if id(self._source) != source_id:
+                    return  # a source we already left
+                self._last_sample = sample
+                self._put(sample)
+
+        return forward
+
+    def _start(self, source: PenSource) -> None:
+        with self._sample_lock:
+            self._source = source
+            self._last_sample = None
+        source.start(self._forwarder(id(source)))
+
+    def _try_devices(self, announce: bool) -> bool:
+        try:
+            candidates = self._discover()
+        except Exception as error:
+            log.warning("device discovery failed: %s", error)
+            return False
+        for candidate in candidates:
+            if candidate.kind == "mouse":
+                continue
+            try:
+                source = candidate.open()
+            except Exception as error:
+                log.warning("cannot open %s: %s", candidate.name, error)
+                continue
+            previous = self._source
+            self._release()
+            try:
+                self._start(source)
+            except Exception as error:
+                log.warning("cannot start %s: %s", candidate.name, error)
+                with self._sample_lock:
+                    self._source = None
+                _quiet_stop(source)
+                if previous is not None:
+                    self._use_fallback()
+                continue
+            self._candidate = candidate
+            self._on_fallback = False
+            if announce:
+                self._notice(NOTICE_CONNECTED.format(name=candidate.name))
+            log.info("using %s (%s)", candidate.name, candidate.path)
+            return True
+        return False
+
+    def _use_fallback(self) -> None:
+        self._candidate = None
+        self._on_fallback = True
+        self._start(self._fallback_factory())
+
+    def _release(self) -> None:
+        """Stop the current source, ending a stroke in progress with a pen-up."""
+        with self._sample_lock:
+            source, last = self._source, self._last_sample
+            self._source = None
+            self._last_sample = None
+            if last is not None and last.tip_down:
+                self._put(
+                    replace(
+                        last,
+                        time=max(self._clock(), last.time),
+                        tip_down=False,
+                        pressure=0.0,
+                        in_range=False,
+                        arrival=0.0,
+                    )
+                )
+        if source is not None:
+            _quiet_stop(source)
+
+    def _notice(self, text: str) -> None:
+        self.notices.append(text)
+        if self._on_notice is not None:
+            try:
+                self._on_notice(text)
+            except Exception:
+                log.exception("notice callback failed")
+
+
+def _is_alive(source: PenSource) -> bool:
+    try:
+        return bool(source.alive)
+    except SourceGone:
+        return False
+
+
+def _quiet_stop(source: PenSource) -> None:
+    try:
+        source.stop()
+    except Exception as error:  # a vanished device may fail to close
+        log.debug("stopping %s: %s", source.name, error)

@@ -1,0 +1,179 @@
+"""Which pen device to use: discovery across every driver, ordered by the configured preference.
+
+:func:`discover` runs the discoverers (HID tablets from :mod:`drivers.hid`
+when it is installed, evdev nodes, serial probes on the configured ports)
+and returns their candidates ordered by ``preference``, a sequence of kind
+names (default :data:`DEFAULT_PREFERENCE`: ``profiled-hid``, ``evdev``,
+``generic-hid``, ``serial``, ``mouse``). Kinds left out of the preference
+are not offered, except the mouse, which is always offered (last unless the
+preference puts it earlier) so the kiosk always has an input. Within a kind
+the discoverer's order is kept. A discoverer that fails is logged and
+skipped: discovery never stops the kiosk.
+
+:func:`choose` picks the first candidate that opens. The mouse candidate's
+source is the loop's pointer input; here it is whatever the caller's
+``mouse`` factory makes, :class:`PointerSource` by default.
+
+Nothing here imports pygame or the application.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable, Sequence
+
+from drivers.mapping import MappingFactory
+from drivers.sample import PenSample
+from drivers.source import DeviceCandidate, PenSource, SampleSink
+
+__all__ = [
+    "DEFAULT_PREFERENCE",
+    "KINDS",
+    "Discoverer",
+    "PointerSource",
+    "choose",
+    "default_discoverers",
+    "discover",
+    "order_candidates",
+]
+
+log = logging.getLogger(__name__)
+
+DEFAULT_PREFERENCE: tuple[str, ...] = ("profiled-hid", "evdev", "generic-hid", "serial", "mouse")
+KINDS: frozenset[str] = frozenset(DEFAULT_PREFERENCE)
+
+#: Returns the candidates one driver finds now.
+Discoverer = Callable[[], list[DeviceCandidate]]
+
+
+class PointerSource:
+    """The mouse / touch fallback as a :class:`~drivers.source.PenSource`.
+
+    It has no device and no thread: the application loop turns pointer
+    events into samples (``drivers.mouse``) and hands them to :meth:`feed`,
+    which forwards them to whoever started this source. Always alive.
+    """
+
+    name = "Mouse or touch screen"
+
+    def __init__(self) -> None:
+        self._put: SampleSink | None = None
+
+    def start(self, put: SampleSink) -> None:
+        self._put = put
+
+    def stop(self) -> None:
+        self._put = None
+
+    @property
+    def alive(self) -> bool:
+        return True
+
+    def feed(self, sample: PenSample) -> None:
+        put = self._put
+        if put is not None:
+            put(sample)
+
+
+def mouse_candidate(mouse: Callable[[], PenSource] | None = None) -> DeviceCandidate:
+    return DeviceCandidate(
+        kind="mouse",
+        name=PointerSource.name,
+        path="pointer",
+        open=mouse or PointerSource,
+        detail="always available",
+    )
+
+
+def _discover_hid(mapping: MappingFactory, backend: str) -> list[DeviceCandidate]:
+    try:
+        from drivers.hid.device import discover_hid
+        from drivers.hid.profiles import default_profiles
+    except ImportError as error:
+        log.info("HID discovery is not available: %s", error)
+        return []
+    return discover_hid(default_profiles(), backend, mapping=mapping)
+
+
+def default_discoverers(
+    mapping: MappingFactory,
+    serial_ports: Sequence[str] = (),
+    *,
+    hid_backend: str = "hidraw",
+    serial_silence_timeout: float = 0.5,
+) -> list[Discoverer]:
+    """HID, evdev and serial discoverers for the given mapping and ports."""
+    from drivers.evdev_source import discover_evdev
+    from drivers.serial.device import discover_serial
+
+    ports = tuple(serial_ports)
+    discoverers: list[Discoverer] = [
+        lambda: _discover_hid(mapping, hid_backend),
+        lambda: discover_evdev(mapping),
+    ]
+    if ports:
+        discoverers.append(
+            lambda: discover_serial(ports, mapping, silence_timeout=serial_silence_timeout)
+        )
+    return discoverers
+
+
+def order_candidates(
+    candidates: Sequence[DeviceCandidate], preference: Sequence[str] = DEFAULT_PREFERENCE
+) -> list[DeviceCandidate]:
+    """Candidates of the preferred kinds, in preference order (stable within a kind)."""
+    unknown = [kind for kind in preference if kind not in KINDS]
+    if unknown:
+        raise ValueError(f"unknown device kinds in the preference: {', '.join(unknown)}")
+    rank = {kind: index for index, kind in enumerate(dict.fromkeys(preference))}
+    if "mouse" not in rank:
+        rank["mouse"] = len(rank)
+    chosen = [candidate for candidate in candidates if candidate.kind in rank]
+    return sorted(chosen, key=lambda candidate: rank[candidate.kind])
+
+
+def discover(
+    preference: Sequence[str] = DEFAULT_PREFERENCE,
+    serial_ports: Sequence[str] = (),
+    *,
+    mapping: MappingFactory | None = None,
+    discoverers: Sequence[Discoverer] | None = None,
+    mouse: Callable[[], PenSource] | None = None,
+    hid_backend: str = "hidraw",
+) -> list[DeviceCandidate]:
+    """Every pen input found now, best first, the mouse last (see the module docstring).
+
+    ``mapping`` builds each device's surface mapping (default: a 1920 x 1080
+    surface); ``discoverers`` replaces the built-in ones (tests, custom set-ups).
+    """
+    if mapping is None:
+        from drivers.mapping import mapping_factory
+
+        mapping = mapping_factory((1920, 1080))
+    if discoverers is None:
+        discoverers = default_discoverers(mapping, serial_ports, hid_backend=hid_backend)
+    found: list[DeviceCandidate] = []
+    for discoverer in discoverers:
+        try:
+            found.extend(discoverer())
+        except Exception as error:  # one broken driver must not hide the others
+            log.warning("device discovery failed in %r: %s", discoverer, error)
+    found.append(mouse_candidate(mouse))
+    return order_candidates(found, preference)
+
+
+def choose(
+    candidates: Sequence[DeviceCandidate],
+) -> tuple[DeviceCandidate, PenSource] | None:
+    """Open the first candidate that opens; None when none does.
+
+    Only constructing the source is tried here; :meth:`PenSource.start` may
+    still fail, and the caller (normally :class:`drivers.hotplug.HotplugInput`)
+    handles that.
+    """
+    for candidate in candidates:
+        try:
+            return candidate, candidate.open()
+        except Exception as error:
+            log.warning("cannot open %s (%s): %s", candidate.name, candidate.path, error)
+    return None

@@ -1,0 +1,192 @@
+"""Hot-plug with a fake tablet that disappears and returns, on an injected clock."""
+
+from __future__ import annotations
+
+from drivers.hotplug import NOTICE_UNPLUGGED, HotplugInput
+from drivers.sample import PenSample
+from drivers.selection import PointerSource
+from drivers.source import DeviceCandidate, PenSource, SampleSink, SourceGone
+
+
+class FakeTablet:
+    """A PenSource whose samples the test pushes and which can be unplugged."""
+
+    def __init__(self, name: str = "Fake Tablet") -> None:
+        self.name = name
+        self.put: SampleSink | None = None
+        self.plugged = True
+        self.stopped = False
+        self.raise_gone = False
+
+    def start(self, put: SampleSink) -> None:
+        self.put = put
+
+    def stop(self) -> None:
+        self.stopped = True
+
+    @property
+    def alive(self) -> bool:
+        if self.raise_gone:
+            raise SourceGone("gone")
+        return self.plugged and not self.stopped
+
+    def draw(self, time: float, x: float, tip_down: bool = True) -> None:
+        assert self.put is not None
+        self.put(PenSample(time=time, x=x, y=10.0, pressure=0.5, tip_down=tip_down, source="fake"))
+
+
+class World:
+    """Which devices are plugged in now, and a clock the test moves."""
+
+    def __init__(self) -> None:
+        self.now = 0.0
+        self.present: list[FakeTablet] = []
+        self.scans = 0
+
+    def clock(self) -> float:
+        return self.now
+
+    def discover(self) -> list[DeviceCandidate]:
+        self.scans += 1
+        return [
+            DeviceCandidate(kind="evdev", name=t.name, path=f"/dev/{t.name}", open=lambda t=t: t)
+            for t in self.present
+            if t.plugged
+        ] + [DeviceCandidate(kind="mouse", name="mouse", path="pointer", open=PointerSource)]
+
+
+def make(world: World) -> tuple[HotplugInput, list[PenSample], list[PointerSource], list[str]]:
+    samples: list[PenSample] = []
+    pointers: list[PointerSource] = []
+    shown: list[str] = []
+
+    def fallback() -> PenSource:
+        pointers.append(PointerSource())
+        return pointers[-1]
+
+    hotplug = HotplugInput(
+        world.discover,
+        samples.append,
+        fallback=fallback,
+        rescan_interval=0.5,
+        clock=world.clock,
+        on_notice=shown.append,
+    )
+    return hotplug, samples, pointers, shown
+
+
+def test_unplug_mid_stroke_falls_back_with_pen_up_and_returns() -> None:
+    world = World()
+    tablet = FakeTablet()
+    world.present.append(tablet)
+    hotplug, samples, pointers, shown = make(world)
+    hotplug.start()
+    assert hotplug.source is tablet and not hotplug.on_fallback
+    assert hotplug.candidate is not None and hotplug.candidate.name == "Fake Tablet"
+
+    tablet.draw(1.0, 100.0)
+    tablet.draw(1.01, 110.0)
+    world.now = 1.02
+    tablet.plugged = False
+    hotplug.poll()  # the first poll after the unplug falls back: well within a second
+
+    assert hotplug.on_fallback and isinstance(hotplug.source, PointerSource)
+    assert tablet.stopped
+    assert [s.x for s in samples] == [100.0, 110.0, 110.0]
+    pen_up = samples[-1]
+    assert not pen_up.tip_down and pen_up.pressure == 0.0 and pen_up.time == 1.02
+    assert hotplug.drain_notices() == [NOTICE_UNPLUGGED] and shown == [NOTICE_UNPLUGGED]
+    assert hotplug.drain_notices() == []
+
+    # The mouse works while the tablet is away.
+    pointers[-1].feed(PenSample(time=1.5, x=5.0, y=5.0, tip_down=True, source="mouse"))
+    assert samples[-1].source == "mouse"
+    # A late sample from the unplugged tablet is dropped.
+    tablet.draw(1.6, 999.0)
+    assert samples[-1].x == 5.0
+
+    # Rescans happen only every rescan_interval.
+    scans = world.scans
+    world.now = 1.3
+    hotplug.poll()
+    assert world.scans == scans
+    # Plugged back in: the next rescan switches back, ending the mouse stroke.
+    returned = FakeTablet()
+    world.present = [returned]
+    world.now = 1.6
+    hotplug.poll()
+    assert hotplug.source is returned and not hotplug.on_fallback
+    assert not samples[-1].tip_down and samples[-1].source == "mouse"
+    assert hotplug.drain_notices() == ["Tablet connected: Fake Tablet"]
+    returned.draw(2.0, 50.0)
+    assert samples[-1].x == 50.0 and samples[-1].source == "fake"
+    hotplug.stop()
+    assert returned.stopped
+
+
+def test_no_tablet_at_start_uses_the_mouse_then_picks_up_a_new_one() -> None:
+    world = World()
+    hotplug, _, pointers, shown = make(world)
+    hotplug.start()
+    assert hotplug.on_fallback and len(pointers) == 1
+    assert shown == []  # nothing to announce at start
+    world.present.append(FakeTablet("Late Tablet"))
+    world.now = 0.6
+    hotplug.poll()
+    assert not hotplug.on_fallback and shown == ["Tablet connected: Late Tablet"]
+
+
+def test_source_gone_exception_counts_as_unplugged() -> None:
+    world = World()
+    tablet = FakeTablet()
+    world.present.append(tablet)
+    hotplug, _, _, _ = make(world)
+    hotplug.start()
+    tablet.raise_gone = True
+    tablet.plugged = False
+    hotplug.poll()
+    assert hotplug.on_fallback
+
+
+class BrokenTablet(FakeTablet):
+    def start(self, put: SampleSink) -> None:
+        raise OSError("permission denied")
+
+
+def test_a_device_that_fails_to_start_is_skipped_for_the_next() -> None:
+    world = World()
+    good = FakeTablet("Good")
+    world.present = [BrokenTablet("Broken"), good]
+    hotplug, _, pointers, _ = make(world)
+    hotplug.start()
+    assert hotplug.source is good
+    assert pointers == []
+
+
+def test_a_device_that_fails_to_start_while_on_fallback_keeps_the_mouse() -> None:
+    world = World()
+    hotplug, _, pointers, _ = make(world)
+    hotplug.start()
+    world.present = [BrokenTablet("Broken")]
+    world.now = 1.0
+    hotplug.poll()
+    assert hotplug.on_fallback and hotplug.source is pointers[-1] and len(pointers) == 2
+    assert hotplug.source.alive
+
+
+def test_monitor_thread_polls() -> None:
+    import time
+
+    world = World()
+    tablet = FakeTablet()
+    world.present.append(tablet)
+    hotplug, _, _, _ = make(world)
+    hotplug.start(monitor=True, monitor_interval=0.01)
+    try:
+        tablet.plugged = False
+        deadline = time.monotonic() + 5.0
+        while not hotplug.on_fallback and time.monotonic() < deadline:
+            time.sleep(0.005)
+        assert hotplug.on_fallback
+    finally:
+        hotplug.stop()
