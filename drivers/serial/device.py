@@ -27,6 +27,8 @@ from __future__ import annotations
 
 import contextlib
 import logging
+import os
+import select
 import threading
 import time
 from collections.abc import Callable, Sequence
@@ -235,6 +237,40 @@ def probe_port(
     ) or probe_protocol4(url, reply_timeout=reply_timeout, settle=protocol4_settle, opener=opener)
 
 
+def _reader(port: Any) -> Callable[[float], bytes]:
+    """A function reading whatever has arrived within ``timeout`` seconds.
+
+    On a POSIX port it reads the descriptor directly: pyserial's ``read``
+    takes one byte first and may leave the rest of a packet for the next
+    wake-up (seen on ptys), which costs a packet interval of latency.
+    """
+    try:
+        descriptor = port.fileno()
+    except (AttributeError, OSError, ValueError, serial.SerialException):
+        descriptor = None
+    if descriptor is None or not isinstance(descriptor, int):
+
+        def read_port(timeout: float) -> bytes:
+            return bytes(port.read(max(1, port.in_waiting or 1)))
+
+        return read_port
+
+    def read_descriptor(timeout: float) -> bytes:
+        ready, _, _ = select.select([descriptor], [], [], timeout)
+        if not ready:
+            return b""
+        try:
+            data = os.read(descriptor, 4096)
+        except BlockingIOError:
+            return b""
+        if not data:
+            # Readable but empty: the other end hung up (an adapter pulled out).
+            raise serial.SerialException("the port reports data but returns none")
+        return data
+
+    return read_descriptor
+
+
 class SerialPenSource:
     """A :class:`~drivers.source.PenSource` reading a probed :class:`SerialTablet`.
 
@@ -305,6 +341,7 @@ class SerialPenSource:
 
     def _read_loop(self, put: SampleSink) -> None:
         port = self._port
+        read = _reader(port)
         decoder = self._decoder()
         mapping = self.mapping
         source = f"serial:{self.tablet.protocol}"
@@ -312,7 +349,7 @@ class SerialPenSource:
         probe_sent: float | None = None
         try:
             while not self._stopping.is_set():
-                data = port.read(max(1, port.in_waiting or 1))
+                data = read(self.read_timeout)
                 now = time.monotonic()
                 if data:
                     last_byte = now
