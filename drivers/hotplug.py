@@ -28,13 +28,13 @@ import logging
 import threading
 import time
 from collections import deque
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 
 from drivers.sample import PenSample
 from drivers.source import DeviceCandidate, PenSource, SampleSink, SourceGone
 
-__all__ = ["NOTICE_CONNECTED", "NOTICE_UNPLUGGED", "HotplugInput"]
+__all__ = ["NOTICE_CONNECTED", "NOTICE_UNPLUGGED", "HotplugInput", "hotplug_input"]
 
 log = logging.getLogger(__name__)
 
@@ -250,3 +250,47 @@ def _quiet_stop(source: PenSource) -> None:
         source.stop()
     except Exception as error:  # a vanished device may fail to close
         log.debug("stopping %s: %s", source.name, error)
+
+
+def hotplug_input(
+    put: SampleSink,
+    *,
+    fallback: Callable[[], PenSource],
+    surface: tuple[float, float],
+    preference: Sequence[str] = ("profiled-hid", "evdev", "generic-hid", "serial", "mouse"),
+    serial_ports: Sequence[str] = (),
+    hid_backend: str = "hidraw",
+    rescan_interval: float = 0.5,
+    area: Sequence[float] = (0.0, 0.0, 1.0, 1.0),
+    rotation: int = 0,
+    keep_aspect: bool = True,
+    pressure_gamma: float = 1.0,
+    tip_threshold: float = 0.02,
+    on_notice: Callable[[str], None] | None = None,
+) -> HotplugInput:
+    """A :class:`HotplugInput` over the built-in discoverers, from the configuration's numbers.
+
+    The keywords are ``InputSettings`` (preference, serial_ports,
+    hid_backend, hotplug_interval as ``rescan_interval``, pressure_gamma,
+    tip_threshold), ``TabletSettings`` (area, rotation, keep_aspect) and the
+    display size (``surface``). Call :meth:`HotplugInput.start` to begin.
+    """
+    from drivers.mapping import mapping_factory
+    from drivers.selection import default_discoverers, discover
+
+    mapping = mapping_factory(
+        surface,
+        area=area,
+        rotation=rotation,
+        keep_aspect=keep_aspect,
+        pressure_gamma=pressure_gamma,
+        tip_threshold=tip_threshold,
+    )
+    discoverers = default_discoverers(mapping, serial_ports, hid_backend=hid_backend)
+
+    def find() -> list[DeviceCandidate]:
+        return discover(preference, mapping=mapping, discoverers=discoverers)
+
+    return HotplugInput(
+        find, put, fallback=fallback, rescan_interval=rescan_interval, on_notice=on_notice
+    )

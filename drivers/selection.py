@@ -34,6 +34,7 @@ __all__ = [
     "choose",
     "default_discoverers",
     "discover",
+    "open_named",
     "order_candidates",
 ]
 
@@ -177,3 +178,35 @@ def choose(
         except Exception as error:
             log.warning("cannot open %s (%s): %s", candidate.name, candidate.path, error)
     return None
+
+
+def open_named(
+    source: str,
+    mapping: MappingFactory,
+    *,
+    serial_silence_timeout: float = 0.5,
+) -> PenSource:
+    """The source an explicit ``input.source`` names: ``evdev:PATH`` or ``serial:PORT``.
+
+    A serial port is probed first (ISDV4, then Protocol IV). Raises
+    :class:`ValueError` with a one-line message when the device is not
+    there or does not answer; other kinds (``auto``, ``mouse``, ``hid``,
+    ``replay:``) are the caller's.
+    """
+    kind, separator, target = source.partition(":")
+    if not separator or not target:
+        raise ValueError(f"{source!r} is not evdev:PATH or serial:PORT")
+    if kind == "evdev":
+        from drivers.evdev_source import EvdevPenSource
+
+        return EvdevPenSource(target, mapping)
+    if kind == "serial":
+        from drivers.serial.device import SerialPenSource, probe_port
+
+        tablet = probe_port(target)
+        if tablet is None:
+            raise ValueError(f"no ISDV4 or Protocol IV tablet answers on {target}")
+        return SerialPenSource(
+            tablet, mapping(tablet.ranges), silence_timeout=serial_silence_timeout
+        )
+    raise ValueError(f"{source!r} is not evdev:PATH or serial:PORT")

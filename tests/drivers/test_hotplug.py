@@ -190,3 +190,18 @@ def test_monitor_thread_polls() -> None:
         assert hotplug.on_fallback
     finally:
         hotplug.stop()
+
+
+def test_hotplug_input_from_settings_starts_on_the_mouse_here() -> None:
+    from drivers.hotplug import hotplug_input
+
+    samples: list[PenSample] = []
+    hotplug = hotplug_input(
+        samples.append, fallback=PointerSource, surface=(800, 600), rotation=180
+    )
+    hotplug.start()
+    try:
+        # No tablet is attached to this machine: the mouse it is.
+        assert hotplug.on_fallback and isinstance(hotplug.source, PointerSource)
+    finally:
+        hotplug.stop()

@@ -97,3 +97,26 @@ def test_builtin_discoverers_run_without_devices() -> None:
     # and nothing raises whether or not hidapi / evdev are installed.
     found = discover(serial_ports=["/dev/does-not-exist-motion-doodles"])
     assert found[-1].kind == "mouse"
+
+
+def test_open_named_sources() -> None:
+    from drivers.evdev_source import EvdevPenSource
+    from drivers.mapping import mapping_factory
+    from drivers.selection import open_named
+    from drivers.serial.device import SerialPenSource
+    from drivers.serial.isdv4 import Isdv4Query
+    from tests.drivers.serial.fake_tablet import FakeIsdv4Tablet
+
+    build = mapping_factory((640, 480))
+    evdev = open_named("evdev:/dev/input/event4", build)
+    assert isinstance(evdev, EvdevPenSource) and evdev.path == "/dev/input/event4"
+    tablet = FakeIsdv4Tablet(Isdv4Query(1000, 800, 255, 0, 0, 1))
+    try:
+        serial_source = open_named(f"serial:{tablet.path}", build)
+        assert isinstance(serial_source, SerialPenSource)
+        assert serial_source.mapping.ranges.x_max == 1000
+    finally:
+        tablet.close()
+    for bad in ("serial:/dev/does-not-exist-motion-doodles", "mouse", "hid:", "replay:x"):
+        with pytest.raises(ValueError):
+            open_named(bad, build)
