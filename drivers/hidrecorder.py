@@ -32,9 +32,12 @@ import time as clock
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
 from drivers.raw import RawPenFrame, Recording
+
+if TYPE_CHECKING:
+    from drivers.hid.device import HidDeviceInfo
 
 __all__ = [
     "HidRecordedInterface",
@@ -43,6 +46,8 @@ __all__ = [
     "decode_interface",
     "parse_hid_recording",
     "read_hid_recording",
+    "record_hid",
+    "record_reports",
 ]
 
 
@@ -241,3 +246,114 @@ def record_reports(
         if data:
             writer.report(data)
             yield data
+
+
+def record_hid(
+    device: str,
+    output: TextIO,
+    *,
+    seconds: float | None = None,
+    backend: str = "hidraw",
+    module: Any = None,
+    should_stop: Callable[[], bool] = lambda: False,
+) -> int:
+    """Capture a live HID interface into ``output`` in hid-recorder format.
+
+    ``device`` is a hidraw path (``/dev/hidraw3``), a hidapi path, or
+    ``vid:pid`` / ``vid:pid:interface`` in hex. The tablet's profile, if any,
+    has its initialisation reports sent first, so the recording holds the
+    full-mode reports the parsers read. Stops after ``seconds`` (None: until
+    ``should_stop()`` or the device goes away). Returns the number of reports
+    written. Raises ``ValueError`` with a one-line reason for an unknown or
+    unopenable device.
+    """
+    from drivers.hid.device import (
+        HidUnavailable,
+        enumerate_hid,
+        hid_module,
+        sysfs_report_descriptor,
+    )
+    from drivers.hid.profiles import default_profiles, find_profile
+
+    try:
+        hid = module if module is not None else hid_module(backend)
+    except HidUnavailable as error:
+        raise ValueError(str(error)) from error
+    devices = enumerate_hid(hid)
+    wanted = _match_device_spec(device, devices)
+    if wanted is None:
+        found = ", ".join(f"{d.path_text} ({d.vendor_id:04x}:{d.product_id:04x})" for d in devices)
+        raise ValueError(f"no HID device {device!r} (found: {found or 'none'})")
+    handle = hid.device()
+    try:
+        handle.open_path(wanted.path)
+    except (OSError, ValueError) as error:
+        raise ValueError(f"cannot open {wanted.path_text}: {error}") from error
+    count = 0
+    try:
+        descriptor = sysfs_report_descriptor(wanted.path)
+        if descriptor is None:
+            try:
+                descriptor = bytes(handle.get_report_descriptor())
+            except (OSError, ValueError, AttributeError):
+                descriptor = b""
+        writer = HidRecordingWriter(output)
+        writer.header(
+            name=wanted.name,
+            descriptor=descriptor,
+            vendor_id=wanted.vendor_id,
+            product_id=wanted.product_id,
+            phys=f"{wanted.path_text}/input{max(wanted.interface, 0)}",
+        )
+        profile = find_profile(
+            default_profiles(), wanted.vendor_id, wanted.product_id, wanted.interface
+        )
+        if profile is not None:
+            for report in profile.init_feature_reports:
+                handle.send_feature_report(report)
+                writer.comment(f"SET_REPORT (Feature) -> {report.hex(' ')}")
+            for report in profile.init_output_reports:
+                handle.write(report)
+                writer.comment(f"Output report -> {report.hex(' ')}")
+            for index in profile.init_strings:
+                try:
+                    handle.get_indexed_string(index)
+                    writer.comment(f"read string descriptor {index}")
+                except (OSError, ValueError, AttributeError):
+                    writer.comment(f"string descriptor {index} not readable on this backend")
+        deadline = None if seconds is None else clock.monotonic() + seconds
+
+        def finished() -> bool:
+            return should_stop() or (deadline is not None and clock.monotonic() >= deadline)
+
+        def read() -> bytes | None:
+            data = handle.read(1024, 100)
+            return bytes(data) if data else None
+
+        try:
+            for _ in record_reports(read, writer, until=finished):
+                count += 1
+        except OSError as error:
+            writer.comment(f"device gone: {error}")
+    finally:
+        handle.close()
+    return count
+
+
+def _match_device_spec(spec: str, devices: list[HidDeviceInfo]) -> HidDeviceInfo | None:
+    """The enumerated device a ``--device`` value names (path, or hex vid:pid[:interface])."""
+    for info in devices:
+        if spec in (info.path_text, info.path_text.rsplit("/", 1)[-1]):
+            return info
+    parts = spec.split(":")
+    if len(parts) in (2, 3):
+        try:
+            numbers = [int(part, 16) for part in parts]
+        except ValueError:
+            return None
+        for info in devices:
+            if (info.vendor_id, info.product_id) == tuple(numbers[:2]) and (
+                len(numbers) == 2 or info.interface == numbers[2]
+            ):
+                return info
+    return None

@@ -1,0 +1,388 @@
+"""Live HID tablets through hidapi: discovery, initialisation and the reader thread.
+
+What it is for: finding HID tablets (a profile in ``config/tablets`` or a
+standard digitizer descriptor), opening one, sending its initialisation
+reports, and reading it on a thread that timestamps every report at read
+(``time.monotonic()``), decodes it and hands a :class:`~drivers.sample.PenSample`
+to the sink. It must not choose between device kinds (that is selection's
+job) nor draw anything; an unplugged tablet only marks its source dead.
+
+Which hidapi backend, and why. The ``hidapi`` wheel (0.15 here) ships two
+modules on Linux: ``hid`` (hidapi's libusb backend) and ``hidraw`` (hidapi's
+hidraw backend). The default is **hidraw**: the kernel's driver stays bound,
+so nothing is detached or fought over, a crash of the kiosk leaves the
+tablet working, no udev rule for raw USB access is needed (only read access
+to ``/dev/hidraw*``), and report descriptors can be read from sysfs without
+opening anything. The cost, that a desktop session would see the pen as
+well, does not matter on a kiosk with no desktop. Under hidraw the kernel
+driver has also already switched tablets like UC-Logic into full mode and
+rewritten their descriptors (profiles say ``prefer_descriptor``). **libusb**
+(``InputSettings.hid_backend = "libusb"``) detaches the kernel driver while
+the device is open and gets the raw wire reports: use it for tablets the
+kernel does not drive, or off Linux (where ``hid`` is the only module and is
+used whatever the setting).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import importlib
+import logging
+import sys
+import threading
+import time
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from drivers.hid.descriptor import DescriptorError, parse_report_descriptor
+from drivers.hid.parsers import ReportParser, parser_for_device
+from drivers.hid.profiles import TabletProfile, find_profile
+from drivers.hid.uclogic import V2_PARAMETERS_STRING, UCLogicV2Parser, ranges_from_v2_parameters
+from drivers.raw import AxisRanges, RawPenFrame
+from drivers.sample import PenSample
+from drivers.source import DeviceCandidate, SampleSink
+
+__all__ = [
+    "HidDeviceInfo",
+    "HidPenSource",
+    "HidUnavailable",
+    "MappingFactory",
+    "discover_hid",
+    "enumerate_hid",
+    "hid_module",
+    "unit_mapping",
+]
+
+log = logging.getLogger(__name__)
+
+#: Given a tablet's ranges, the function that maps its frames onto the surface
+#: (normally built by ``drivers.mapping``).
+MappingFactory = Callable[[AxisRanges], Callable[[RawPenFrame], PenSample]]
+
+_DIGITIZER_PAGE = 0x0D
+_SYSFS_HIDRAW = Path("/sys/class/hidraw")
+
+
+class HidUnavailable(RuntimeError):
+    """hidapi (or the chosen backend) cannot be imported."""
+
+
+def hid_module(backend: str) -> Any:
+    """The hidapi module for ``backend`` ("hidraw" or "libusb"); see the module docstring."""
+    name = "hidraw" if backend == "hidraw" and sys.platform.startswith("linux") else "hid"
+    try:
+        return importlib.import_module(name)
+    except ImportError as error:
+        raise HidUnavailable(f"hidapi's {name} module is not available: {error}") from error
+
+
+def unit_mapping(ranges: AxisRanges) -> Callable[[RawPenFrame], PenSample]:
+    """A plain mapping: device units as they are, pressure normalised to 0..1.
+
+    Stands in when no surface mapping is given (``record``, tests); the
+    kiosk passes the one from ``drivers.mapping``.
+    """
+    pressure_max = max(ranges.pressure_max, 1)
+
+    def mapping(frame: RawPenFrame) -> PenSample:
+        return PenSample(
+            time=frame.time,
+            x=float(frame.x),
+            y=float(frame.y),
+            pressure=min(1.0, max(0.0, frame.pressure / pressure_max)),
+            tip_down=frame.tip_down,
+            in_range=frame.in_range,
+            tilt_x=frame.tilt_x,
+            tilt_y=frame.tilt_y,
+            buttons=frame.buttons,
+            eraser=frame.eraser,
+        )
+
+    return mapping
+
+
+@dataclass(frozen=True)
+class HidDeviceInfo:
+    """One interface as hidapi enumerates it."""
+
+    path: bytes
+    vendor_id: int
+    product_id: int
+    interface: int
+    name: str
+    usage_page: int = 0
+
+    @property
+    def path_text(self) -> str:
+        return self.path.decode(errors="replace")
+
+    @classmethod
+    def from_hidapi(cls, entry: dict[str, Any]) -> HidDeviceInfo:
+        path = entry.get("path") or b""
+        manufacturer = entry.get("manufacturer_string") or ""
+        product = entry.get("product_string") or ""
+        return cls(
+            path=path if isinstance(path, bytes) else str(path).encode(),
+            vendor_id=int(entry.get("vendor_id") or 0),
+            product_id=int(entry.get("product_id") or 0),
+            interface=int(entry.get("interface_number", -1)),
+            name=f"{manufacturer} {product}".strip() or "HID device",
+            usage_page=int(entry.get("usage_page") or 0),
+        )
+
+
+def enumerate_hid(module: Any) -> list[HidDeviceInfo]:
+    """Every HID interface hidapi sees (one entry per path)."""
+    seen: dict[bytes, HidDeviceInfo] = {}
+    for entry in module.enumerate():
+        info = HidDeviceInfo.from_hidapi(entry)
+        seen.setdefault(info.path, info)
+    return list(seen.values())
+
+
+def sysfs_report_descriptor(path: bytes, root: Path = _SYSFS_HIDRAW) -> bytes | None:
+    """The report descriptor of ``/dev/hidrawN`` from sysfs, without opening it."""
+    node = Path(path.decode(errors="replace")).name
+    if not node.startswith("hidraw"):
+        return None
+    try:
+        return (root / node / "device" / "report_descriptor").read_bytes()
+    except OSError:
+        return None
+
+
+def _device_descriptor(module: Any, info: HidDeviceInfo) -> bytes | None:
+    descriptor = sysfs_report_descriptor(info.path)
+    if descriptor is not None:
+        return descriptor
+    device = module.device()
+    try:
+        device.open_path(info.path)
+        return bytes(device.get_report_descriptor())
+    except (OSError, ValueError, AttributeError):
+        return None
+    finally:
+        device.close()
+
+
+class HidPenSource:
+    """A :class:`~drivers.source.PenSource` reading one HID interface on its own thread.
+
+    ``opener`` returns an opened hidapi device (tests pass a fake); the
+    parser and mapping turn each report into a sample. The device is opened
+    and initialised in :meth:`start`; an ``OSError`` from a read (the tablet
+    was unplugged) ends the thread and makes :attr:`alive` false.
+    """
+
+    def __init__(
+        self,
+        *,
+        name: str,
+        opener: Callable[[], Any],
+        parser: ReportParser,
+        mapping: Callable[[RawPenFrame], PenSample],
+        profile: TabletProfile | None = None,
+        read_size: int = 64,
+        timeout_ms: int = 100,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
+        self.name = name
+        self._opener = opener
+        self.parser = parser
+        self._mapping = mapping
+        self._profile = profile
+        self._read_size = max(read_size, 64)
+        self._timeout_ms = timeout_ms
+        self._clock = clock
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+        self._device: Any = None
+        self._alive = False
+        self.error: str | None = None
+        self.reports_read = 0
+
+    @property
+    def alive(self) -> bool:
+        return self._alive
+
+    def start(self, put: SampleSink) -> None:
+        if self._thread is not None:
+            return
+        try:
+            self._device = self._opener()
+            self._initialise(self._device)
+        except (OSError, ValueError) as error:
+            self.error = f"{self.name}: cannot open: {error}"
+            self._close()
+            raise OSError(self.error) from error
+        self._alive = True
+        self._thread = threading.Thread(
+            target=self._run, args=(put,), name=f"hid-reader {self.name}", daemon=True
+        )
+        self._thread.start()
+
+    def _initialise(self, device: Any) -> None:
+        profile = self._profile
+        if profile is None:
+            return
+        for report in profile.init_feature_reports:
+            device.send_feature_report(report)
+        for report in profile.init_output_reports:
+            device.write(report)
+        for index in profile.init_strings:
+            try:
+                text = device.get_indexed_string(index)
+            except (OSError, ValueError, AttributeError):
+                continue  # hidraw cannot read strings; there the kernel has done it
+            if index == V2_PARAMETERS_STRING and isinstance(self.parser, UCLogicV2Parser) and text:
+                # USB string descriptors are UTF-16LE after a 2-byte header.
+                raw = b"\x00\x03" + str(text).encode("utf-16-le", "surrogatepass")
+                try:
+                    self.parser.ranges = ranges_from_v2_parameters(raw)
+                except ValueError:
+                    log.warning("%s: unreadable UC-Logic parameters", self.name)
+
+    def _run(self, put: SampleSink) -> None:
+        device, decode, mapping, clock = (
+            self._device,
+            self.parser.decode,
+            self._mapping,
+            self._clock,
+        )
+        size, timeout = self._read_size, self._timeout_ms
+        try:
+            while not self._stop.is_set():
+                data = device.read(size, timeout)
+                if not data:
+                    continue  # read timeout: look at the stop flag again
+                read_at = clock()
+                self.reports_read += 1
+                frame = decode(bytes(data), read_at)
+                if frame is not None:
+                    put(mapping(frame))
+        except (OSError, ValueError) as error:
+            # hidapi raises OSError (IOError) once the device is gone.
+            if not self._stop.is_set():
+                self.error = f"{self.name}: device gone: {error}"
+                log.info(self.error)
+        finally:
+            self._alive = False
+            self._close()
+
+    def stop(self) -> None:
+        self._stop.set()
+        thread = self._thread
+        if thread is not None and thread is not threading.current_thread():
+            thread.join(timeout=2.0)
+        self._alive = False
+        self._close()
+
+    def _close(self) -> None:
+        device, self._device = self._device, None
+        if device is not None:
+            with contextlib.suppress(OSError, ValueError):
+                device.close()
+
+
+def _opener(module: Any, path: bytes) -> Callable[[], Any]:
+    def open_device() -> Any:
+        device = module.device()
+        device.open_path(path)
+        return device
+
+    return open_device
+
+
+def discover_hid(
+    profiles: Iterable[TabletProfile],
+    backend: str = "hidraw",
+    *,
+    mapping: MappingFactory | None = None,
+    module: Any = None,
+    include_touch: bool = False,
+) -> list[DeviceCandidate]:
+    """HID tablets present now, as candidates of kind ``profiled-hid`` or ``generic-hid``.
+
+    A device matching a profile (vendor, product, interface) is profiled;
+    one whose report descriptor declares a standard pen is generic. Others
+    (keyboards, mice) are left alone: with the libusb backend only profiled
+    devices and those hidapi reports on the Digitizer page are opened to read
+    their descriptor. Returns [] when hidapi is unavailable.
+    """
+    try:
+        hid = module if module is not None else hid_module(backend)
+    except HidUnavailable as error:
+        log.info("%s", error)
+        return []
+    make_mapping = mapping or unit_mapping
+    known = tuple(profiles)
+    candidates: list[DeviceCandidate] = []
+    try:
+        devices = enumerate_hid(hid)
+    except (OSError, ValueError) as error:
+        log.info("HID enumeration failed: %s", error)
+        return []
+    for info in devices:
+        profile = find_profile(known, info.vendor_id, info.product_id, info.interface)
+        sysfs = sysfs_report_descriptor(info.path)
+        if profile is None and sysfs is None and info.usage_page != _DIGITIZER_PAGE:
+            continue
+        descriptor = sysfs if sysfs is not None else _device_descriptor(hid, info)
+        parser = parser_for_device(profile, descriptor or b"", include_touch=include_touch)
+        if parser is None:
+            continue
+        kind = "profiled-hid" if profile is not None else "generic-hid"
+        name = profile.name if profile is not None else info.name
+        read_size = profile.report_length if profile is not None else _largest_report(descriptor)
+        candidates.append(
+            DeviceCandidate(
+                kind=kind,
+                name=name,
+                path=info.path_text,
+                open=_source_factory(hid, info, name, parser, profile, make_mapping, read_size),
+                detail=(
+                    f"{info.vendor_id:04x}:{info.product_id:04x} interface {info.interface}, "
+                    f"{type(parser).__name__}, {backend}"
+                ),
+            )
+        )
+    return candidates
+
+
+def _largest_report(descriptor: bytes | None) -> int:
+    if not descriptor:
+        return 64
+    try:
+        parsed = parse_report_descriptor(descriptor)
+    except DescriptorError:
+        return 64
+    lengths = [
+        parsed.report_length(kind, rid) for kind, rid in parsed.report_bits if kind == "input"
+    ]
+    return max([64, *lengths])
+
+
+def _source_factory(
+    hid: Any,
+    info: HidDeviceInfo,
+    name: str,
+    parser: ReportParser,
+    profile: TabletProfile | None,
+    make_mapping: MappingFactory,
+    read_size: int,
+) -> Callable[[], HidPenSource]:
+    def open_source() -> HidPenSource:
+        # A fresh parser state per opening would need a new parser; decoders
+        # keep only the last position, which is harmless across a replug.
+        return HidPenSource(
+            name=name,
+            opener=_opener(hid, info.path),
+            parser=parser,
+            mapping=make_mapping(parser.ranges),
+            profile=profile,
+            read_size=read_size,
+        )
+
+    return open_source
