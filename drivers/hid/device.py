@@ -57,9 +57,20 @@ __all__ = [
 
 log = logging.getLogger(__name__)
 
-#: Given a tablet's ranges, the function that maps its frames onto the surface
-#: (normally built by ``drivers.mapping``).
-MappingFactory = Callable[[AxisRanges], Callable[[RawPenFrame], PenSample]]
+#: Given a tablet's ranges, what maps its frames onto the surface: either a
+#: function ``RawPenFrame -> PenSample`` or an object with
+#: ``to_sample(frame, source)`` (``drivers.mapping.SurfaceMapping``, as
+#: ``drivers.mapping.mapping_factory`` builds).
+MappingFactory = Callable[[AxisRanges], Any]
+
+
+def _as_function(built: Any, source: str) -> Callable[[RawPenFrame], PenSample]:
+    """A mapping function from what a :data:`MappingFactory` returned."""
+    to_sample = getattr(built, "to_sample", None)
+    if to_sample is not None:
+        return lambda frame: to_sample(frame, source)
+    return built
+
 
 _DIGITIZER_PAGE = 0x0D
 _SYSFS_HIDRAW = Path("/sys/class/hidraw")
@@ -78,7 +89,7 @@ def hid_module(backend: str) -> Any:
         raise HidUnavailable(f"hidapi's {name} module is not available: {error}") from error
 
 
-def unit_mapping(ranges: AxisRanges) -> Callable[[RawPenFrame], PenSample]:
+def unit_mapping(ranges: AxisRanges, source: str = "hid") -> Callable[[RawPenFrame], PenSample]:
     """A plain mapping: device units as they are, pressure normalised to 0..1.
 
     Stands in when no surface mapping is given (``record``, tests); the
@@ -98,6 +109,7 @@ def unit_mapping(ranges: AxisRanges) -> Callable[[RawPenFrame], PenSample]:
             tilt_y=frame.tilt_y,
             buttons=frame.buttons,
             eraser=frame.eraser,
+            source=source,
         )
 
     return mapping
@@ -171,9 +183,12 @@ class HidPenSource:
     """A :class:`~drivers.source.PenSource` reading one HID interface on its own thread.
 
     ``opener`` returns an opened hidapi device (tests pass a fake); the
-    parser and mapping turn each report into a sample. The device is opened
-    and initialised in :meth:`start`; an ``OSError`` from a read (the tablet
-    was unplugged) ends the thread and makes :attr:`alive` false.
+    parser and mapping turn each report into a sample. Give ``mapping`` (a
+    function) or ``mapping_factory`` (built in :meth:`start` from the
+    parser's ranges after initialisation, which for UC-Logic tablets reads the
+    real ranges). The device is opened and initialised in :meth:`start`; an
+    ``OSError`` from a read (the tablet was unplugged) ends the thread and
+    makes :attr:`alive` false.
     """
 
     def __init__(
@@ -182,7 +197,8 @@ class HidPenSource:
         name: str,
         opener: Callable[[], Any],
         parser: ReportParser,
-        mapping: Callable[[RawPenFrame], PenSample],
+        mapping: Callable[[RawPenFrame], PenSample] | None = None,
+        mapping_factory: MappingFactory | None = None,
         profile: TabletProfile | None = None,
         read_size: int = 64,
         timeout_ms: int = 100,
@@ -192,6 +208,7 @@ class HidPenSource:
         self._opener = opener
         self.parser = parser
         self._mapping = mapping
+        self._mapping_factory = mapping_factory
         self._profile = profile
         self._read_size = max(read_size, 64)
         self._timeout_ms = timeout_ms
@@ -213,6 +230,10 @@ class HidPenSource:
         try:
             self._device = self._opener()
             self._initialise(self._device)
+            if self._mapping_factory is not None:
+                self._mapping = _as_function(self._mapping_factory(self.parser.ranges), self.name)
+            elif self._mapping is None:
+                self._mapping = unit_mapping(self.parser.ranges, self.name)
         except (OSError, ValueError) as error:
             self.error = f"{self.name}: cannot open: {error}"
             self._close()
@@ -245,12 +266,8 @@ class HidPenSource:
                     log.warning("%s: unreadable UC-Logic parameters", self.name)
 
     def _run(self, put: SampleSink) -> None:
-        device, decode, mapping, clock = (
-            self._device,
-            self.parser.decode,
-            self._mapping,
-            self._clock,
-        )
+        device, decode, clock = self._device, self.parser.decode, self._clock
+        mapping = self._mapping or unit_mapping(self.parser.ranges, self.name)
         size, timeout = self._read_size, self._timeout_ms
         try:
             while not self._stop.is_set():
@@ -316,7 +333,7 @@ def discover_hid(
     except HidUnavailable as error:
         log.info("%s", error)
         return []
-    make_mapping = mapping or unit_mapping
+    make_mapping: MappingFactory = mapping or unit_mapping
     known = tuple(profiles)
     candidates: list[DeviceCandidate] = []
     try:
@@ -380,7 +397,7 @@ def _source_factory(
             name=name,
             opener=_opener(hid, info.path),
             parser=parser,
-            mapping=make_mapping(parser.ranges),
+            mapping_factory=make_mapping,
             profile=profile,
             read_size=read_size,
         )

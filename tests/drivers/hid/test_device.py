@@ -216,3 +216,27 @@ def test_cli_record_errors_are_one_line(tmp_path: Path, capsys: pytest.CaptureFi
     assert main(["record", "--device", "1:2", "-o", str(tmp_path / "y.hid"), "--seconds", "0"]) == 2
     errors = capsys.readouterr().err.strip().splitlines()
     assert len(errors) == 3 and all(line.startswith("motion-doodles record:") for line in errors)
+
+
+def test_discovered_source_maps_onto_the_surface(shared_data: Path) -> None:
+    from drivers.mapping import mapping_factory
+
+    ntrig = recorded(shared_data, "n-trig_1b96_1000.hid")
+    reports = [report for _, report in ntrig.reports]
+    hid = FakeHid(
+        {
+            b"1-2:1.0": (
+                entry(b"1-2:1.0", ntrig, usage_page=0x0D),
+                FakeDevice(reports, ntrig.descriptor),
+            )
+        }
+    )
+    (candidate,) = discover_hid((), "libusb", mapping=mapping_factory((1920.0, 1080.0)), module=hid)
+    source = candidate.open()
+    samples: list[PenSample] = []
+    source.start(samples.append)
+    assert isinstance(source, HidPenSource) and source._thread is not None
+    source._thread.join(timeout=10)
+    assert not source.alive and len(samples) > 1000
+    assert all(0 <= s.x <= 1920 and 0 <= s.y <= 1080 for s in samples)
+    assert any(s.tip_down for s in samples) and {s.source for s in samples} == {"N-trig DuoSense"}
