@@ -8,6 +8,8 @@ import math
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from drivers.hidrecorder import (
     HidRecordingError,
@@ -131,3 +133,10 @@ def test_writer_flushes_every_line() -> None:
     writer.report(b"\x01\x03", 10.25)
     assert stream.flushes == 2
     assert stream.getvalue().splitlines() == ["E: 0.000000 2 01 02", "E: 0.250000 2 01 03"]
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(st.text(max_size=40), max_size=20))
+def test_arbitrary_lines_never_raise(lines: list[str]) -> None:
+    for interface in parse_hid_recording(lines):
+        assert all(isinstance(report, bytes) for _, report in interface.reports)

@@ -240,3 +240,21 @@ def test_discovered_source_maps_onto_the_surface(shared_data: Path) -> None:
     assert not source.alive and len(samples) > 1000
     assert all(0 <= s.x <= 1920 and 0 <= s.y <= 1080 for s in samples)
     assert any(s.tip_down for s in samples) and {s.source for s in samples} == {"N-trig DuoSense"}
+
+
+def test_sysfs_descriptor_is_read_without_opening(tmp_path: Path) -> None:
+    from drivers.hid.device import sysfs_report_descriptor
+
+    node = tmp_path / "hidraw3" / "device"
+    node.mkdir(parents=True)
+    (node / "report_descriptor").write_bytes(b"\x05\x0d\x09\x02")
+    assert sysfs_report_descriptor(b"/dev/hidraw3", root=tmp_path) == b"\x05\x0d\x09\x02"
+    assert sysfs_report_descriptor(b"/dev/hidraw4", root=tmp_path) is None
+    assert sysfs_report_descriptor(b"1-2:1.0", root=tmp_path) is None
+
+
+def test_backend_modules() -> None:
+    from drivers.hid.device import hid_module
+
+    assert hid_module("libusb").__name__ == "hid"
+    assert hid_module("hidraw").__name__ in ("hidraw", "hid")  # hid off Linux
