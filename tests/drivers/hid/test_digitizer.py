@@ -150,3 +150,48 @@ def test_garbage_reports_never_raise_and_decoding_resumes(garbage: list[bytes]) 
         assert frame is None or isinstance(frame.x, int)
     frame = parser.decode(pen_report(1, 0, 1, 321, 654, 99, 5, -5), 1.0)
     assert frame is not None and (frame.x, frame.y, frame.pressure) == (321, 654, 99)
+
+
+# A descriptor's prefix that opens a Pen application with a Stylus collection:
+# random items after it often declare X/Y fields in odd places and sizes.
+PEN_PREFIX = bytes.fromhex("05 0d 09 02 a1 01 09 20 a1 00")
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    items=st.binary(max_size=80),
+    reports=st.lists(st.binary(max_size=40), max_size=6),
+    include_touch=st.booleans(),
+)
+def test_random_descriptors_with_random_reports_never_raise(
+    items: bytes, reports: list[bytes], include_touch: bool
+) -> None:
+    xy = bytes.fromhex("05 01 09 30 09 31 75 10 95 02 81 02")
+    try:
+        descriptor = parse_report_descriptor(PEN_PREFIX + items + xy)
+        parser = DigitizerParser(descriptor, include_touch=include_touch)
+    except (ValueError, NoPenFound):
+        return
+    for report in reports:
+        frame = parser.decode(report, 0.0)
+        if frame is None:
+            continue
+        layout = parser.layouts[report[0] if parser.uses_report_ids else 0]
+        x_field = layout.fields["x"]
+        # A decoded X is inside its declared range, or the last valid one (0 at first).
+        if x_field.logical_minimum <= x_field.logical_maximum:
+            assert x_field.logical_minimum <= frame.x <= x_field.logical_maximum or frame.x == 0
+        assert isinstance(frame.tip_down, bool) and isinstance(frame.in_range, bool)
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(st.binary(min_size=1, max_size=12), max_size=8))
+def test_n_trig_parser_survives_garbage_with_its_report_id(
+    shared_data_dir_reports: tuple[bytes, list[bytes]], tails: list[bytes]
+) -> None:
+    descriptor, good = shared_data_dir_reports
+    parser = DigitizerParser(parse_report_descriptor(descriptor))
+    for tail in tails:
+        parser.decode(b"\x01" + tail, 0.0)
+    frame = parser.decode(good[5], 1.0)
+    assert frame is not None and 0 <= frame.x <= 9600 and 0 <= frame.y <= 7200
