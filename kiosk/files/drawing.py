@@ -2,20 +2,142 @@
 
 ``.inkml`` -> :mod:`kiosk.files.inkml`; ``.jsonl`` -> :mod:`kiosk.files.session`;
 ``.hid`` (hid-recorder) and ``.events`` / ``.ev`` / ``.evemu`` (evemu) ->
-decoded through the driver code (:mod:`drivers.recordings`), device units
-mapped onto the drawing surface. Every problem is an
-:class:`~kiosk.errors.UnusableInput` naming the file.
+decoded through the driver code (``drivers.hidrecorder`` and
+``drivers.evemu``, imported only when such a file is read), device units
+mapped onto a 1920x1080 surface keeping the tablet's aspect ratio. Every
+problem is an :class:`~kiosk.errors.UnusableInput` naming the file.
+
+This module must not import pygame.
 """
 
 from __future__ import annotations
 
+import importlib
 from pathlib import Path
 
-from kiosk.strokes import Stroke
+from drivers.raw import Recording
+from drivers.sample import PenSample
+from kiosk.errors import UnusableInput
+from kiosk.files.inkml import read_inkml
+from kiosk.files.session import read_session
+from kiosk.strokes import Stroke, strokes_from_samples
 
-__all__ = ["read_drawing"]
+__all__ = [
+    "DEVICE_SUFFIXES",
+    "DRAWING_SUFFIXES",
+    "SURFACE",
+    "read_device_recording",
+    "read_drawing",
+    "recording_samples",
+]
+
+#: The drawing surface device recordings are mapped onto, in pixels.
+SURFACE = (1920, 1080)
+#: Device-recording suffixes and the driver function that decodes each.
+DEVICE_SUFFIXES: dict[str, tuple[str, str]] = {
+    ".hid": ("drivers.hidrecorder", "read_hid_recording"),
+    ".events": ("drivers.evemu", "read_evemu_recording"),
+    ".ev": ("drivers.evemu", "read_evemu_recording"),
+    ".evemu": ("drivers.evemu", "read_evemu_recording"),
+}
+DRAWING_SUFFIXES = (".inkml", ".jsonl", *DEVICE_SUFFIXES)
 
 
-def read_drawing(path: str | Path) -> list[Stroke]:
-    """The strokes of ``path`` in file order (at least one), or ``UnusableInput``."""
-    raise NotImplementedError
+def _check_readable(path: Path) -> None:
+    if not path.exists():
+        raise UnusableInput(f"{path}: no such file")
+    if path.is_dir():
+        raise UnusableInput(f"{path}: is a folder, not a drawing")
+    try:
+        with path.open("rb") as handle:
+            handle.read(1)
+    except OSError as error:
+        raise UnusableInput(f"{path}: cannot read it ({error.strerror or error})") from None
+
+
+def read_device_recording(path: str | Path) -> Recording:
+    """Decode a ``.hid`` or evemu recording with the driver code, or ``UnusableInput``."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in DEVICE_SUFFIXES:
+        raise UnusableInput(f"{path}: not a device recording (.hid, .events, .ev, .evemu)")
+    _check_readable(path)
+    module_name, function_name = DEVICE_SUFFIXES[suffix]
+    try:
+        reader = getattr(importlib.import_module(module_name), function_name)
+    except (ImportError, AttributeError):
+        raise UnusableInput(f"{path}: device recordings need the drivers package") from None
+    try:
+        recording = reader(path)
+    except UnusableInput:
+        raise
+    except (ValueError, OSError, KeyError, IndexError) as error:
+        raise UnusableInput(f"{path}: cannot decode the recording ({error})") from None
+    if not isinstance(recording, Recording):
+        raise UnusableInput(f"{path}: the driver returned no recording")
+    return recording
+
+
+def recording_samples(recording: Recording, surface: tuple[int, int] = SURFACE) -> list[PenSample]:
+    """The recording's frames as samples on ``surface``, the tablet fitted in keeping its aspect.
+
+    A stand-in for ``drivers.mapping`` (which the drivers work provides):
+    the tablet's active area is scaled uniformly to fit and centred; pressure
+    is divided by the declared maximum.
+    """
+    ranges = recording.ranges
+    width = max(1, ranges.x_max - ranges.x_min)
+    height = max(1, ranges.y_max - ranges.y_min)
+    # Physical size gives the true aspect when the axes have different resolutions.
+    if ranges.width_mm and ranges.height_mm:
+        aspect = ranges.width_mm / ranges.height_mm
+    else:
+        aspect = width / height
+    fit_width = min(float(surface[0]), surface[1] * aspect)
+    fit_height = fit_width / aspect
+    scale_x, scale_y = fit_width / width, fit_height / height
+    left = (surface[0] - fit_width) / 2
+    top = (surface[1] - fit_height) / 2
+    pressure_max = max(1, ranges.pressure_max)
+    source = recording.name
+    return [
+        PenSample(
+            time=frame.time,
+            x=left + (frame.x - ranges.x_min) * scale_x,
+            y=top + (frame.y - ranges.y_min) * scale_y,
+            pressure=min(1.0, max(0.0, frame.pressure / pressure_max)),
+            tip_down=frame.tip_down,
+            in_range=frame.in_range,
+            tilt_x=frame.tilt_x,
+            tilt_y=frame.tilt_y,
+            buttons=frame.buttons,
+            eraser=frame.eraser,
+            source=source,
+        )
+        for frame in recording.frames
+    ]
+
+
+def read_drawing(path: str | Path, phase: str | None = None) -> list[Stroke]:
+    """The strokes of ``path`` in file order (at least one), or ``UnusableInput``.
+
+    ``phase`` picks one phase of a session recording (``"character"``,
+    ``"motion"``); other formats have no phases and ignore it.
+    """
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in DRAWING_SUFFIXES:
+        raise UnusableInput(
+            f"{path}: unknown kind of drawing {suffix or '(no suffix)'!r}; "
+            "expected .inkml, .jsonl, .hid, .events, .ev or .evemu"
+        )
+    _check_readable(path)
+    if suffix == ".inkml":
+        strokes = read_inkml(path)
+    elif suffix == ".jsonl":
+        strokes = read_session(path).strokes(phase)
+    else:
+        strokes = strokes_from_samples(recording_samples(read_device_recording(path)))
+    if not strokes:
+        raise UnusableInput(f"{path}: no strokes (the pen never touched)")
+    return strokes
