@@ -89,7 +89,8 @@ class StrokeSegmenter:
     ``release_threshold`` (hysteresis, so a pressure hovering at one threshold
     does not toggle). A device that has never reported a pressure above zero
     (a mouse, a pressureless digitizer) is taken at its ``tip_down`` alone, and
-    its points get pressure 1.
+    its points get pressure 1. ``pressure_sensing`` True or False says so
+    instead of finding out.
 
     A pen-up is only final once the pen has stayed up for ``min_up_time``
     seconds of sample time: a tip that chatters at the threshold (up for a
@@ -109,6 +110,8 @@ class StrokeSegmenter:
         press_threshold: float = 0.02,
         release_threshold: float = 0.01,
         min_up_time: float = 0.03,
+        *,
+        pressure_sensing: bool | None = None,
     ) -> None:
         if not 0.0 <= release_threshold <= press_threshold:
             raise ValueError("need 0 <= release_threshold <= press_threshold")
@@ -117,6 +120,7 @@ class StrokeSegmenter:
         self.press_threshold = press_threshold
         self.release_threshold = release_threshold
         self.min_up_time = min_up_time
+        self.pressure_sensing = pressure_sensing
         self.reset()
 
     def reset(self) -> None:
@@ -130,7 +134,7 @@ class StrokeSegmenter:
         self._up_since: float | None = None
         self._last_time: float | None = None
         self._last_key: tuple[float, float, float, bool] | None = None
-        self._has_pressure = False
+        self._has_pressure = bool(self.pressure_sensing)
 
     @property
     def pen_down(self) -> bool:
@@ -162,7 +166,7 @@ class StrokeSegmenter:
             return None
         self._last_key = key
         self._last_time = time
-        if sample.pressure > 0.0:
+        if sample.pressure > 0.0 and self.pressure_sensing is None:
             self._has_pressure = True
 
         down = self._is_down(sample)

@@ -4,7 +4,8 @@
 ``.hid`` (hid-recorder) and ``.events`` / ``.ev`` / ``.evemu`` (evemu) ->
 decoded through the driver code (``drivers.hidrecorder`` and
 ``drivers.evemu``, imported only when such a file is read), device units
-mapped onto a 1920x1080 surface keeping the tablet's aspect ratio. Every
+mapped onto a 1920x1080 surface keeping the tablet's aspect ratio
+(``drivers.mapping``). Every
 problem is an :class:`~kiosk.errors.UnusableInput` naming the file.
 
 This module must not import pygame.
@@ -15,6 +16,7 @@ from __future__ import annotations
 import importlib
 from pathlib import Path
 
+from drivers.mapping import SurfaceMapping
 from drivers.raw import Recording
 from drivers.sample import PenSample
 from kiosk.errors import UnusableInput
@@ -79,43 +81,16 @@ def read_device_recording(path: str | Path) -> Recording:
 
 
 def recording_samples(recording: Recording, surface: tuple[int, int] = SURFACE) -> list[PenSample]:
-    """The recording's frames as samples on ``surface``, the tablet fitted in keeping its aspect.
+    """The recording's frames as samples on ``surface``, through ``drivers.mapping``.
 
-    A stand-in for ``drivers.mapping`` (which the drivers work provides):
-    the tablet's active area is scaled uniformly to fit and centred; pressure
-    is divided by the declared maximum.
+    The whole tablet is fitted in keeping its aspect ratio (letterboxed,
+    centred), with the default pressure curve, as a live tablet would be.
     """
-    ranges = recording.ranges
-    width = max(1, ranges.x_max - ranges.x_min)
-    height = max(1, ranges.y_max - ranges.y_min)
-    # Physical size gives the true aspect when the axes have different resolutions.
-    if ranges.width_mm and ranges.height_mm:
-        aspect = ranges.width_mm / ranges.height_mm
-    else:
-        aspect = width / height
-    fit_width = min(float(surface[0]), surface[1] * aspect)
-    fit_height = fit_width / aspect
-    scale_x, scale_y = fit_width / width, fit_height / height
-    left = (surface[0] - fit_width) / 2
-    top = (surface[1] - fit_height) / 2
-    pressure_max = max(1, ranges.pressure_max)
-    source = recording.name
-    return [
-        PenSample(
-            time=frame.time,
-            x=left + (frame.x - ranges.x_min) * scale_x,
-            y=top + (frame.y - ranges.y_min) * scale_y,
-            pressure=min(1.0, max(0.0, frame.pressure / pressure_max)),
-            tip_down=frame.tip_down,
-            in_range=frame.in_range,
-            tilt_x=frame.tilt_x,
-            tilt_y=frame.tilt_y,
-            buttons=frame.buttons,
-            eraser=frame.eraser,
-            source=source,
-        )
-        for frame in recording.frames
-    ]
+    try:
+        mapping = SurfaceMapping(recording.ranges, surface, keep_aspect=True)
+    except ValueError as error:
+        raise UnusableInput(f"{recording.name or 'recording'}: {error}") from None
+    return [mapping.to_sample(frame, recording.name) for frame in recording.frames]
 
 
 def read_drawing(path: str | Path, phase: str | None = None) -> list[Stroke]:

@@ -221,6 +221,7 @@ class Session:
                     float(settings.get("press_threshold", 0.02)),
                     float(settings.get("release_threshold", 0.01)),
                     float(settings.get("min_up_time", 0.03)),
+                    pressure_sensing=settings.get("pressure_sensing"),
                 )
             except (TypeError, ValueError):
                 raise UnusableInput(f"{self.name}: bad segmenter settings in the header") from None
@@ -374,4 +375,9 @@ def samples_from_strokes(strokes: Sequence[Stroke], source: str = "") -> list[Pe
 
 
 #: Header settings for a session whose samples are already segmented strokes.
-PRESEGMENTED = {"press_threshold": 0.0, "release_threshold": 0.0, "min_up_time": 0.0}
+PRESEGMENTED = {
+    "press_threshold": 0.0,
+    "release_threshold": 0.0,
+    "min_up_time": 0.0,
+    "pressure_sensing": True,
+}
