@@ -405,7 +405,7 @@ class KioskApp:
         idle = self.config.idle
         limit = idle.play_warning_after if self.phase is Phase.PLAY else idle.warning_after
         quiet = self.now - self.last_input
-        if self._pen_down or quiet < limit:
+        if quiet < limit:
             return None
         return max(0.0, limit + idle.countdown - quiet)
 

@@ -28,14 +28,15 @@ TICK = 1 / 120
 class CatPipeline(Pipeline):
     """The real stages where they exist, but recognition is the hand-built cat's."""
 
-    def __init__(self) -> None:
+    def __init__(self, scale: float = 1.0, offset: tuple[float, float] = (0.0, 0.0)) -> None:
         super().__init__()
-        self.cat = make_cat()
+        self.scale = scale
+        self.offset = offset
 
     def recognize(self, strokes: Sequence[Stroke]) -> Character:
         if len(strokes) < 12:
             raise NotInterpretable("Some parts are missing: draw all 12.", "too_few_parts")
-        cat = make_cat()
+        cat = make_cat(self.scale, self.offset)
         cat.strokes = list(strokes)
         cat.annotations = {i: "head" for i in range(12, len(strokes))}
         return cat
@@ -50,8 +51,11 @@ class Visitor:
         now: float = 0.0,
         surface: pygame.Surface | None = None,
         render_every: int = 4,
+        scale: float = 1.0,
+        offset: tuple[float, float] = (0.0, 0.0),
     ) -> None:
         self.app = app
+        self.cat = make_cat(scale, offset)
         self.now = now
         self.surface = surface
         self.render_every = render_every
@@ -103,15 +107,19 @@ class Visitor:
         )
 
     def draw_cat(self, pause: float = 0.05) -> None:
-        for stroke in make_cat().strokes:
+        for stroke in self.cat.strokes:
             self.stroke(stroke.points)
             self.wait(pause)
 
-    def draw_walk(self, character: Character | None = None) -> None:
+    def walk_points(self) -> np.ndarray:
         """Three bumps along the ground from the cat forward: a walk (or trot)."""
-        cat = character or make_cat()
-        x0 = float(cat.joint("spine_3")[0]) + 40
-        x = np.linspace(x0, x0 + 700, 150)
-        ground = cat.ground_y
-        y = ground - 25 - 70 * np.abs(np.sin((x - x0) / 700 * 3 * np.pi))
-        self.stroke(np.c_[x, y], rate=120.0)
+        cat = self.cat
+        h = cat.standing_height
+        x0 = float(cat.joint("spine_3")[0]) + 0.15 * h
+        length = 2.3 * h
+        x = np.linspace(x0, x0 + length, 150)
+        y = cat.ground_y - 0.08 * h - 0.24 * h * np.abs(np.sin((x - x0) / length * 3 * np.pi))
+        return np.c_[x, y]
+
+    def draw_walk(self) -> None:
+        self.stroke(self.walk_points(), rate=120.0)
