@@ -138,7 +138,7 @@ def test_play_screen_buttons(visitor: Visitor) -> None:
     visitor.press("play")
     visitor.wait(0.5)
     visitor.press("play_again")
-    assert app.phase is Phase.PLAY and app.play_started == pytest.approx(visitor.now, abs=0.05)
+    assert app.phase is Phase.PLAY and app.play_started == pytest.approx(visitor.now, abs=0.1)
     visitor.press("change_motion")
     assert app.phase is Phase.MOTION and app.doodle == [] and app.character is not None
     visitor.draw_walk()
@@ -158,17 +158,22 @@ def test_touch_cancels_the_countdown_without_drawing(visitor: Visitor) -> None:
     assert app.phase is Phase.DECORATE and len(app.strokes) == 12
 
 
-def test_a_drawing_that_is_not_recognised_keeps_drawing(gallery: Gallery) -> None:
-    # The plain pipeline without a recogniser: the placeholder says so.
+def test_real_recogniser_in_the_visit(gallery: Gallery) -> None:
+    """With the real pipeline: the cat is recognised; twelve dashes are not, with a hint."""
     app = make_app(gallery, pipeline=Pipeline())
-    if "recognize" not in app.pipeline.missing and app.pipeline._stage(
-        "recognize", "kiosk.sketch.recognize", "recognize"
-    ):
-        pytest.skip("the real recogniser is here; covered by its own tests")
     visitor = visitor_for(app)
     visitor.draw_cat()
-    assert app.phase is Phase.DRAW
-    assert app.hint == "Recognition is not available yet."
+    if "recognize" in app.pipeline.missing:
+        assert app.phase is Phase.DRAW and app.hint == "Recognition is not available yet."
+        return
+    assert app.phase is Phase.DECORATE and app.character is not None
+    assert app.character.facing == "right"
+    visitor.press("start_over")
+    for i in range(12):
+        x = 150 + 40 * i
+        visitor.stroke([(x, 200), (x + 15, 205)])
+    assert app.phase is Phase.DRAW and app.character is None
+    assert app.hint and "\n" not in app.hint
 
 
 class _Boom(RuntimeError):

@@ -91,7 +91,10 @@ class Visitor:
                 elapsed -= TICK
                 self.tick()
         self.sample(pts[-1, 0], pts[-1, 1], False)
-        self.tick()
+        # A hand lifts the pen for more than the segmenter's chatter time between strokes.
+        for _ in range(6):
+            self.tick()
+            self.sample(pts[-1, 0], pts[-1, 1] - 5, False)
 
     def tap(self, x: float, y: float) -> None:
         self.stroke([(x, y), (x, y)])
