@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import os
+import shutil
 import socket
+import subprocess
 import uuid
 from collections.abc import Iterator
 from pathlib import Path
@@ -95,3 +97,62 @@ def test_a_vanished_socket_is_not_fatal(tmp_path: Path) -> None:
     notifier = Notifier(str(tmp_path / "gone.sock"), 1.0)
     assert not notifier.send("READY=1")
     assert not notifier.watchdog(0.0)
+
+
+SYSTEMD = Path(__file__).resolve().parents[1] / "systemd"
+
+
+def unit_directives(name: str) -> dict[str, list[str]]:
+    out: dict[str, list[str]] = {}
+    for line in (SYSTEMD / name).read_text().splitlines():
+        line = line.strip()
+        if line and not line.startswith(("#", "[")) and "=" in line:
+            key, value = line.split("=", 1)
+            out.setdefault(key, []).append(value)
+    return out
+
+
+@pytest.mark.parametrize("name", ["motion-doodles.service", "motion-doodles-cage.service"])
+def test_unit_has_the_required_directives(name: str) -> None:
+    unit = unit_directives(name)
+    for key, value in {
+        "Type": "notify",
+        "Restart": "always",
+        "ProtectSystem": "strict",
+        "ProtectHome": "yes",
+        "PrivateTmp": "yes",
+        "NoNewPrivileges": "yes",
+        "PrivateNetwork": "yes",
+        "StateDirectory": "motion-doodles",
+    }.items():
+        assert unit.get(key) == [value], key
+    assert int(unit["WatchdogSec"][0]) > 0
+    assert "StartLimitIntervalSec" in unit and "StartLimitBurst" in unit
+    assert {"input", "dialout"} <= set(unit["SupplementaryGroups"][0].split())
+    assert "User" in unit or unit.get("DynamicUser") == ["yes"]
+    assert any(v.startswith("SDL_VIDEODRIVER=") for v in unit["Environment"])
+
+
+def test_udev_rules_cover_the_supported_tablets() -> None:
+    rules = (SYSTEMD / "70-motion-doodles.rules").read_text()
+    for vendor in ("056a", "256c", "5543", "28bd", "1b96"):
+        assert f'SUBSYSTEM=="hidraw", ATTRS{{idVendor}}=="{vendor}"' in rules
+    assert 'SUBSYSTEM=="tty"' in rules and 'GROUP="dialout"' in rules
+    for line in rules.splitlines():
+        if line and not line.startswith("#"):
+            assert line.count('"') % 2 == 0, line
+
+
+@pytest.mark.skipif(shutil.which("systemd-analyze") is None, reason="no systemd-analyze")
+@pytest.mark.parametrize("name", ["motion-doodles.service", "motion-doodles-cage.service"])
+def test_systemd_analyze_verify(name: str) -> None:
+    result = subprocess.run(
+        ["systemd-analyze", "verify", str(SYSTEMD / name)], capture_output=True, text=True
+    )
+    problems = [
+        line
+        for line in (result.stdout + result.stderr).splitlines()
+        # The program is not installed here; everything else must be clean.
+        if line.strip() and "is not executable" not in line and "No such file" not in line
+    ]
+    assert problems == []
