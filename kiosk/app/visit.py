@@ -46,7 +46,13 @@ from kiosk.config import KioskConfig
 from kiosk.doodle.model import Segment
 from kiosk.errors import NotInterpretable
 from kiosk.gallery import Gallery, GalleryFrames
-from kiosk.lockdown import CornerGesture, PinOutcome, PinPad, event_requests_quit
+from kiosk.lockdown import (
+    CornerGesture,
+    PinOutcome,
+    PinPad,
+    cursor_visible,
+    event_requests_quit,
+)
 from kiosk.service import Notifier
 from kiosk.sketch.model import PART_NAMES, Character
 from kiosk.strokes import Stroke
@@ -71,14 +77,25 @@ class Phase(Enum):
     PLAY = "play"
 
 
+def _open_gallery(config: KioskConfig) -> Gallery | None:
+    """The configured gallery; ``None`` (logged) when its folder cannot be used."""
+    try:
+        return Gallery.from_settings(config.gallery)
+    except OSError as error:
+        log.error("the gallery cannot be used, running without it: %s", error)
+        return None
+
+
 class KioskApp:
     """The kiosk: visit state, pen routing, idle reset, lockdown, gallery, recovery.
 
     ``surface_size`` is the drawing surface in pixels (pen samples arrive in
     these coordinates); ``now`` the loop's clock at start. ``notifier`` gets
     READY once the first frame has been shown and watchdog pings from every
-    update; ``gallery`` keeps finished animations (none kept without one);
-    ``session_dir`` overrides where recordings in progress are written.
+    update; ``gallery`` keeps finished animations (``None``: the gallery the
+    configuration names, or none when that cannot be opened; pass
+    ``use_gallery=False`` for none at all); ``session_dir`` overrides where
+    recordings in progress are written.
     ``pipeline`` replaces the real stages (tests); ``source`` names the pen
     device (for the recording and the cursor); ``kiosk_mode`` defaults to
     ``display.fullscreen``; with ``finish_after_play`` :attr:`finished`
@@ -99,8 +116,11 @@ class KioskApp:
         source: str = "",
         kiosk_mode: bool | None = None,
         finish_after_play: bool = False,
+        use_gallery: bool = True,
     ) -> None:
         self.config = config
+        if gallery is None and use_gallery:
+            gallery = _open_gallery(config)
         self.size = surface_size
         self.layout = Layout(surface_size[0], surface_size[1], config.display.ui_scale)
         self.notifier = notifier if notifier is not None else Notifier(None)
@@ -325,6 +345,22 @@ class KioskApp:
             except Exception:
                 surface.fill((250, 248, 240))
         self.rendered_frames += 1
+        self._show_cursor()
+
+    def _show_cursor(self) -> None:
+        """Hide the pointer while a pen draws (and in kiosk mode); only on a real display."""
+        visible = cursor_visible(self.source, self.config.lockdown.hide_cursor, self.kiosk_mode)
+        if visible == self._cursor_visible or not pygame.display.get_init():
+            return
+        if pygame.display.get_surface() is None:
+            return
+        try:
+            pygame.mouse.set_visible(visible)
+            self._cursor_visible = visible
+        except pygame.error:
+            pass
+
+    _cursor_visible: bool | None = None
 
     # --- commands -----------------------------------------------------------------------
 
@@ -352,6 +388,8 @@ class KioskApp:
 
     def _handle_sample(self, sample: PenSample) -> None:
         self._input_seen = True
+        if sample.source and sample.source != self.source:
+            self.source = sample.source
         x, y = sample.x, sample.y
         if sample.tip_down and not self._pen_down:
             self._pen_down = True

@@ -28,6 +28,13 @@ def small_config(**sections: dict[str, object]) -> KioskConfig:
     return dataclasses.replace(config, **changes)
 
 
+@pytest.fixture(autouse=True)
+def private_data_home(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A KioskApp built without a gallery opens the configured one: keep it in tmp_path."""
+    monkeypatch.delenv("STATE_DIRECTORY", raising=False)
+    monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path / "data-home"))
+
+
 @pytest.fixture
 def gallery(tmp_path: Path) -> Iterator[Gallery]:
     g = Gallery(tmp_path / "gallery", keep_last=5)
