@@ -170,7 +170,9 @@ class Contacts:
     where the meeting point of a with b lies along a's major axis, -1 at one
     end, +1 at the other. ``inside`` is ``(L, L) float``, the fraction of a's
     samples inside the ellipse of b's box. ``point_distance`` is ``(L, M, L) float``: the
-    distance of sample i of link a to link b.
+    distance of sample i of link a to link b. ``end_side`` is ``(L, L) float``:
+    -1 when b is at a's first major-axis endpoint (``ends[0]``) and away from
+    the second, +1 the other way round, near 0 when both ends are as close.
     """
 
     gap: np.ndarray
@@ -178,6 +180,7 @@ class Contacts:
     position: np.ndarray
     inside: np.ndarray
     point_distance: np.ndarray
+    end_side: np.ndarray
 
 
 def contact_table(links: Sequence[LinkGeometry]) -> Contacts:
@@ -208,7 +211,22 @@ def contact_table(links: Sequence[LinkGeometry]) -> Contacts:
     meeting = (sums + sums.transpose(1, 0, 2)) / np.maximum(total, 1.0)[:, :, None]
     along = np.einsum("abk,ak->ab", meeting - centres[:, None, :], frames[:, 0, :])
     position = along / np.maximum(halves[:, :1], 1e-9)
+    # Which end of each link is nearer the other link: robust to links that overlap,
+    # where the meeting point sits somewhere in the overlap.
+    ends = np.stack([link.ends for link in links]).reshape(-1, 2)  # (2L, 2)
+    end_points = cdist(ends, flat).reshape(count, 2, count, per_link).min(axis=3)
+    end_offsets = ends[:, None, :] - centres[None, :, :]
+    end_local = np.einsum("pbk,bjk->pbj", end_offsets, frames)
+    end_area = _ellipse_distance(end_local, halves).reshape(count, 2, count)
+    end_distance = np.where(area[None, None, :], np.minimum(end_points, end_area), end_points)
+    first, second = end_distance[:, 0, :], end_distance[:, 1, :]
+    end_side = (first - second) / np.maximum(first + second, 1e-9)
     np.fill_diagonal(gap, np.inf)
     return Contacts(
-        gap=gap, meeting=meeting, position=position, inside=inside, point_distance=distance
+        gap=gap,
+        meeting=meeting,
+        position=position,
+        inside=inside,
+        point_distance=distance,
+        end_side=end_side,
     )

@@ -44,9 +44,9 @@ LINK_COUNT = 12
 _LEG_SEGMENTS = ("upper", "lower", "heel", "toes")
 
 #: How many of the best chains of each kind are combined.
-_KEEP_LEGS = 7
-_KEEP_HEADS = 5
-_KEEP_TAILS = 5
+_KEEP_LEGS = 8
+_KEEP_HEADS = 8
+_KEEP_TAILS = 6
 
 #: Cost of leaving out a link-sized stroke as an annotation.
 _LEFTOVER_WEIGHT = 1.2
@@ -119,6 +119,7 @@ def label_links(
         raise NotInterpretable(parts_so_far(len(candidate_list)), "too_few_parts")
     gap = contacts.gap.tolist()
     position = contacts.position.tolist()
+    side_of = contacts.end_side.tolist()
     inside = contacts.inside
     length = [link.length for link in links]
     centre_y = [float(link.centre[1]) for link in links]
@@ -130,14 +131,16 @@ def label_links(
         """0 when ``link`` meets ``other`` at one end of its axis, up to 1 in its middle."""
         if round_[link]:
             return 0.2
-        return 1.0 - min(abs(position[link][other]), 1.0)
+        return 1.0 - min(abs(side_of[link][other]), 1.0)
 
     def through_cost(link: int, before: int, after: int) -> float:
         """0 when ``link`` meets its neighbours at opposite ends of its axis."""
+        cost = 1.0 - min(abs(side_of[link][before] - side_of[link][after]), 2.0) / 2.0
         if round_[link]:
-            # A round blob has no axis to pass a chain along: a head, a paw, rarely a neck.
-            return 0.6
-        return 1.0 - min(abs(position[link][before] - position[link][after]), 2.0) / 2.0
+            # A round blob has little axis to pass a chain along: trust it less.
+            trust = max(0.0, (0.95 - links[link].roundness) / (0.95 - settings.round_ratio))
+            return trust * cost + (1.0 - trust) * 0.6
+        return cost
 
     # Torso hypotheses: the longest and the largest strokes.
     by_length = sorted(candidate_list, key=lambda i: -length[i])
@@ -178,6 +181,7 @@ def label_links(
             torso: int = torso,
             reference: float = reference,
             area_parents: list[int] = area_parents,
+            neighbours: dict[int, list[int]] = neighbours,
         ) -> float:
             """What leaving ``stroke`` out as an annotation costs."""
             enclosed = float(inside[stroke, torso])
@@ -186,14 +190,21 @@ def label_links(
                     enclosed = max(enclosed, float(inside[stroke, parent]))
             if enclosed >= settings.annotation_inside:
                 return 0.0
-            return _LEFTOVER_WEIGHT * min(1.0, length[stroke] / (0.4 * reference))
+            outside = 1.0 - enclosed / settings.annotation_inside
+            # A stroke joining two others end to end is a link left out, not an ear.
+            bridging = 0.0
+            for a, b in combinations(neighbours[stroke], 2):
+                spread = abs(side_of[stroke][a] - side_of[stroke][b]) / 2.0
+                bridging = max(bridging, min(1.0, spread))
+            size = min(1.0, length[stroke] / (0.4 * reference))
+            return _LEFTOVER_WEIGHT * size * outside * (0.3 + 1.4 * bridging)
 
         leftover = {i: leftover_cost(i) for i in candidate_list}
 
         def inside_penalty(stroke: int, torso_inside: np.ndarray = torso_inside) -> float:
             """A link that lies inside the torso is more likely a stripe."""
             fraction = float(torso_inside[stroke])
-            limit = settings.annotation_inside
+            limit = max(settings.annotation_inside, 0.8)
             return 0.0 if fraction <= limit else 3.0 * (fraction - limit) / (1.0 - limit)
 
         # Leg chains hanging from the torso.
@@ -230,10 +241,10 @@ def label_links(
                             cost += 4.0 * max(0.0, lows[k] - lows[k + 1]) / reference
                             cost += 4.0 * max(0.0, centres[k] - centres[k + 1]) / reference
                         cost += sum(inside_penalty(i) for i in chain)
-                        cost -= sum(leftover[i] for i in chain)
                         legs.append((cost, chain))
+        # Prune by how well each chain fits on its own, then count what it leaves out.
         legs.sort()
-        legs = legs[:_KEEP_LEGS]
+        legs = [(c - sum(leftover[i] for i in chain), chain) for c, chain in legs[:_KEEP_LEGS]]
 
         heads: list[tuple[float, tuple[int, int]]] = []
         link_centres = np.stack([link.centre for link in links])
@@ -246,21 +257,22 @@ def label_links(
                 cost += end_cost(torso, neck) + through_cost(neck, torso, head)
                 cost += end_cost(head, neck)
                 cost += inside_penalty(neck) + inside_penalty(head)
+                # A head lies beyond its neck, not over it (as a whisker over a head does).
+                cost += 2.0 * float(inside[head, neck])
                 # The head is the far end of the chain, further from the body than the neck.
                 if away[head] < away[neck]:
                     cost += 1.0
-                cost -= leftover[neck] + leftover[head]
                 heads.append((cost, (neck, head)))
         heads.sort()
-        heads = heads[:_KEEP_HEADS]
+        heads = [(c - leftover[n] - leftover[h], (n, h)) for c, (n, h) in heads[:_KEEP_HEADS]]
 
         tails: list[tuple[float, int]] = []
         for tail in neighbours[torso]:
             cost = closeness(torso, tail) + end_cost(torso, tail) + end_cost(tail, torso)
-            cost += inside_penalty(tail) - leftover[tail]
+            cost += inside_penalty(tail)
             tails.append((cost, tail))
         tails.sort()
-        tails = tails[:_KEEP_TAILS]
+        tails = [(c - leftover[t], t) for c, t in tails[:_KEEP_TAILS]]
 
         progress = _Progress(
             legs=_disjoint_leg_count(legs), heads=len(heads), tails=len(tails), complete=False

@@ -79,9 +79,15 @@ def _check_standing(
     rear_low = float(np.max(strokes[parts["rear_toes"]].points[:, 1]))
     height = character.standing_height
     torso_axis = links[parts["torso"]].axis
+    feet_apart = abs(
+        float(np.max(strokes[parts["fore_toes"]].points[:, 0]))
+        - float(np.max(strokes[parts["rear_toes"]].points[:, 0]))
+    )
+    # A drawing tilted a few degrees lifts one foot a little above the other.
+    level = settings.ground_tolerance * height + np.tan(np.radians(10.0)) * feet_apart
     if (
         height <= 0
-        or abs(fore_low - rear_low) > settings.ground_tolerance * height
+        or abs(fore_low - rear_low) > level
         or abs(torso_axis[1]) > np.sin(np.radians(45.0))
     ):
         raise NotInterpretable("Draw the legs standing on the ground.", "not_standing")
@@ -145,8 +151,8 @@ def bind_annotations(labelling: Labelling, contacts: Contacts) -> dict[int, str]
     part_strokes = np.array([labelling.parts[p] for p in part_names])
     bound: dict[int, str] = {}
     for stroke in labelling.annotations:
-        gaps = contacts.gap[stroke, part_strokes]
-        # Ties (touching several parts) go to the part the stroke lies most inside.
-        order = np.lexsort((-contacts.inside[stroke, part_strokes], gaps))
-        bound[int(stroke)] = part_names[int(order[0])]
+        # Closest on average over the stroke, so an ear at the base of the head,
+        # touching the neck too, still goes with the head.
+        mean = contacts.point_distance[stroke][:, part_strokes].mean(axis=0)
+        bound[int(stroke)] = part_names[int(np.argmin(mean))]
     return bound

@@ -217,9 +217,11 @@ def _annotation_points(
     head_centre = (head + head_end) / 2
     if kind == "ear":
         # A small triangle standing on top of the head.
-        base = head_centre + rng.uniform(-0.3, 0.1) * (head_end - head)
-        base = base + np.array([0.0, -joints["head_width"][0]])
-        size = 0.08 * unit
+        base = head_centre + rng.uniform(-0.2, 0.15) * (head_end - head)
+        up = np.array([head_axis[1], -head_axis[0]])
+        up = up if up[1] < 0 else -up
+        base = base + up * joints["head_width"][0]
+        size = 0.12 * float(np.linalg.norm(head_end - head))
         points = np.array(
             [
                 base - np.array([size, 0]),
@@ -233,7 +235,8 @@ def _annotation_points(
         start = head_end - 0.15 * (head_end - head)
         angle = rng.uniform(-25, 25)
         direction = _unit(angle) * np.sign(head_axis[0] or 1.0)
-        return _line(start, start + 0.15 * unit * direction, rng), "head"
+        reach = 0.5 * float(np.linalg.norm(head_end - head))
+        return _line(start, start + reach * direction, rng), "head"
     if kind == "eye":
         where = head_centre + 0.2 * (head_end - head)
         return where + rng.normal(0, 0.2, (3, 2)), "head"
