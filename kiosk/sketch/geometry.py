@@ -124,8 +124,9 @@ def link_geometry(stroke: Stroke) -> LinkGeometry:
     if values[1] <= 1e-18:
         axis = np.array([1.0, 0.0])
     normal = np.array([-axis[1], axis[0]])
-    along = centred @ axis
-    across = centred @ normal
+    # The box from every drawn point: even resampling can cut a sharp end short.
+    along = (points - mean) @ axis
+    across = (points - mean) @ normal
     low = np.array([along.min(), across.min()])
     high = np.array([along.max(), across.max()])
     middle = (low + high) / 2.0

@@ -36,10 +36,22 @@ from kiosk.errors import NotInterpretable
 from kiosk.sketch.geometry import Contacts, LinkGeometry
 from kiosk.sketch.model import Facing, RecognitionSettings
 
-__all__ = ["LINK_COUNT", "Labelling", "find_duplicates", "label_links", "parts_so_far"]
+__all__ = [
+    "ANNOTATION",
+    "LINK_COUNT",
+    "Labelling",
+    "explain_missing",
+    "find_duplicates",
+    "label_links",
+    "partial_labels",
+    "parts_so_far",
+]
 
 #: Links of a complete drawing.
 LINK_COUNT = 12
+
+#: The label of a stroke read as an annotation (ear, whisker, stripe, eye).
+ANNOTATION = "annotation"
 
 _LEG_SEGMENTS = ("upper", "lower", "heel", "toes")
 
@@ -357,3 +369,109 @@ def _explain_failure(progress: _Progress) -> NotInterpretable:
     return NotInterpretable(
         "The neck and the tail must be at opposite ends of the body.", "no_consistent_reading"
     )
+
+
+def partial_labels(
+    links: Sequence[LinkGeometry],
+    contacts: Contacts,
+    candidates: Sequence[int],
+    settings: RecognitionSettings,
+) -> list[str | None]:
+    """A greedy, forgiving reading of an unfinished drawing: a label per link or None.
+
+    The largest stroke is the body; strokes touching it below its axis start
+    legs (chains give upper, lower, heel, toes), a stroke at one end with
+    another beyond it is the neck (and that one the head), a lone one at the
+    other end the tail; small strokes inside the head or body are
+    :data:`ANNOTATION`. Indices are those of ``links``.
+    """
+    labels: list[str | None] = [None] * len(links)
+    for i in range(len(links)):
+        if i not in candidates:
+            labels[i] = ANNOTATION
+    if not candidates:
+        return labels
+    torso = max(
+        candidates, key=lambda i: links[i].length * max(links[i].half_width, 0.1 * links[i].length)
+    )
+    labels[torso] = "torso"
+    body = links[torso]
+    tolerance = settings.gap_tolerance * body.length
+    gap = contacts.gap
+    downward = body.normal if body.normal[1] >= 0 else -body.normal
+    rest = [i for i in candidates if i != torso]
+
+    def neighbours(i: int, exclude: set[int]) -> list[int]:
+        near = [j for j in rest if j not in exclude and gap[i, j] <= tolerance]
+        return sorted(near, key=lambda j: gap[i, j])
+
+    attached = neighbours(torso, set())
+    hanging = [i for i in attached if float((links[i].centre - body.centre) @ downward) > 0]
+    ends = [i for i in attached if i not in hanging]
+    # Which end is the front: the one with a neck carrying a head, else facing right.
+    front = 1.0 if body.axis[0] >= 0 else -1.0
+    used = {torso}
+    neck_head: tuple[int, int] | None = None
+    for i in sorted(ends, key=lambda j: gap[torso, j]):
+        beyond = [j for j in neighbours(i, {torso, *hanging}) if j not in ends]
+        if beyond:
+            neck_head = (i, beyond[0])
+            front = 1.0 if contacts.position[torso, i] >= 0 else -1.0
+            break
+    if neck_head is not None:
+        labels[neck_head[0]], labels[neck_head[1]] = "neck", "head"
+        used.update(neck_head)
+    for i in ends:
+        if i in used:
+            continue
+        if front * contacts.position[torso, i] < 0 and "tail" not in labels:
+            labels[i] = "tail"
+            used.add(i)
+    for top in sorted(hanging, key=lambda j: gap[torso, j]):
+        if top in used:
+            continue
+        prefix = "fore" if front * contacts.position[torso, top] >= 0 else "rear"
+        if f"{prefix}_upper" in labels:
+            continue
+        chain = [top]
+        used.add(top)
+        while len(chain) < len(_LEG_SEGMENTS):
+            below = [
+                j
+                for j in neighbours(chain[-1], used)
+                if links[j].centre[1] >= links[chain[-1]].centre[1] - 0.1 * body.length
+            ]
+            if not below:
+                break
+            chain.append(below[0])
+            used.add(below[0])
+        for segment, stroke in zip(_LEG_SEGMENTS, chain, strict=False):
+            labels[stroke] = f"{prefix}_{segment}"
+    # Unplaced strokes lying inside the head or body are annotations.
+    for i in candidates:
+        if labels[i] is None:
+            holders = [j for j, label in enumerate(labels) if label in ("torso", "head")]
+            if any(contacts.inside[i, j] >= settings.annotation_inside for j in holders):
+                labels[i] = ANNOTATION
+    return labels
+
+
+def explain_missing(labels: Sequence[str | None]) -> NotInterpretable | None:
+    """The visitor's sentence for what a partial reading lacks, or None if it lacks nothing."""
+    found = {label for label in labels if label not in (None, ANNOTATION)}
+    if "torso" not in found:
+        return None
+    if not {"neck", "head"} <= found:
+        return NotInterpretable("Draw a neck and a head at one end of the body.", "no_head")
+    if "tail" not in found:
+        return NotInterpretable("Draw a tail at the other end of the body.", "no_tail")
+    for prefix, name in (("fore", "front"), ("rear", "back")):
+        if any(f"{prefix}_{segment}" not in found for segment in _LEG_SEGMENTS):
+            return NotInterpretable(
+                f"The {name} leg needs four strokes from the body down to the ground:"
+                " upper leg, lower leg, heel and toes.",
+                f"incomplete_{prefix}_leg",
+            )
+    if None in labels:
+        return NotInterpretable("Make each part touch the one it joins.", "disconnected")
+    return None

@@ -20,7 +20,15 @@ import numpy as np
 
 from kiosk.errors import NotInterpretable, UnusableInput
 from kiosk.sketch.geometry import Contacts, LinkGeometry, contact_table, link_geometry
-from kiosk.sketch.labels import LINK_COUNT, Labelling, find_duplicates, label_links, parts_so_far
+from kiosk.sketch.labels import (
+    LINK_COUNT,
+    Labelling,
+    explain_missing,
+    find_duplicates,
+    label_links,
+    partial_labels,
+    parts_so_far,
+)
 from kiosk.sketch.model import Character, RecognitionSettings
 from kiosk.sketch.skeleton import build_character
 from kiosk.strokes import Stroke
@@ -134,10 +142,12 @@ def recognize(
         raise NotInterpretable(parts_so_far(len(candidates)), "too_few_parts")
     try:
         labelling = label_links(links, contacts, candidates, settings)
-    except NotInterpretable:
+    except NotInterpretable as failure:
         if duplicates:
             raise _duplicate_message(links, duplicates[0]) from None
-        raise
+        # Say what is missing from the closest partial reading, when that is clear.
+        missing = explain_missing(partial_labels(links, contacts, candidates, settings))
+        raise (missing or failure) from None
     character = build_character(strokes, links, contacts, labelling, settings, jump_line_factor)
     _check_standing(character, links, contacts, labelling, settings)
     character.annotations = bind_annotations(labelling, contacts)

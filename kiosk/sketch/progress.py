@@ -1,0 +1,126 @@
+"""Live feedback while the visitor draws: which part each stroke probably is, and what is missing.
+
+:func:`describe_progress` is called at every pen-up with all strokes so far.
+Until there are twelve links it reads the drawing the way the recogniser does,
+but greedily and forgivingly: the largest stroke is the body; strokes
+touching it below its axis start legs, whose chains give upper, lower, heel
+and toes; a stroke at one end of the body with another beyond it is the neck
+(and that one the head), a lone one at the other end the tail. Small strokes
+inside the head or body are annotations. Once there are twelve candidate
+links it runs the full :func:`~kiosk.sketch.recognize.recognize` and reports
+its reading, or its sentence when the drawing has no consistent reading.
+
+Cheap enough for every pen-up (a few milliseconds for a full drawing). Pure:
+numpy and scipy only; never changes the strokes.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from kiosk.errors import NotInterpretable, UnusableInput
+from kiosk.sketch.geometry import contact_table, link_geometry
+from kiosk.sketch.labels import ANNOTATION, LINK_COUNT, partial_labels, parts_so_far
+from kiosk.sketch.model import PART_NAMES, Character, RecognitionSettings
+from kiosk.sketch.recognize import link_candidates, recognize
+from kiosk.strokes import Stroke
+
+__all__ = ["ANNOTATION", "SketchProgress", "describe_progress"]
+
+
+@dataclass(frozen=True)
+class SketchProgress:
+    """What the kiosk shows after each stroke.
+
+    ``labels`` has one entry per stroke, in drawing order: a part name of
+    :data:`~kiosk.sketch.model.PART_NAMES`, :data:`ANNOTATION`, or None when
+    the stroke cannot be placed yet. ``links`` counts the strokes that look
+    like links (labelled or not yet placed), at most twelve; ``missing`` lists
+    the parts not yet found, in contract order; ``hint`` is one sentence for
+    the visitor, or None. ``character`` is the recognised skeleton once the
+    drawing is complete and consistent.
+    """
+
+    labels: tuple[str | None, ...]
+    links: int
+    missing: tuple[str, ...]
+    hint: str | None
+    character: Character | None = None
+    total: int = LINK_COUNT
+
+    @property
+    def counter(self) -> str:
+        """``"7 of 12"``."""
+        return f"{self.links} of {self.total}"
+
+    @property
+    def complete(self) -> bool:
+        return self.character is not None
+
+
+def _usable(stroke: Stroke) -> bool:
+    points = np.asarray(stroke.points)
+    return points.ndim == 2 and len(points) > 0 and bool(np.all(np.isfinite(points)))
+
+
+def describe_progress(
+    strokes: Sequence[Stroke], settings: RecognitionSettings | None = None
+) -> SketchProgress:
+    """The probable part of each stroke, the counter, the missing parts and a hint."""
+    settings = settings or RecognitionSettings()
+    if not strokes:
+        return SketchProgress(
+            labels=(),
+            links=0,
+            missing=PART_NAMES,
+            hint="Draw the animal from the side in twelve strokes: body, head, neck, tail "
+            "and two legs of four strokes each.",
+        )
+    usable = [i for i, s in enumerate(strokes) if _usable(s)]
+    labels: list[str | None] = [None] * len(strokes)
+    if not usable or all(strokes[i].path_length <= 0 for i in usable):
+        return SketchProgress(
+            labels=tuple(ANNOTATION if i in usable else None for i in range(len(strokes))),
+            links=0,
+            missing=PART_NAMES,
+            hint="Draw each part as one line: press, draw, lift.",
+        )
+    kept = [strokes[i] for i in usable]
+    links = [link_geometry(s) for s in kept]
+    contacts = contact_table(links)
+    candidates, _ = link_candidates(links, contacts)
+    hint: str | None = None
+    if len(candidates) >= LINK_COUNT and len(usable) == len(strokes):
+        try:
+            character = recognize(strokes, settings)
+        except NotInterpretable as error:
+            hint = error.message
+        except UnusableInput:
+            hint = None
+        else:
+            for part, index in character.parts.items():
+                labels[index] = part
+            for index in character.annotations:
+                labels[index] = ANNOTATION
+            return SketchProgress(
+                labels=tuple(labels),
+                links=LINK_COUNT,
+                missing=(),
+                hint=None,
+                character=character,
+            )
+    local = partial_labels(links, contacts, candidates, settings)
+    for position, label in enumerate(local):
+        labels[usable[position]] = label
+    found = {label for label in labels if label not in (None, ANNOTATION)}
+    missing = tuple(part for part in PART_NAMES if part not in found)
+    count = min(LINK_COUNT, sum(1 for label in labels if label != ANNOTATION))
+    if hint is None:
+        if count < LINK_COUNT:
+            hint = parts_so_far(count)
+        elif None in labels:
+            hint = "Make each part touch the one it joins."
+    return SketchProgress(labels=tuple(labels), links=count, missing=missing, hint=hint)
