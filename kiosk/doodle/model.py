@@ -10,10 +10,15 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["MOTION_TYPES", "DoodleSettings", "Segment"]
+from kiosk.settings import ConfigError
+
+__all__ = ["DEFAULT_CONTROLLERS", "MOTION_TYPES", "DoodleSettings", "Segment"]
 
 #: The motion types of the contract.
 MOTION_TYPES: tuple[str, ...] = ("stand", "walk", "trot", "gallop", "jump", "sit")
+
+#: The order controllers are asked by default: the most specific shapes first.
+DEFAULT_CONTROLLERS: tuple[str, ...] = ("stand", "sit", "jump", "gallop", "trot", "walk")
 
 
 @dataclass(frozen=True, eq=False)
@@ -93,3 +98,76 @@ class DoodleSettings:
         default=0.4,
         metadata=_meta("Seconds the pen must be held still to make a stand.", 0.05, 10.0),
     )
+    controllers: tuple[str, ...] = field(
+        default=DEFAULT_CONTROLLERS,
+        metadata={
+            "doc": (
+                "Controllers that read the doodle, in the order they are asked; names from "
+                "kiosk.doodle.registry (stand sit jump gallop trot walk)."
+            )
+        },
+    )
+    sample_rate: float = field(
+        default=100.0,
+        metadata=_meta(
+            "The doodle is resampled evenly in time at this rate, per second.", 20.0, 1000.0
+        ),
+    )
+    smoothing: float = field(
+        default=0.01,
+        metadata=_meta(
+            "Standard deviation in seconds of the Gaussian that smooths pen jitter away.", 0.0, 0.2
+        ),
+    )
+    arc_min_height: float = field(
+        default=0.12,
+        metadata=_meta(
+            "A dip or rise smaller than this many H does not split the doodle into arcs.", 0.01, 2.0
+        ),
+    )
+    min_travel: float = field(
+        default=0.1,
+        metadata=_meta(
+            "A piece moving less than this many H across and up is a fragment and is ignored.",
+            0.0,
+            2.0,
+        ),
+    )
+    loop_min_area: float = field(
+        default=0.02,
+        metadata=_meta("A loop must enclose at least this many H squared to make a sit.", 0.0, 4.0),
+    )
+    loop_min_roundness: float = field(
+        default=0.15,
+        metadata=_meta(
+            "A loop's 4 pi area / perimeter squared (1 for a circle) must reach this; "
+            "thinner crossings are retraced lines, not loops.",
+            0.0,
+            1.0,
+        ),
+    )
+    loop_resolution: float = field(
+        default=0.04,
+        metadata=_meta("Spacing in H of the points searched for self-crossings.", 0.005, 0.5),
+    )
+    contact_merge_time: float = field(
+        default=0.05,
+        metadata=_meta(
+            "Ground touches less than this many seconds apart are one touch (a wavy contact).",
+            0.0,
+            1.0,
+        ),
+    )
+
+    def __post_init__(self) -> None:
+        # Checked here so that a configuration naming an unknown controller fails at start
+        # (exit 2, naming the key) instead of when the first visitor doodles.
+        from kiosk.doodle.registry import CONTROLLER_MODULES
+
+        unknown = [name for name in self.controllers if name not in CONTROLLER_MODULES]
+        if unknown:
+            known = " ".join(CONTROLLER_MODULES)
+            raise ConfigError(
+                f"config: doodle.controllers names unknown controller {unknown[0]!r} "
+                f"(known: {known})"
+            )

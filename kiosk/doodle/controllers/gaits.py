@@ -1,0 +1,49 @@
+"""What walk, trot and gallop share: a run of arcs of one kind, and the data collected on it.
+
+Not a controller itself (the registry does not list it).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from kiosk.doodle.context import DoodleContext
+from kiosk.doodle.controllers.base import arc_record, run_of, segment_from_pieces
+from kiosk.doodle.model import Segment
+from kiosk.doodle.pieces import AnalysedDoodle
+
+__all__ = ["gait_segment"]
+
+
+def gait_segment(
+    kind: str,
+    doodle: AnalysedDoodle,
+    start: int,
+    context: DoodleContext,
+    belongs: Callable[[int], bool],
+    with_footholds: bool,
+) -> tuple[Segment, int]:
+    """The segment of the run of pieces from ``start`` that ``belongs`` accepts.
+
+    ``extra`` gets ``arcs`` (one :func:`arc_record` per arc), ``steps`` and
+    ``max_height``; footholds are the ground contacts the run overlaps.
+    """
+    end = run_of(doodle, start, belongs)
+    pieces = doodle.pieces[start:end]
+    arcs = [arc_record(doodle, p) for p in pieces]
+    footholds: tuple[float, ...] = ()
+    if with_footholds:
+        footholds = tuple(c.x for c in doodle.contacts_between(pieces[0].start, pieces[-1].end))
+    segment = segment_from_pieces(
+        kind,
+        doodle,
+        pieces,
+        context,
+        footholds=footholds,
+        extra={
+            "arcs": arcs,
+            "steps": len(pieces),
+            "max_height": max(p.apex_height for p in pieces),
+        },
+    )
+    return segment, end

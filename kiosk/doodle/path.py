@@ -1,0 +1,156 @@
+"""The doodle's strokes as one even, smoothed pen path in time, and its 8-way movements.
+
+:func:`prepare_path` checks the strokes (empty, NaN, a single tap, off the
+drawing surface: :class:`~kiosk.errors.UnusableInput`), joins them into one
+path, resamples it evenly in time and smooths the pen's jitter away. Between
+two strokes the path runs straight from the pen-up to the next pen-down point
+in the time the pen was lifted, so a short lift is part of the neighbouring
+motion and a long lift in place reads as the pen held still (a stand).
+
+:func:`movements` cuts the path into runs of one of the eight directions.
+
+Pure numpy/scipy; time comes with the strokes.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.ndimage import gaussian_filter1d
+
+from kiosk.doodle.context import DoodleContext
+from kiosk.doodle.geometry import DIRECTION_NAMES, direction_codes, resample_by_distance
+from kiosk.errors import UnusableInput
+from kiosk.strokes import Stroke
+
+__all__ = ["Movement", "PenPath", "movements", "prepare_path"]
+
+
+@dataclass(frozen=True, eq=False)
+class PenPath:
+    """The doodle resampled evenly in time.
+
+    ``points`` is ``(M, 2) float`` drawing pixels (smoothed), ``times``
+    ``(M,) float`` seconds from the doodle's first sample (``times[0] == 0``),
+    ``pen_down`` ``(M,) bool`` (False where the path bridges a pen lift),
+    ``heights`` ``(M,) float`` pixels above the ground line (``ground_y - y``).
+    """
+
+    points: np.ndarray
+    times: np.ndarray
+    pen_down: np.ndarray
+    heights: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.times)
+
+
+@dataclass(frozen=True)
+class Movement:
+    """A run of the path in one of the eight directions, from index ``start`` to ``end``."""
+
+    direction: str
+    start: int
+    end: int
+
+
+def _checked_strokes(doodle: Sequence[Stroke]) -> list[Stroke]:
+    strokes = [s for s in doodle if len(s) > 0]
+    if not strokes:
+        raise UnusableInput("the motion doodle is empty: draw the path the animal should follow")
+    for number, stroke in enumerate(strokes, start=1):
+        if not (np.all(np.isfinite(stroke.points)) and np.all(np.isfinite(stroke.times))):
+            raise UnusableInput(f"the motion doodle has NaN or infinite values in stroke {number}")
+    return strokes
+
+
+def _joined(strokes: list[Stroke]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """All samples in order: ``(N, 2)`` points, ``(N,)`` strictly increasing times, stroke spans.
+
+    Strokes are taken in the given order; a stroke that starts before the
+    previous one ended (clocks of different files, no T channel) is moved
+    later so that time only runs forward.
+    """
+    points, times, spans = [], [], []
+    clock_end = -np.inf
+    for stroke in strokes:
+        t = np.maximum.accumulate(np.asarray(stroke.times, dtype=np.float64))
+        if t[0] <= clock_end:
+            t = t + (clock_end - t[0]) + 1e-3
+        # Equal timestamps (duplicated reports) would make interpolation ambiguous.
+        t = t + np.arange(len(t)) * 1e-9
+        spans.append((t[0], t[-1]))
+        points.append(np.asarray(stroke.points, dtype=np.float64).reshape(-1, 2))
+        times.append(t)
+        clock_end = float(t[-1])
+    all_times = np.concatenate(times)
+    origin = all_times[0]
+    return np.concatenate(points), all_times - origin, np.array(spans) - origin
+
+
+def prepare_path(
+    doodle: Sequence[Stroke],
+    context: DoodleContext,
+    surface: tuple[float, float] | None = None,
+) -> PenPath:
+    """The strokes of ``doodle`` as one :class:`PenPath`, or ``UnusableInput``.
+
+    ``surface`` (width, height) in pixels, when given, rejects a doodle drawn
+    entirely off the drawing surface.
+    """
+    settings = context.settings
+    strokes = _checked_strokes(doodle)
+    raw_points, raw_times, spans = _joined(strokes)
+    if surface is not None:
+        width, height = surface
+        inside = (
+            (raw_points[:, 0] >= 0)
+            & (raw_points[:, 0] <= width)
+            & (raw_points[:, 1] >= 0)
+            & (raw_points[:, 1] <= height)
+        )
+        if not inside.any():
+            raise UnusableInput(
+                f"the motion doodle is entirely off the drawing surface "
+                f"({width:g} x {height:g} pixels)"
+            )
+    spread = float(np.hypot(*(raw_points.max(axis=0) - raw_points.min(axis=0))))
+    duration = float(raw_times[-1])
+    if spread <= context.still_spread and duration < settings.stand_min_time:
+        raise UnusableInput(
+            "the motion doodle is a single tap: draw the path the animal should follow"
+        )
+    count = max(2, round(duration * settings.sample_rate) + 1)
+    times = np.linspace(0.0, duration, count)
+    x = np.interp(times, raw_times, raw_points[:, 0])
+    y = np.interp(times, raw_times, raw_points[:, 1])
+    sigma = settings.smoothing * (count - 1) / duration if duration > 0 else 0.0
+    if sigma > 0.3:
+        x = gaussian_filter1d(x, sigma, mode="nearest")
+        y = gaussian_filter1d(y, sigma, mode="nearest")
+    # A grid time is pen-down when it falls inside some stroke's time span.
+    slot = np.searchsorted(spans[:, 0], times, side="right") - 1
+    pen_down = (slot >= 0) & (times <= spans[np.clip(slot, 0, None), 1] + 1e-9)
+    points = np.column_stack([x, y])
+    return PenPath(points, times, pen_down, context.ground_y - y)
+
+
+def movements(path: PenPath, spacing: float) -> tuple[Movement, ...]:
+    """The path cut into runs of one 8-way direction, stepping about ``spacing`` pixels.
+
+    Steps shorter than ``spacing`` are merged first, so jitter and a pen at
+    rest make no movements of their own.
+    """
+    chosen = resample_by_distance(path.points, spacing)
+    if len(chosen) < 2:
+        return ()
+    codes = direction_codes(np.diff(path.points[chosen], axis=0))
+    change = np.flatnonzero(np.diff(codes)) + 1
+    starts = np.concatenate(([0], change))
+    ends = np.concatenate((change, [len(codes)]))
+    return tuple(
+        Movement(DIRECTION_NAMES[int(codes[a])], int(chosen[a]), int(chosen[b]))
+        for a, b in zip(starts, ends, strict=True)
+    )
