@@ -25,7 +25,7 @@ Pure: no clock, no files.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -82,6 +82,13 @@ class PartialInterpretation:
     unmatched: tuple[tuple[float, float], ...] = ()
     hint: str | None = None
     problem: str | None = None
+
+    def __iter__(self) -> Iterator[Segment]:
+        """The segments, so that ``list(interpret_partial(...))`` is the segments so far."""
+        return iter(self.segments)
+
+    def __len__(self) -> int:
+        return len(self.segments)
 
 
 def parse(

@@ -234,13 +234,13 @@ def _piece(
     contacts: Sequence[Contact],
 ) -> Piece:
     heights = path.heights[start : end + 1]
-    apex = start + int(np.argmax(heights))
+    apex = start + _top(heights, context.ground_band * 0.2)
     piece = Piece(
         kind=kind,
         start=start,
         end=end,
         apex=apex,
-        apex_height=float(path.heights[apex]),
+        apex_height=float(heights.max()),
         start_height=float(path.heights[start]),
         end_height=float(path.heights[end]),
         direction=_direction(path, start, end, context),
@@ -271,6 +271,17 @@ def _piece(
     return replace(piece, landing=landing, stride=stride, fragment=fragment)
 
 
+def _top(heights: np.ndarray, depth: float) -> int:
+    """Index of the middle of the samples within ``depth`` of the highest one.
+
+    A flat or paused top has many samples about as high; its middle is where
+    the top is, rather than wherever the jitter put the single highest one.
+    """
+    near = np.flatnonzero(heights >= heights.max() - depth)
+    middle = near[np.argmin(np.abs(near - (near[0] + near[-1]) / 2))]
+    return int(middle)
+
+
 def _foothold(contacts: Sequence[Contact], index: int) -> float | None:
     for contact in contacts:
         if contact.start <= index <= contact.end:
@@ -290,7 +301,12 @@ def _arcs(
 
 
 def _absorb_into_loops(pieces: list[Piece], path: PenPath, context: DoodleContext) -> list[Piece]:
-    """A loop takes the rise that leads into it and the fall that leads out of it."""
+    """A loop takes the rise that leads into it and the fall that leads out of it.
+
+    Only a piece that climbs all the way into the loop (its top within half
+    ``arc_min_height`` of the loop end) or falls all the way out of it; an
+    arc that goes up and down on its own stays an arc.
+    """
     minimum = context.arc_min_height
     out: list[Piece] = []
     index = 0
@@ -307,7 +323,7 @@ def _absorb_into_loops(pieces: list[Piece], path: PenPath, context: DoodleContex
             and before.kind == "arc"
             and before.end == start
             and before.rise_from_start >= minimum
-            and before.fall_to_end < minimum
+            and before.fall_to_end < minimum / 2
         ):
             out.pop()
             start = before.start
@@ -316,7 +332,7 @@ def _absorb_into_loops(pieces: list[Piece], path: PenPath, context: DoodleContex
             after is not None
             and after.kind == "arc"
             and after.start == end
-            and after.rise_from_start < minimum
+            and after.rise_from_start < minimum / 2
             and after.fall_to_end >= minimum
         ):
             end = after.end

@@ -166,7 +166,8 @@ class DoodleBuilder:
         for step in range(steps):
             if contact and self.height <= 0.02 * self.standing_height and step > 0:
                 self._drag(contact, wave)
-            self._arc(stride, top, 0.0)
+            # From the air, the first bump still rises clearly before it comes down.
+            self._arc(stride, max(top, self.height + 0.2 * self.standing_height), 0.0)
             if step + 1 < steps:
                 footholds.append(self.x + self.heading * contact / 2 if contact else self.x)
             else:

@@ -20,7 +20,16 @@ from kiosk.doodle.context import DoodleContext
 from kiosk.doodle.model import Segment
 from kiosk.doodle.pieces import AnalysedDoodle, Piece
 
-__all__ = ["Controller", "arc_record", "segment_from_pieces"]
+__all__ = [
+    "Controller",
+    "arc_record",
+    "is_ground_arc",
+    "is_walk_arc",
+    "resolved_stride",
+    "run_of",
+    "segment_from_pieces",
+    "stays_below_jump_line",
+]
 
 
 @runtime_checkable
@@ -91,15 +100,6 @@ def segment_from_pieces(
         path_times=path.times[first : last + 1].copy(),
         direction=fields.pop("direction", direction),
         **fields,
-    )
-
-
-def continues(previous: Piece, following: Piece) -> bool:
-    """Whether ``following`` keeps going the way ``previous`` went (or either stays in place)."""
-    return (
-        previous.direction == 0
-        or following.direction == 0
-        or (previous.direction == following.direction)
     )
 
 
