@@ -1,18 +1,102 @@
-"""``motion-doodles replay``: see the contract (``shared/spec/contract.md``)."""
+"""``motion-doodles replay``: captured input through the kiosk's loop. See the contract.
+
+``replay CAT [DOODLE] [--speed X] [--headless] [--frames-out DIR]
+[--stats]``, plus ``--config FILE``. CAT is drawn in the character phase;
+with DOODLE that is drawn in the motion phase and then the animation plays.
+``--headless`` runs on a simulated clock as fast as possible, and the same
+input gives byte-identical frames every time. A thin shell over
+:mod:`kiosk.app.replay` and :mod:`kiosk.app.runner`.
+"""
 
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 from typing import Any
 
-from kiosk.errors import UnusableInput
+from kiosk.app.application import Application
+from kiosk.app.replay import ReplayDirector, ReplayFeed, load_samples
+from kiosk.app.runner import RunOptions, load_kiosk_config, run_application
+
+#: Seconds the director waits after the last sample of a part before the next phase.
+_PAUSE = 0.5
+#: Seconds added to the estimated animation length before giving up on ``finished``.
+_MARGIN = 5.0
+
+
+def _speed(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not 0 < value < float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a positive number: {text!r}")
+    return value
 
 
 def register(sub: Any) -> None:
-    parser = sub.add_parser("replay", help="(not built yet)")
-    parser.add_argument("rest", nargs=argparse.REMAINDER)
+    parser = sub.add_parser("replay", help="replay captured input through the kiosk")
+    parser.add_argument("cat", type=Path, metavar="CAT", help="the character drawing")
+    parser.add_argument("doodle", type=Path, nargs="?", metavar="DOODLE", help="the motion doodle")
+    parser.add_argument(
+        "--speed", type=_speed, default=1.0, metavar="X", help="replay speed (default 1)"
+    )
+    parser.add_argument(
+        "--headless", action="store_true", help="no screen; as fast as possible, deterministic"
+    )
+    parser.add_argument(
+        "--frames-out", type=Path, metavar="DIR", help="save every frame as a numbered PNG"
+    )
+    parser.add_argument("--stats", action="store_true", help="print latency and frame figures")
+    parser.add_argument("--config", type=Path, metavar="FILE", help="configuration file (TOML)")
     parser.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    raise UnusableInput("this command is not built yet")
+    config = load_kiosk_config(args.config, {"display.fullscreen": False})
+    parts = [load_samples(args.cat)]
+    if args.doodle is not None:
+        parts.append(load_samples(args.doodle))
+    feed = ReplayFeed(parts, speed=args.speed, name="replay")
+    animation_length = 0.0
+    if args.doodle is not None:
+        animation_length = feed.part_duration(1) / config.animation.speed * config.animation.loops
+    play_timeout = animation_length + _MARGIN
+    headless = bool(args.headless)
+
+    def direct(app: Application) -> Application:
+        import time
+
+        return ReplayDirector(
+            app,
+            feed,
+            pause=_PAUSE,
+            play_timeout=play_timeout,
+            clock=None if headless else time.monotonic,
+        )
+
+    total = sum(feed.part_duration(i) + 2 * _PAUSE for i in range(len(parts))) + play_timeout
+    options = RunOptions(
+        headless=headless,
+        windowed=True,
+        frames_out=args.frames_out,
+        exit_after=total + 10.0,
+        simulated=headless,
+    )
+    if headless:
+        feed.release(0, 0.0)
+        result = run_application(
+            config,
+            options,
+            None,
+            wrap=direct,
+            before_tick=lambda now, queue: feed.feed_until(now, queue.put),
+        )
+    else:
+        from kiosk.app.inputs import InputPlan
+
+        plan = InputPlan(description="replay", sources=[feed], pointer=False)
+        result = run_application(config, options, plan, wrap=direct)
+    if args.stats:
+        print(result.stats.format())
+    return 0

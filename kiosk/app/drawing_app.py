@@ -1,0 +1,94 @@
+"""A simple :class:`~kiosk.app.application.Application`: a canvas to draw on.
+
+The kiosk runs this when the full kiosk application (``kiosk.app.visit``)
+is not installed, and tests and benchmarks use it to exercise the loop: pen
+samples become strokes on a :class:`~kiosk.app.canvas.Canvas`, a ring shows
+where a hovering pen is, ``command("motion")`` switches to the doodle ink,
+``command("play")`` ends the run shortly after, ``command("reset")`` clears.
+Key ``Delete`` or ``C`` clears the canvas too.
+
+Strokes are split at the tip going down and coming up (``tip_down``), which
+is all the canvas needs; the recogniser gets its strokes elsewhere.
+"""
+
+from __future__ import annotations
+
+import pygame
+
+from drivers.sample import PenSample
+from kiosk.app.canvas import Canvas
+from kiosk.config import KioskConfig
+
+__all__ = ["DOODLE_INK", "DrawingApp"]
+
+#: Ink of the motion doodle, so it stands apart from the character.
+DOODLE_INK = (196, 64, 48)
+_CHARACTER_INK = (24, 24, 32)
+_HOVER_RING = (120, 120, 140)
+
+
+class DrawingApp:
+    """Draw with the pen; nothing is recognised. ``linger`` is seconds shown after ``play``."""
+
+    def __init__(
+        self,
+        config: KioskConfig | None = None,
+        surface_size: tuple[int, int] = (1920, 1080),
+        *,
+        now: float = 0.0,
+        linger: float = 1.0,
+    ) -> None:
+        self.config = config or KioskConfig()
+        self.canvas = Canvas(surface_size, stroke_width=self.config.display.stroke_width)
+        self.ink = _CHARACTER_INK
+        self.now = now
+        self.linger = linger
+        self.samples_handled = 0
+        self._hover: tuple[float, float] | None = None
+        self._play_at: float | None = None
+        self._play_requested = False
+
+    # Application protocol ------------------------------------------------
+
+    def handle_sample(self, sample: PenSample) -> None:
+        self.samples_handled += 1
+        if sample.tip_down:
+            if not self.canvas.drawing:
+                self.canvas.begin_stroke(self.ink)
+            self.canvas.add_point(sample.x, sample.y, sample.pressure)
+            self._hover = None
+        else:
+            self.canvas.end_stroke()
+            self._hover = (sample.x, sample.y) if sample.in_range else None
+
+    def handle_event(self, event: pygame.event.Event) -> None:
+        if event.type == pygame.KEYDOWN and event.key in (pygame.K_DELETE, pygame.K_c):
+            self.canvas.clear()
+
+    def command(self, name: str) -> None:
+        if name == "motion":
+            self.canvas.end_stroke()
+            self.ink = DOODLE_INK
+        elif name == "play":
+            self.canvas.end_stroke()
+            self._play_requested = True
+        elif name == "reset":
+            self.canvas.clear()
+            self.ink = _CHARACTER_INK
+            self._play_at = None
+            self._play_requested = False
+
+    def update(self, now: float, dt: float) -> None:
+        self.now = now
+        if self._play_requested and self._play_at is None:
+            self._play_at = now
+
+    def render(self, surface: pygame.Surface) -> None:
+        self.canvas.render(surface)
+        if self._hover is not None:
+            radius = max(3.0, self.canvas.stroke_width)
+            pygame.draw.circle(surface, _HOVER_RING, self._hover, radius, width=1)
+
+    @property
+    def finished(self) -> bool:
+        return self._play_at is not None and self.now - self._play_at >= self.linger

@@ -1,0 +1,54 @@
+"""Which application the loop runs: :func:`make_application`.
+
+The full kiosk (``kiosk.app.visit.KioskApp``: attract, draw, decorate,
+motion and play screens) when it is importable, otherwise the plain
+:class:`~kiosk.app.drawing_app.DrawingApp`, so ``run`` and ``replay`` work
+in every build. Both are constructed the same way here and nowhere else.
+"""
+
+from __future__ import annotations
+
+import importlib
+import logging
+from pathlib import Path
+from typing import Any
+
+from kiosk.app.application import Application
+from kiosk.app.drawing_app import DrawingApp
+from kiosk.config import KioskConfig
+
+__all__ = ["make_application"]
+
+log = logging.getLogger(__name__)
+
+
+def make_application(
+    config: KioskConfig,
+    surface_size: tuple[int, int],
+    now: float,
+    *,
+    notifier: Any = None,
+    gallery: Any = None,
+    session_dir: Path | None = None,
+    prefer_simple: bool = False,
+) -> Application:
+    """The kiosk application for ``config`` on a ``surface_size`` surface, at simulated ``now``.
+
+    ``prefer_simple`` forces the :class:`DrawingApp` (tests, benchmarks).
+    """
+    if not prefer_simple:
+        try:
+            visit = importlib.import_module("kiosk.app.visit")
+        except ImportError as error:
+            log.info("the kiosk screens are not available (%s); running the drawing canvas", error)
+        else:
+            kiosk_app = visit.KioskApp(
+                config,
+                surface_size,
+                now=now,
+                notifier=notifier,
+                gallery=gallery,
+                session_dir=session_dir,
+            )
+            return kiosk_app
+    return DrawingApp(config, surface_size, now=now)

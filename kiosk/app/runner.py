@@ -1,0 +1,238 @@
+"""Putting the kiosk together for ``run`` and ``replay``: pygame, display, queue, loop.
+
+:func:`start_pygame` (headless means SDL's dummy driver, set before pygame
+starts), :func:`load_kiosk_config` and :func:`service_notifier` (the
+configuration loader and systemd notifier, when those modules are part of the
+build), and :func:`run_application`, which opens the display, builds the
+application through :func:`kiosk.app.factory.make_application`, starts the
+input and runs the :class:`~kiosk.app.loop.FixedRateLoop` until it stops.
+
+The command-line modules stay thin shells over this.
+"""
+
+from __future__ import annotations
+
+import importlib
+import logging
+import os
+import socket
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import pygame
+
+from drivers.mouse import PointerInput
+from drivers.queue import SampleQueue
+from kiosk.app.application import Application
+from kiosk.app.factory import make_application
+from kiosk.app.inputs import InputPlan
+from kiosk.app.loop import (
+    FixedRateLoop,
+    FrameWriter,
+    LoopHooks,
+    LoopResult,
+    SimulatedClock,
+    WindowDisplay,
+    stop_on_signals,
+)
+from kiosk.config import KioskConfig
+from kiosk.errors import UnusableInput
+
+__all__ = [
+    "RunOptions",
+    "load_kiosk_config",
+    "run_application",
+    "service_notifier",
+    "start_pygame",
+]
+
+log = logging.getLogger(__name__)
+
+
+def start_pygame(headless: bool) -> None:
+    """Start pygame's display and fonts; ``headless`` selects SDL's dummy driver first."""
+    if headless:
+        os.environ["SDL_VIDEODRIVER"] = "dummy"
+        os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
+    try:
+        pygame.display.init()
+        pygame.font.init()
+    except pygame.error as error:
+        hint = "" if headless else " (try --headless or --windowed)"
+        raise UnusableInput(f"cannot open the display: {error}{hint}") from error
+
+
+def load_kiosk_config(path: Path | None, overrides: Mapping[str, Any]) -> KioskConfig:
+    """The configuration: ``kiosk.config.load_config`` when the build has it, else defaults."""
+    config_module = importlib.import_module("kiosk.config")
+    loader = getattr(config_module, "load_config", None)
+    if loader is None:
+        if path is not None:
+            raise UnusableInput(f"--config {path}: this build cannot read configuration files")
+        return _apply_overrides(KioskConfig(), overrides)
+    config: KioskConfig = loader(path, dict(overrides))
+    return config
+
+
+def _apply_overrides(config: KioskConfig, overrides: Mapping[str, Any]) -> KioskConfig:
+    from dataclasses import replace
+
+    for key, value in overrides.items():
+        section_name, _, name = key.partition(".")
+        section = getattr(config, section_name)
+        config = replace(config, **{section_name: replace(section, **{name: value})})
+    return config
+
+
+class _InlineNotifier:
+    """sd_notify for builds without ``kiosk.service``: READY=1 and WATCHDOG=1, nothing more."""
+
+    def __init__(self) -> None:
+        self.address = os.environ.get("NOTIFY_SOCKET") or None
+        usec = os.environ.get("WATCHDOG_USEC", "")
+        self.watchdog_interval = int(usec) / 1e6 if usec.isdigit() and int(usec) > 0 else None
+        self._last_ping: float | None = None
+
+    def _send(self, message: str) -> None:
+        if self.address is None:
+            return
+        target = "\0" + self.address[1:] if self.address.startswith("@") else self.address
+        try:
+            with socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM) as sock:
+                sock.sendto(message.encode(), target)
+        except OSError as error:
+            log.debug("sd_notify failed: %s", error)
+
+    def ready(self) -> None:
+        self._send("READY=1")
+
+    def watchdog(self, now: float | None = None) -> bool:
+        if self.watchdog_interval is None:
+            return False
+        moment = time.monotonic() if now is None else now
+        if self._last_ping is not None and moment - self._last_ping < self.watchdog_interval / 2:
+            return False
+        self._last_ping = moment
+        self._send("WATCHDOG=1")
+        return True
+
+
+def service_notifier() -> Any:
+    """``kiosk.service.Notifier.from_environment()`` when the build has it, else a minimal one."""
+    try:
+        service = importlib.import_module("kiosk.service")
+        return service.Notifier.from_environment()
+    except (ImportError, AttributeError):
+        return _InlineNotifier()
+
+
+@dataclass
+class RunOptions:
+    """How to run: the display, the clock, frames saved, when to stop."""
+
+    headless: bool = False
+    windowed: bool = False
+    frames_out: Path | None = None
+    exit_after: float | None = None
+    #: Headless replay: a simulated clock, as fast as possible and deterministic.
+    simulated: bool = False
+    stats: bool = False
+
+
+def run_application(
+    config: KioskConfig,
+    options: RunOptions,
+    plan: InputPlan | None,
+    *,
+    wrap: Callable[[Application], Application] | None = None,
+    before_tick: Callable[[float, SampleQueue], object] | None = None,
+    notifier: Any = None,
+    application: Callable[[KioskConfig, tuple[int, int], float], Application] | None = None,
+) -> LoopResult:
+    """Run the kiosk loop until it stops; the :class:`~kiosk.app.loop.LoopResult`.
+
+    ``plan`` is the pen input (None: none at all, as in replay); ``wrap``
+    wraps the application (the replay director); ``before_tick(now, queue)``
+    runs before each tick (a replay feeding the simulated clock).
+    """
+    surface_size = (config.display.width, config.display.height)
+    start_pygame(options.headless)
+    display = WindowDisplay(
+        surface_size,
+        fullscreen=config.display.fullscreen and not options.windowed,
+        headless=options.headless,
+    )
+    queue = SampleQueue(config.loop.queue_size)
+    start_time = 0.0
+    build = application or make_application
+    app: Application = build(config, surface_size, start_time)
+    if wrap is not None:
+        app = wrap(app)
+
+    if options.simulated:
+        simulated = SimulatedClock()
+        clock: Callable[[], float] = simulated
+        sleep: Callable[[float], None] = simulated.sleep
+    else:
+        clock, sleep = time.perf_counter, time.sleep
+    frame_rate = config.loop.frame_rate_cap or (
+        config.animation.fps if options.headless else _refresh_rate()
+    )
+
+    hooks = LoopHooks()
+    if notifier is not None:
+        hooks.on_first_frame = notifier.ready
+        # The watchdog wants a real clock even when the loop runs on a simulated one.
+        hooks.on_iteration = lambda _now: notifier.watchdog(time.monotonic())
+    if before_tick is not None:
+        hooks.before_tick = lambda now: before_tick(now, queue)
+
+    pointer = None
+    pointer_enabled = _never
+    if plan is not None and plan.pointer:
+        pointer = PointerInput(surface_size)
+        pointer_enabled = plan.pointer_enabled
+
+    frames_out = FrameWriter(options.frames_out) if options.frames_out is not None else None
+    loop = FixedRateLoop(
+        app,
+        queue,
+        display,
+        tick_rate=config.loop.tick_rate,
+        max_catch_up_ticks=config.loop.max_catch_up_ticks,
+        frame_rate=frame_rate,
+        clock=clock,
+        sleep=sleep,
+        pointer=pointer,
+        pointer_enabled=pointer_enabled,
+        hooks=hooks,
+        frames_out=frames_out,
+        start_time=start_time,
+    )
+    if plan is not None:
+        log.info("input: %s", plan.description)
+        plan.start(queue)
+    try:
+        with stop_on_signals(loop):
+            result = loop.run(exit_after=options.exit_after)
+    finally:
+        if plan is not None:
+            plan.stop()
+        display.close()
+    log.info("loop stopped: %s", result.reason)
+    return result
+
+
+def _never() -> bool:
+    return False
+
+
+def _refresh_rate() -> float:
+    try:
+        rate = float(pygame.display.get_current_refresh_rate())
+    except (pygame.error, AttributeError):
+        rate = 0.0
+    return rate if rate > 0 else 60.0
