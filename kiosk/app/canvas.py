@@ -13,6 +13,7 @@ It holds no pen logic: callers say when a stroke begins and ends.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -61,6 +62,8 @@ class Canvas:
         self.layer.fill(background)
         self.strokes: list[CanvasStroke] = []
         self._current: CanvasStroke | None = None
+        #: Layer areas changed since the last :meth:`render_changes` (None: all of it).
+        self._dirty: list[pygame.Rect] | None = None
 
     @property
     def drawing(self) -> bool:
@@ -89,6 +92,7 @@ class Canvas:
         self.strokes.clear()
         self._current = None
         self.layer.fill(self.background)
+        self._dirty = None
 
     def flush(self) -> int:
         """Draw every point added since the last flush onto the layer; how many were new."""
@@ -99,18 +103,45 @@ class Canvas:
                 continue
             # Start one point back so the new piece joins the part already drawn.
             first = max(0, stroke.drawn - 1)
+            points = np.asarray(stroke.points[first:], dtype=np.float64)
             draw_stroke(
                 self.layer,
-                np.asarray(stroke.points[first:], dtype=np.float64),
+                points,
                 np.asarray(stroke.pressure[first:], dtype=np.float64),
                 stroke.color,
                 stroke.width,
             )
+            if self._dirty is not None:
+                # Radius plus the anti-aliased rim and pygame's whole-pixel rounding.
+                margin = stroke.width / 2 + 3
+                low = np.floor(points.min(axis=0) - margin)
+                high = np.ceil(points.max(axis=0) + margin)
+                self._dirty.append(
+                    pygame.Rect(int(low[0]), int(low[1]), *(int(v) for v in high - low))
+                )
             new_points += total - stroke.drawn
             stroke.drawn = total
         return new_points
 
     def render(self, surface: pygame.Surface) -> None:
-        """Flush, then show the layer on ``surface`` (same size, top-left aligned)."""
+        """Flush, then show the whole layer on ``surface`` (same size, top-left aligned)."""
         self.flush()
         surface.blit(self.layer, (0, 0))
+        self._dirty = []
+
+    def render_changes(self, surface: pygame.Surface, also: Sequence[pygame.Rect] = ()) -> None:
+        """Flush, then copy only what changed since the last render onto ``surface``.
+
+        For a ``surface`` that keeps its pixels between frames (pygame's
+        display surface does) and showed this layer last time; ``also`` names
+        more areas to restore from the layer (where an overlay was drawn).
+        A full-surface blit is what a frame otherwise costs (about 1 ms at
+        1920x1080); the new segments of a frame cover a few hundred pixels.
+        """
+        if self._dirty is None:
+            self.render(surface)
+            return
+        self.flush()
+        for area in [*self._dirty, *also]:
+            surface.blit(self.layer, area, area)
+        self._dirty = []

@@ -47,6 +47,10 @@ class DrawingApp:
         self._hover: tuple[float, float] | None = None
         self._play_at: float | None = None
         self._play_requested = False
+        # The surface the last frame went to and where the hover ring was drawn on it:
+        # a display surface keeps its pixels, so the next frame only repairs changes.
+        self._shown_on: pygame.Surface | None = None
+        self._ring_area: pygame.Rect | None = None
 
     # Application protocol ------------------------------------------------
 
@@ -84,10 +88,17 @@ class DrawingApp:
             self._play_at = now
 
     def render(self, surface: pygame.Surface) -> None:
-        self.canvas.render(surface)
+        if surface is self._shown_on and surface.get_size() == self.canvas.size:
+            self.canvas.render_changes(surface, [self._ring_area] if self._ring_area else [])
+        else:
+            self.canvas.render(surface)
+        self._shown_on = surface
+        self._ring_area = None
         if self._hover is not None:
             radius = max(3.0, self.canvas.stroke_width)
-            pygame.draw.circle(surface, _HOVER_RING, self._hover, radius, width=1)
+            self._ring_area = pygame.draw.circle(
+                surface, _HOVER_RING, self._hover, radius, width=1
+            ).inflate(4, 4)
 
     @property
     def finished(self) -> bool:
