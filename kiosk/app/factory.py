@@ -9,6 +9,7 @@ in every build. Both are constructed the same way here and nowhere else.
 from __future__ import annotations
 
 import importlib
+import inspect
 import logging
 from pathlib import Path
 from typing import Any
@@ -30,25 +31,37 @@ def make_application(
     notifier: Any = None,
     gallery: Any = None,
     session_dir: Path | None = None,
+    finish_after_play: bool = False,
+    source: str = "",
     prefer_simple: bool = False,
 ) -> Application:
     """The kiosk application for ``config`` on a ``surface_size`` surface, at simulated ``now``.
 
+    ``finish_after_play`` makes the application report ``finished`` once an
+    animation has played through (replays); ``source`` names the pen device;
     ``prefer_simple`` forces the :class:`DrawingApp` (tests, benchmarks).
     """
     if not prefer_simple:
         try:
             visit = importlib.import_module("kiosk.app.visit")
-        except ImportError as error:
-            log.info("the kiosk screens are not available (%s); running the drawing canvas", error)
+        except ModuleNotFoundError as error:
+            if error.name != "kiosk.app.visit":
+                raise
+            log.info("the kiosk screens are not part of this build; running the drawing canvas")
         else:
-            kiosk_app = visit.KioskApp(
+            options: dict[str, Any] = {
+                "now": now,
+                "notifier": notifier,
+                "gallery": gallery,
+                "session_dir": session_dir,
+                "finish_after_play": finish_after_play,
+                "source": source,
+            }
+            accepted = inspect.signature(visit.KioskApp).parameters
+            kiosk_app: Application = visit.KioskApp(
                 config,
                 surface_size,
-                now=now,
-                notifier=notifier,
-                gallery=gallery,
-                session_dir=session_dir,
+                **{key: value for key, value in options.items() if key in accepted},
             )
             return kiosk_app
     return DrawingApp(config, surface_size, now=now)

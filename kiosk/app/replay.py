@@ -1,10 +1,11 @@
 """Captured input replayed through the real loop as a fake pen device.
 
-Reading: :func:`load_samples` turns a file into pen samples: a session
-recording (``.jsonl``) keeps its recorded samples (hover included) when the
-session reader offers them; every other drawing file (InkML, device
-recordings) becomes strokes via :func:`kiosk.files.drawing.read_drawing`, and
-:func:`samples_from_strokes` turns those into pen-down, moves and pen-up.
+Reading: :func:`load_parts` turns a file into pen samples: a session
+recording (``.jsonl``) keeps its recorded samples (hover included), split
+into its character and motion phases when it has both; every other drawing
+file (InkML, device recordings) becomes strokes via
+:func:`kiosk.files.drawing.read_drawing`, and :func:`samples_from_strokes`
+turns those into pen-down, moves and pen-up.
 
 Playing: a :class:`ReplayFeed` holds one or two *parts* (the character, then
 the motion doodle) and puts their samples into the loop's
@@ -46,6 +47,7 @@ from kiosk.strokes import Stroke
 __all__ = [
     "ReplayDirector",
     "ReplayFeed",
+    "load_parts",
     "load_samples",
     "samples_from_strokes",
 ]
@@ -112,27 +114,47 @@ def samples_from_strokes(strokes: Sequence[Stroke], *, source: str = "replay") -
 
 def load_samples(path: Path, *, source: str | None = None) -> list[PenSample]:
     """The pen samples of a drawing file, times from 0; ``UnusableInput`` if it has none."""
+    parts = load_parts(path, source=source)
+    if len(parts) == 1:
+        return parts[0]
+    # A session with several phases read as one drawing: lay them end to end.
+    joined: list[PenSample] = []
+    for part in parts:
+        offset = joined[-1].time + _STROKE_GAP if joined else 0.0
+        joined.extend(replace(sample, time=sample.time + offset) for sample in part)
+    return joined
+
+
+def load_parts(path: Path, *, source: str | None = None) -> list[list[PenSample]]:
+    """The file's samples as replay parts, each with times from 0.
+
+    A session recording whose header says its samples are in surface pixels
+    keeps every recorded sample (hover too); if it marks ``character`` and
+    ``motion`` phases those become two parts, so one session file replays a
+    whole visit. Everything else is one part made from its strokes.
+    """
     name = source or f"replay:{path.name}"
     if not path.is_file():
         raise UnusableInput(f"{path}: no such file")
-    samples: list[PenSample] | None = None
+    parts: list[list[PenSample]] | None = None
     if path.suffix.lower() == ".jsonl":
-        samples = _session_samples(path, name)
-    if samples is None:
+        parts = _session_parts(path, name)
+    if parts is None:
         try:
             from kiosk.files.drawing import read_drawing
 
             strokes = read_drawing(path)
         except NotImplementedError as error:
             raise UnusableInput(f"{path}: reading this kind of file is not built yet") from error
-        samples = samples_from_strokes(strokes, source=name)
-    if not any(sample.tip_down for sample in samples):
+        parts = [samples_from_strokes(strokes, source=name)]
+    parts = [part for part in parts if part]
+    if not parts or not any(sample.tip_down for part in parts for sample in part):
         raise UnusableInput(f"{path}: no strokes to replay")
-    return samples
+    return parts
 
 
-def _session_samples(path: Path, source: str) -> list[PenSample] | None:
-    """The recorded samples of a session file, or None when the reader gives only strokes."""
+def _session_parts(path: Path, source: str) -> list[list[PenSample]] | None:
+    """The recorded samples of a session file by phase, or None to read it as strokes."""
     try:
         from kiosk.files import session
     except ImportError:
@@ -141,16 +163,26 @@ def _session_samples(path: Path, source: str) -> list[PenSample] | None:
     if reader is None:
         return None
     try:
-        result = reader(path)
+        recorded = reader(path)
     except NotImplementedError:
         return None
-    recorded = getattr(result, "samples", result)
-    if not isinstance(recorded, list | tuple) or not recorded:
+    header = getattr(recorded, "header", {})
+    samples = getattr(recorded, "samples", None)
+    if not isinstance(samples, list) or not samples:
         return None
-    if not all(isinstance(sample, PenSample) for sample in recorded):
-        return None
-    origin = recorded[0].time - _LEAD_IN
-    return [replace(sample, time=sample.time - origin, source=source) for sample in recorded]
+    if isinstance(header, dict) and header.get("units", "surface") != "surface":
+        return None  # device units: read_drawing maps them onto the surface
+    names = [name for _, name in getattr(recorded, "phases", [])]
+    if "character" in names and "motion" in names:
+        parts = [recorded.samples_in("character"), recorded.samples_in("motion")]
+    else:
+        parts = [list(samples)]
+    return [_from_zero(part, source) for part in parts if part]
+
+
+def _from_zero(samples: Sequence[PenSample], source: str) -> list[PenSample]:
+    origin = samples[0].time - _LEAD_IN
+    return [replace(sample, time=sample.time - origin, source=source) for sample in samples]
 
 
 class ReplayFeed:

@@ -167,8 +167,10 @@ def run_application(
     )
     queue = SampleQueue(config.loop.queue_size)
     start_time = 0.0
-    build = application or make_application
-    app: Application = build(config, surface_size, start_time)
+    if application is not None:
+        app: Application = application(config, surface_size, start_time)
+    else:
+        app = make_application(config, surface_size, start_time, notifier=notifier)
     if wrap is not None:
         app = wrap(app)
 

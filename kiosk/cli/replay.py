@@ -15,8 +15,10 @@ from pathlib import Path
 from typing import Any
 
 from kiosk.app.application import Application
-from kiosk.app.replay import ReplayDirector, ReplayFeed, load_samples
+from kiosk.app.factory import make_application
+from kiosk.app.replay import ReplayDirector, ReplayFeed, load_parts, load_samples
 from kiosk.app.runner import RunOptions, load_kiosk_config, run_application
+from kiosk.config import KioskConfig
 
 #: Seconds the director waits after the last sample of a part before the next phase.
 _PAUSE = 0.5
@@ -32,6 +34,12 @@ def _speed(text: str) -> float:
     if not 0 < value < float("inf"):
         raise argparse.ArgumentTypeError(f"must be a positive number: {text!r}")
     return value
+
+
+def _replayed_application(
+    config: KioskConfig, surface_size: tuple[int, int], now: float
+) -> Application:
+    return make_application(config, surface_size, now, finish_after_play=True, source="replay")
 
 
 def register(sub: Any) -> None:
@@ -54,12 +62,13 @@ def register(sub: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     config = load_kiosk_config(args.config, {"display.fullscreen": False})
-    parts = [load_samples(args.cat)]
     if args.doodle is not None:
-        parts.append(load_samples(args.doodle))
+        parts = [load_samples(args.cat), load_samples(args.doodle)]
+    else:
+        parts = load_parts(args.cat)  # a whole-visit session gives both phases
     feed = ReplayFeed(parts, speed=args.speed, name="replay")
     animation_length = 0.0
-    if args.doodle is not None:
+    if len(parts) > 1:
         animation_length = feed.part_duration(1) / config.animation.speed * config.animation.loops
     play_timeout = animation_length + _MARGIN
     headless = bool(args.headless)
@@ -91,12 +100,15 @@ def run(args: argparse.Namespace) -> int:
             None,
             wrap=direct,
             before_tick=lambda now, queue: feed.feed_until(now, queue.put),
+            application=_replayed_application,
         )
     else:
         from kiosk.app.inputs import InputPlan
 
         plan = InputPlan(description="replay", sources=[feed], pointer=False)
-        result = run_application(config, options, plan, wrap=direct)
+        result = run_application(
+            config, options, plan, wrap=direct, application=_replayed_application
+        )
     if args.stats:
         print(result.stats.format())
     return 0
