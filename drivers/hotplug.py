@@ -1,8 +1,8 @@
 """Hot-plug: keep the best pen input running, fall back to the mouse, switch back.
 
-:class:`HotplugInput` owns the current :class:`~drivers.source.PenSource`.
-Each :meth:`HotplugInput.poll` (from the loop every tick, or from the
-monitor thread that :meth:`HotplugInput.start` can run) checks it:
+:class:`HotplugInput` is a :class:`~drivers.source.PenSource` that owns the
+current device's source. Each :meth:`HotplugInput.poll` (from its monitor
+thread, every 0.1 s by default, or from the caller) checks it:
 
 * the device went away (``alive`` False, or it raised
   :class:`~drivers.source.SourceGone`): if the pen was down, a pen-up is
@@ -30,11 +30,12 @@ import time
 from collections import deque
 from collections.abc import Callable, Sequence
 from dataclasses import replace
+from typing import Any
 
 from drivers.sample import PenSample
 from drivers.source import DeviceCandidate, PenSource, SampleSink, SourceGone
 
-__all__ = ["NOTICE_CONNECTED", "NOTICE_UNPLUGGED", "HotplugInput", "hotplug_input"]
+__all__ = ["NOTICE_CONNECTED", "NOTICE_UNPLUGGED", "HotplugInput"]
 
 log = logging.getLogger(__name__)
 
@@ -43,31 +44,55 @@ NOTICE_CONNECTED = "Tablet connected: {name}"
 
 
 class HotplugInput:
-    """The current pen source, with fallback and return (see the module docstring).
+    """The current pen source, with fallback and return; itself a :class:`PenSource`.
 
-    ``discover`` returns the candidates best first (normally
-    :func:`drivers.selection.discover` with the configuration bound);
-    candidates of kind ``mouse`` are skipped, since ``fallback`` makes the
-    mouse source. ``put`` receives every sample (the loop's queue);
+    Built from the kiosk configuration: ``config`` is duck-typed (its
+    ``input``, ``tablet`` and ``display`` sections, as in
+    ``kiosk.config.KioskConfig``; this module does not import ``kiosk``) and
+    ``surface_size`` the drawing surface (default: the display size). Or
+    pass ``discover`` (candidates best first) and leave ``config`` None.
+    Candidates of kind ``mouse`` are skipped: ``fallback`` makes the mouse
+    source (default :class:`drivers.selection.PointerSource`).
+
+    :meth:`start` takes the sink every sample goes to (the loop's queue) and
+    by default runs a monitor thread that calls :meth:`poll` every
+    ``monitor_interval`` seconds; with ``monitor=False`` the caller polls.
     ``on_notice`` is called with each notice as well as queuing it.
     """
 
     def __init__(
         self,
-        discover: Callable[[], list[DeviceCandidate]],
-        put: SampleSink,
+        config: Any,
+        surface_size: tuple[float, float] | None,
         *,
-        fallback: Callable[[], PenSource],
-        rescan_interval: float = 0.5,
+        discover: Callable[[], list[DeviceCandidate]] | None = None,
+        fallback: Callable[[], PenSource] | None = None,
+        rescan_interval: float | None = None,
         clock: Callable[[], float] = time.monotonic,
         on_notice: Callable[[str], None] | None = None,
+        monitor: bool = True,
+        monitor_interval: float = 0.1,
     ) -> None:
+        if discover is None:
+            if config is None:
+                raise ValueError("HotplugInput needs the configuration or a discover function")
+            discover = _discover_from_config(config, surface_size)
+        if rescan_interval is None:
+            rescan_interval = float(
+                getattr(getattr(config, "input", None), "hotplug_interval", 0.5)
+            )
+        if fallback is None:
+            from drivers.selection import PointerSource
+
+            fallback = PointerSource
         self._discover = discover
-        self._put = put
+        self._put: SampleSink = _discard
         self._fallback_factory = fallback
         self.rescan_interval = rescan_interval
         self._clock = clock
         self._on_notice = on_notice
+        self._use_monitor = monitor
+        self._monitor_interval = monitor_interval
         self.notices: deque[str] = deque(maxlen=32)
         self._lock = threading.RLock()
         self._sample_lock = threading.Lock()
@@ -78,8 +103,19 @@ class HotplugInput:
         self._last_scan: float | None = None
         self._monitor: threading.Thread | None = None
         self._stopping = threading.Event()
+        self._started = False
 
     # --- state -----------------------------------------------------------------
+
+    @property
+    def name(self) -> str:
+        source = self._source
+        return f"hot-plug: {source.name if source is not None else 'not started'}"
+
+    @property
+    def alive(self) -> bool:
+        """True from :meth:`start` to :meth:`stop`: there is always the fallback."""
+        return self._started and not self._stopping.is_set()
 
     @property
     def source(self) -> PenSource | None:
@@ -94,6 +130,11 @@ class HotplugInput:
     def on_fallback(self) -> bool:
         return self._on_fallback
 
+    @property
+    def pen_active(self) -> bool:
+        """True while a tablet (not the fallback) is the input."""
+        return self._started and not self._on_fallback
+
     def drain_notices(self) -> list[str]:
         """The notices queued since the last call, oldest first."""
         with self._lock:
@@ -103,15 +144,22 @@ class HotplugInput:
 
     # --- running ---------------------------------------------------------------
 
-    def start(self, monitor: bool = False, monitor_interval: float = 0.1) -> None:
-        """Open the best device (or the fallback); ``monitor`` polls from a thread."""
+    def start(self, put: SampleSink) -> None:
+        """Open the best device (or the fallback); samples go to ``put``."""
+        if self._started:
+            raise RuntimeError("HotplugInput is already started")
+        self._put = put
+        self._started = True
         with self._lock:
             if not self._try_devices(announce=False):
                 self._use_fallback()
             self._last_scan = self._clock()
-        if monitor:
+        if self._use_monitor:
             self._monitor = threading.Thread(
-                target=self._monitor_loop, args=(monitor_interval,), name="hotplug", daemon=True
+                target=self._monitor_loop,
+                args=(self._monitor_interval,),
+                name="hotplug",
+                daemon=True,
             )
             self._monitor.start()
 
@@ -252,45 +300,34 @@ def _quiet_stop(source: PenSource) -> None:
         log.debug("stopping %s: %s", source.name, error)
 
 
-def hotplug_input(
-    put: SampleSink,
-    *,
-    fallback: Callable[[], PenSource],
-    surface: tuple[float, float],
-    preference: Sequence[str] = ("profiled-hid", "evdev", "generic-hid", "serial", "mouse"),
-    serial_ports: Sequence[str] = (),
-    hid_backend: str = "hidraw",
-    rescan_interval: float = 0.5,
-    area: Sequence[float] = (0.0, 0.0, 1.0, 1.0),
-    rotation: int = 0,
-    keep_aspect: bool = True,
-    pressure_gamma: float = 1.0,
-    tip_threshold: float = 0.02,
-    on_notice: Callable[[str], None] | None = None,
-) -> HotplugInput:
-    """A :class:`HotplugInput` over the built-in discoverers, from the configuration's numbers.
-
-    The keywords are ``InputSettings`` (preference, serial_ports,
-    hid_backend, hotplug_interval as ``rescan_interval``, pressure_gamma,
-    tip_threshold), ``TabletSettings`` (area, rotation, keep_aspect) and the
-    display size (``surface``). Call :meth:`HotplugInput.start` to begin.
-    """
+def _discover_from_config(
+    config: Any, surface_size: tuple[float, float] | None
+) -> Callable[[], list[DeviceCandidate]]:
+    """Discovery over the built-in discoverers, from a ``KioskConfig``-like object."""
     from drivers.mapping import mapping_factory
-    from drivers.selection import default_discoverers, discover
+    from drivers.selection import DEFAULT_PREFERENCE, default_discoverers, discover
 
+    inputs, tablet = config.input, config.tablet
+    if surface_size is None:
+        surface_size = (config.display.width, config.display.height)
     mapping = mapping_factory(
-        surface,
-        area=area,
-        rotation=rotation,
-        keep_aspect=keep_aspect,
-        pressure_gamma=pressure_gamma,
-        tip_threshold=tip_threshold,
+        surface_size,
+        area=tablet.area,
+        rotation=tablet.rotation,
+        keep_aspect=tablet.keep_aspect,
+        pressure_gamma=inputs.pressure_gamma,
+        tip_threshold=inputs.tip_threshold,
     )
-    discoverers = default_discoverers(mapping, serial_ports, hid_backend=hid_backend)
+    preference: Sequence[str] = getattr(inputs, "preference", DEFAULT_PREFERENCE)
+    discoverers = default_discoverers(
+        mapping, tuple(inputs.serial_ports), hid_backend=getattr(inputs, "hid_backend", "hidraw")
+    )
 
     def find() -> list[DeviceCandidate]:
         return discover(preference, mapping=mapping, discoverers=discoverers)
 
-    return HotplugInput(
-        find, put, fallback=fallback, rescan_interval=rescan_interval, on_notice=on_notice
-    )
+    return find
+
+
+def _discard(sample: PenSample) -> None:
+    """The sink before :meth:`HotplugInput.start`."""

@@ -10,7 +10,9 @@ preference puts it earlier) so the kiosk always has an input. Within a kind
 the discoverer's order is kept. A discoverer that fails is logged and
 skipped: discovery never stops the kiosk.
 
-:func:`choose` picks the first candidate that opens. The mouse candidate's
+:func:`choose` names the best candidate; :func:`open_first` opens the first
+that opens; :func:`open_named` opens an explicit ``evdev:PATH`` or
+``serial:PORT``. The mouse candidate's
 source is the loop's pointer input; here it is whatever the caller's
 ``mouse`` factory makes, :class:`PointerSource` by default.
 
@@ -34,6 +36,7 @@ __all__ = [
     "choose",
     "default_discoverers",
     "discover",
+    "open_first",
     "open_named",
     "order_candidates",
 ]
@@ -164,6 +167,17 @@ def discover(
 
 
 def choose(
+    candidates: Sequence[DeviceCandidate], preference: Sequence[str] = DEFAULT_PREFERENCE
+) -> DeviceCandidate | None:
+    """The best candidate by ``preference`` (the mouse last), or None for none at all.
+
+    Nothing is opened; :func:`open_first` opens, skipping those that fail.
+    """
+    ordered = order_candidates(candidates, preference)
+    return ordered[0] if ordered else None
+
+
+def open_first(
     candidates: Sequence[DeviceCandidate],
 ) -> tuple[DeviceCandidate, PenSource] | None:
     """Open the first candidate that opens; None when none does.

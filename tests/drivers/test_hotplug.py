@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 from drivers.hotplug import NOTICE_UNPLUGGED, HotplugInput
 from drivers.sample import PenSample
 from drivers.selection import PointerSource
@@ -65,13 +67,16 @@ def make(world: World) -> tuple[HotplugInput, list[PenSample], list[PointerSourc
         return pointers[-1]
 
     hotplug = HotplugInput(
-        world.discover,
-        samples.append,
+        None,
+        None,
+        discover=world.discover,
         fallback=fallback,
         rescan_interval=0.5,
         clock=world.clock,
         on_notice=shown.append,
+        monitor=False,
     )
+    hotplug.start(samples.append)
     return hotplug, samples, pointers, shown
 
 
@@ -80,7 +85,6 @@ def test_unplug_mid_stroke_falls_back_with_pen_up_and_returns() -> None:
     tablet = FakeTablet()
     world.present.append(tablet)
     hotplug, samples, pointers, shown = make(world)
-    hotplug.start()
     assert hotplug.source is tablet and not hotplug.on_fallback
     assert hotplug.candidate is not None and hotplug.candidate.name == "Fake Tablet"
 
@@ -127,7 +131,6 @@ def test_unplug_mid_stroke_falls_back_with_pen_up_and_returns() -> None:
 def test_no_tablet_at_start_uses_the_mouse_then_picks_up_a_new_one() -> None:
     world = World()
     hotplug, _, pointers, shown = make(world)
-    hotplug.start()
     assert hotplug.on_fallback and len(pointers) == 1
     assert shown == []  # nothing to announce at start
     world.present.append(FakeTablet("Late Tablet"))
@@ -141,7 +144,6 @@ def test_source_gone_exception_counts_as_unplugged() -> None:
     tablet = FakeTablet()
     world.present.append(tablet)
     hotplug, _, _, _ = make(world)
-    hotplug.start()
     tablet.raise_gone = True
     tablet.plugged = False
     hotplug.poll()
@@ -158,7 +160,6 @@ def test_a_device_that_fails_to_start_is_skipped_for_the_next() -> None:
     good = FakeTablet("Good")
     world.present = [BrokenTablet("Broken"), good]
     hotplug, _, pointers, _ = make(world)
-    hotplug.start()
     assert hotplug.source is good
     assert pointers == []
 
@@ -166,7 +167,6 @@ def test_a_device_that_fails_to_start_is_skipped_for_the_next() -> None:
 def test_a_device_that_fails_to_start_while_on_fallback_keeps_the_mouse() -> None:
     world = World()
     hotplug, _, pointers, _ = make(world)
-    hotplug.start()
     world.present = [BrokenTablet("Broken")]
     world.now = 1.0
     hotplug.poll()
@@ -180,28 +180,51 @@ def test_monitor_thread_polls() -> None:
     world = World()
     tablet = FakeTablet()
     world.present.append(tablet)
-    hotplug, _, _, _ = make(world)
-    hotplug.start(monitor=True, monitor_interval=0.01)
+    hotplug = HotplugInput(
+        None, None, discover=world.discover, monitor_interval=0.01, clock=world.clock
+    )
+    samples: list[PenSample] = []
+    hotplug.start(samples.append)
     try:
+        assert hotplug.alive and hotplug.pen_active and "Fake Tablet" in hotplug.name
         tablet.plugged = False
         deadline = time.monotonic() + 5.0
         while not hotplug.on_fallback and time.monotonic() < deadline:
             time.sleep(0.005)
-        assert hotplug.on_fallback
+        assert hotplug.on_fallback and not hotplug.pen_active
+        assert isinstance(hotplug.source, PointerSource)  # the default fallback
     finally:
         hotplug.stop()
+    assert not hotplug.alive
 
 
-def test_hotplug_input_from_settings_starts_on_the_mouse_here() -> None:
-    from drivers.hotplug import hotplug_input
+class Section:
+    def __init__(self, **values: object) -> None:
+        self.__dict__.update(values)
 
-    samples: list[PenSample] = []
-    hotplug = hotplug_input(
-        samples.append, fallback=PointerSource, surface=(800, 600), rotation=180
+
+def test_built_from_a_kiosk_like_configuration() -> None:
+    from drivers.selection import DEFAULT_PREFERENCE
+
+    config = Section(
+        input=Section(
+            preference=DEFAULT_PREFERENCE,
+            serial_ports=(),
+            hid_backend="hidraw",
+            hotplug_interval=0.25,
+            pressure_gamma=1.0,
+            tip_threshold=0.02,
+        ),
+        tablet=Section(area=(0.0, 0.0, 1.0, 1.0), rotation=180, keep_aspect=True),
+        display=Section(width=800, height=600),
     )
-    hotplug.start()
+    hotplug = HotplugInput(config, None, monitor=False)
+    assert hotplug.rescan_interval == 0.25
+    hotplug.start(lambda sample: None)
     try:
         # No tablet is attached to this machine: the mouse it is.
         assert hotplug.on_fallback and isinstance(hotplug.source, PointerSource)
     finally:
         hotplug.stop()
+    with pytest.raises(ValueError):
+        HotplugInput(None, None)

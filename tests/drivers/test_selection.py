@@ -10,6 +10,7 @@ from drivers.selection import (
     PointerSource,
     choose,
     discover,
+    open_first,
     order_candidates,
 )
 from drivers.source import DeviceCandidate, PenSource
@@ -67,10 +68,15 @@ def test_a_failing_discoverer_does_not_hide_the_others() -> None:
     assert [c.name for c in found] == ["wacom-evdev", "Mouse or touch screen"]
 
 
-def test_choose_skips_candidates_that_do_not_open() -> None:
-    result = choose([candidate("evdev", "busy", fails=True), candidate("serial", "ok")])
+def test_choose_names_the_best_and_open_first_skips_failures() -> None:
+    best = choose(FOUND)
+    assert best is not None and best.name == "intuos"
+    best_serial = choose(FOUND, ("serial", "evdev"))
+    assert best_serial is not None and best_serial.name == "isdv4"
+    assert choose([]) is None
+    result = open_first([candidate("evdev", "busy", fails=True), candidate("serial", "ok")])
     assert result is not None and result[0].name == "ok"
-    assert choose([candidate("evdev", "busy", fails=True)]) is None
+    assert open_first([candidate("evdev", "busy", fails=True)]) is None
 
 
 def test_mouse_factory_is_used_and_pointer_source_forwards() -> None:
