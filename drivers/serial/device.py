@@ -353,11 +353,18 @@ class SerialPenSource:
                 now = time.monotonic()
                 if data:
                     last_byte = now
-                    if probe_sent is not None:
-                        probe_sent = None
-                        if self.tablet.protocol == "isdv4":
-                            port.write(isdv4.COMMAND_START)
+                    query = getattr(decoder, "query", None)
                     frames: list[RawPenFrame] = decoder.feed(data, now)
+                    if probe_sent is not None:
+                        # ISDV4 was stopped for the query: restart it on the
+                        # reply, or, should the reply be lost while packets
+                        # still flow, once the wait is over.
+                        replied = getattr(decoder, "query", None) is not query
+                        if self.tablet.protocol != "isdv4":
+                            probe_sent = None
+                        elif replied or now - probe_sent >= self.silence_timeout:
+                            probe_sent = None
+                            port.write(isdv4.COMMAND_START)
                     self.frames_read += len(frames)
                     for frame in frames:
                         put(mapping.to_sample(frame, source))

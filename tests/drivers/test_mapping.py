@@ -256,3 +256,14 @@ def test_mapping_factory_builds_per_device_and_checks_early() -> None:
     assert mapping.pressure.gamma == 2.0
     with pytest.raises(ValueError):
         mapping_factory((800, 600), rotation=45)
+
+
+@settings(max_examples=150, deadline=None)
+@given(mappings(), st.floats(-1e6, 1e6), st.floats(-1e6, 1e6))
+def test_every_point_lands_inside_the_letterbox(
+    mapping: SurfaceMapping, x: float, y: float
+) -> None:
+    px, py = mapping.map(x, y)
+    box_left, box_top, box_width, box_height = mapping.letterbox
+    assert box_left - 1e-6 <= px <= box_left + box_width + 1e-6
+    assert box_top - 1e-6 <= py <= box_top + box_height + 1e-6
