@@ -13,4 +13,10 @@ Layout (data flows one way, top to bottom):
 The pure packages import numpy and scipy only: no pygame, no files, no clocks.
 """
 
+import os as _os
+
+# pygame prints a banner on stdout when imported; command output must stay clean.
+_os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+
+
 __version__ = "0.1.0"

@@ -69,7 +69,7 @@ class StrokeFeeder(Protocol):
 class SessionRecorder(Protocol):
     def sample(self, sample: PenSample) -> None: ...
 
-    def phase(self, name: str) -> None: ...
+    def phase(self, name: str, t: float) -> None: ...
 
     def close(self) -> None: ...
 
@@ -160,8 +160,8 @@ class _JsonlSession:
         if not sample.tip_down:
             self._file.flush()
 
-    def phase(self, name: str) -> None:
-        self._write({"phase": name})
+    def phase(self, name: str, t: float) -> None:
+        self._write({"phase": name, "t": t})
         self._file.flush()
 
     def close(self) -> None:
@@ -339,8 +339,9 @@ class Pipeline:
 def _as_progress(value: Any, stroke_count: int) -> Progress:
     if isinstance(value, Progress):
         return value
-    parts = list(getattr(value, "parts", [None] * stroke_count))
-    count = int(getattr(value, "count", sum(p is not None for p in parts)))
+    # kiosk.sketch.progress.SketchProgress names these labels and links.
+    parts = list(getattr(value, "labels", getattr(value, "parts", [None] * stroke_count)))
+    count = int(getattr(value, "links", getattr(value, "count", sum(p is not None for p in parts))))
     missing = list(getattr(value, "missing", ()))
     hint = getattr(value, "hint", None)
     return Progress(

@@ -203,7 +203,7 @@ class KioskApp:
         if self._recorder is not None and phase is not Phase.ATTRACT:
             recorder_phase = {Phase.DRAW: "character", Phase.MOTION: "motion"}.get(phase)
             if recorder_phase is not None:
-                self._guard("recording", self._recorder.phase, recorder_phase)
+                self._guard("recording", self._recorder.phase, recorder_phase, self.now)
 
     def _start_visit(self) -> None:
         self._wipe()
@@ -212,7 +212,7 @@ class KioskApp:
         self._open_recording()
         self._set_phase(Phase.DRAW)
         if self._recorder is not None:
-            self._guard("recording", self._recorder.phase, "character")
+            self._guard("recording", self._recorder.phase, "character", self.now)
 
     def _open_recording(self) -> None:
         path: Path | None = None
