@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -18,11 +17,6 @@ from kiosk.config import SYSTEM_CONFIG
 from tests.drivers.serial.fake_tablet import FakeIsdv4Tablet
 
 pytestmark = pytest.mark.skipif(SYSTEM_CONFIG.is_file(), reason="a system configuration exists")
-
-# pygame prints a banner on stdout when first imported (kiosk.cli imports the
-# run command, which imports pygame), which would break --json output; the
-# CLI should set this itself (reported to the integrator).
-QUIET = {**os.environ, "PYGAME_HIDE_SUPPORT_PROMPT": "1"}
 
 
 def candidate(kind: str, path: str) -> DeviceCandidate:
@@ -51,9 +45,8 @@ def test_selected_device_follows_input_source() -> None:
 
 
 def test_json_lists_a_serial_tablet_and_the_mouse(
-    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
-    monkeypatch.setenv("PYGAME_HIDE_SUPPORT_PROMPT", "1")
     tablet = FakeIsdv4Tablet(
         Isdv4Query(
             x_max=24000, y_max=18000, pressure_max=255, tilt_x_max=0, tilt_y_max=0, version=1
@@ -82,7 +75,6 @@ def test_text_output_and_bad_preference() -> None:
         capture_output=True,
         text=True,
         timeout=60,
-        env=QUIET,
     )
     assert result.returncode == 0, result.stderr
     lines = result.stdout.splitlines()
@@ -94,7 +86,6 @@ def test_text_output_and_bad_preference() -> None:
         capture_output=True,
         text=True,
         timeout=60,
-        env=QUIET,
     )
     assert bad.returncode == 2 and "Traceback" not in bad.stderr
     assert "tablets" in bad.stderr
