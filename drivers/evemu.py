@@ -340,7 +340,7 @@ def _open_evdev(path: str) -> Any:
     try:
         import evdev
     except ImportError as error:
-        raise RuntimeError(
+        raise EvemuError(
             "recording evdev devices needs python-evdev (the 'linux' extra)"
         ) from error
     return evdev.InputDevice(path)
@@ -349,12 +349,17 @@ def _open_evdev(path: str) -> Any:
 def record_evemu(
     device_path: str,
     out_path: str | Path,
-    seconds: float,
+    seconds: float | None = None,
     *,
     open_device: Callable[[str], Any] = _open_evdev,
     clock: Callable[[], float] = time.monotonic,
 ) -> int:
     """Record ``seconds`` of a live evdev device to ``out_path``; returns the events written.
+
+    ``seconds`` None records until interrupted (``KeyboardInterrupt`` passes
+    through after the device is closed; every line written so far is on disk).
+    A missing python-evdev raises :class:`EvemuError`; a missing or
+    unreadable node, :class:`OSError`.
 
     ``open_device`` returns a python-evdev ``InputDevice`` (or a stand-in with
     ``name``, ``info``, ``capabilities(absinfo=True)``, ``fileno()``,
@@ -391,8 +396,11 @@ def record_evemu(
                 absinfo,
                 plain,
             )
-            deadline = clock() + seconds
-            while (remaining := deadline - clock()) > 0:
+            deadline = None if seconds is None else clock() + seconds
+            while True:
+                remaining = 0.1 if deadline is None else deadline - clock()
+                if remaining <= 0:
+                    break
                 ready, _, _ = select.select([device.fileno()], [], [], min(remaining, 0.1))
                 if not ready:
                     continue

@@ -245,3 +245,46 @@ def test_record_evemu_writes_a_readable_recording(tmp_path: Path) -> None:
         (10.0, 500, 250, 0, False),
         (10.25, 500, 250, 300, True),
     ]
+
+
+def test_record_until_interrupted_keeps_what_was_written(tmp_path: Path) -> None:
+    class Interrupted(Exception):
+        """Stands in for Ctrl-C (a real KeyboardInterrupt would stop pytest too)."""
+
+    class InterruptedDevice(FakeEvdevDevice):
+        reads = 0
+
+        def read(self) -> list[SimpleNamespace]:
+            self.reads += 1
+            if self.reads > 1:
+                raise Interrupted
+            events = super().read()
+            os.write(self._write, b"x")  # readable again: the next read interrupts
+            return events
+
+    device = InterruptedDevice(
+        [(5.0, EV_ABS, ABS_X, 1), (5.0, EV_ABS, ABS_Y, 2), (5.0, EV_SYN, 0, 0)]
+    )
+    path = tmp_path / "interrupted.evemu"
+    with pytest.raises(Interrupted):
+        record_evemu("/dev/input/event1", path, None, open_device=lambda _: device)
+    assert device.closed
+    recording = read_evemu_recording(path)
+    assert [(f.x, f.y) for f in recording.frames] == [(1, 2)]
+
+
+def test_record_without_python_evdev_is_a_clear_error(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import builtins
+
+    real_import = builtins.__import__
+
+    def no_evdev(name: str, *args: Any, **kwargs: Any) -> Any:
+        if name == "evdev":
+            raise ImportError("No module named 'evdev'")
+        return real_import(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", no_evdev)
+    with pytest.raises(EvemuError, match="python-evdev"):
+        record_evemu("/dev/input/event1", tmp_path / "x.evemu", 1.0)
