@@ -139,7 +139,6 @@ def decode_trace(text: str, channel_count: int, regular_count: int | None = None
     row: list[float] = []
     pending_order: int | None = None
     position = 0
-    length = len(text)
 
     def close_point() -> None:
         if pending_order is not None:
@@ -155,13 +154,9 @@ def decode_trace(text: str, channel_count: int, regular_count: int | None = None
         rows.append(row.copy())
         row.clear()
 
-    while position < length:
-        match = _TOKEN.match(text, position)
-        if match is None:
-            rest = text[position:].strip()
-            if not rest:
-                break
-            raise _TraceSyntaxError(f"unexpected {rest[:12]!r}")
+    for match in _TOKEN.finditer(text):
+        if match.start() != position:
+            break  # something no token matches lies between the two
         position = match.end()
         kind = match.lastgroup
         token = match.group(kind) if kind else ""
@@ -209,6 +204,9 @@ def decode_trace(text: str, channel_count: int, regular_count: int | None = None
         previous[channel] = current
         known[channel] = True
         row.append(current)
+    rest = text[position:].strip()
+    if rest:
+        raise _TraceSyntaxError(f"unexpected {rest[:12]!r}")
     close_point()
     if not rows:
         return np.empty((0, channel_count))
@@ -220,7 +218,10 @@ def _decode_plain(text: str, channel_count: int) -> np.ndarray | None:
     if _PLAIN.fullmatch(text) is None:
         return None
     # A sign glued to the previous value ("3-5") needs a separator first.
-    spaced = re.sub(r"(?<=[\d.])([-+])", r" \1", text)
+    if "e" in text or "E" in text:
+        spaced = re.sub(r"(?<=[\d.])([-+])", r" \1", text)
+    else:  # no exponents: every sign may take a space before it
+        spaced = text.replace("-", " -").replace("+", " +")
     points = [p for p in spaced.split(",") if p.strip()]
     try:
         values = [p.split() for p in points]
@@ -543,21 +544,30 @@ def _number(value: int, decimals: int) -> str:
     return f"{sign}{whole}.{digits}" if digits else f"{sign}{whole}"
 
 
+def _numbers(values: np.ndarray, decimals: int) -> list[str]:
+    """:func:`_number` over an integer array (the same text, a little faster)."""
+    if decimals == 0:
+        return [str(v) for v in values.tolist()]
+    pattern = f"%.{decimals}f"
+    # Exact to the digit: |value| stays far below 2**53 / 10**decimals here.
+    return [(pattern % v).rstrip("0").rstrip(".") for v in (values / 10**decimals).tolist()]
+
+
 def _trace_text(columns: Sequence[tuple[np.ndarray, int]], encoding: str) -> str:
     """Trace text for channels given as (integer values ``(N,)``, decimals) pairs."""
     count = len(columns[0][0])
-    rendered = [[_number(int(v), d) for v in values] for values, d in columns]
+    rendered = [_numbers(values, d) for values, d in columns]
     if encoding == "explicit" or count < 2:
-        return ", ".join(" ".join(col[i] for col in rendered) for i in range(count))
-    differences = [[_number(int(v), d) for v in np.diff(values)] for values, d in columns]
+        return ", ".join(map(" ".join, zip(*rendered, strict=True)))
+    differences = [_numbers(np.diff(values), d) for values, d in columns]
     points = [" ".join(col[0] for col in rendered)]
     # The first differenced point carries the "'" marks; they stay in force after it.
     points.append("".join("'" + col[0] for col in differences))
-    for i in range(1, count - 1):
-        text = ""
-        for col in differences:
-            value = col[i]
-            text += value if not text or value.startswith("-") else " " + value
+    for values in zip(*(col[1:] for col in differences), strict=True):
+        # A minus sign separates values by itself: "3-5" rather than "3 -5".
+        text = values[0]
+        for value in values[1:]:
+            text += value if value[0] == "-" else " " + value
         points.append(text)
     return ",".join(points)
 

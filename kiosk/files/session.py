@@ -107,8 +107,9 @@ class SessionWriter:
 
     Every line is written when its sample arrives; the file is flushed (and
     with ``fsync=True`` also synced to the disk) at every pen-up (a sample
-    with the tip up after one with it down), at every phase change and on
-    :meth:`close`. Use as a context manager or call :meth:`close`.
+    with the tip up after one with it down), at every phase change, on
+    :meth:`close`, and during a long stroke every ``flush_interval`` seconds
+    of sample time. Use as a context manager or call :meth:`close`.
     """
 
     def __init__(
@@ -119,9 +120,12 @@ class SessionWriter:
         *,
         fsync: bool = False,
         header: dict[str, Any] | None = None,
+        flush_interval: float = 1.0,
     ) -> None:
         self.path = Path(path)
         self.fsync = fsync
+        self.flush_interval = flush_interval
+        self._flushed_at: float | None = None
         try:
             self._file: IO[str] | None = open(  # noqa: SIM115 - closed in close()
                 self.path, "w", encoding="utf-8", newline="\n"
@@ -151,8 +155,11 @@ class SessionWriter:
         self._file.write(line)
         lifted = self._tip_down and not sample.tip_down
         self._tip_down = sample.tip_down
-        if lifted:
+        if self._flushed_at is None:
+            self._flushed_at = sample.time
+        if lifted or sample.time - self._flushed_at >= self.flush_interval:
             self._flush()
+            self._flushed_at = sample.time
 
     def phase(self, name: str, t: float) -> None:
         """Mark the start of phase ``name`` at sample time ``t``; flushes."""
@@ -299,12 +306,24 @@ def read_session(path: str | Path) -> Session:
     samples: list[PenSample] = []
     phases: list[tuple[float, str]] = []
     truncated = False
-    last = len(lines) - 1
-    for number, raw in enumerate(lines[1:], start=2):
-        if not raw.strip():
-            continue
+    numbered = [(n, raw) for n, raw in enumerate(lines[1:], start=2) if raw.strip()]
+    items: list[object] | None = None
+    try:
+        # Whole-file parse first (one call, several times faster); on any fault
+        # fall back to line by line to find the line and to allow a cut-off last line.
+        items = json.loads(
+            b"[" + b",".join(raw for _, raw in numbered) + b"]", parse_constant=_reject_constant
+        )
+    except (ValueError, UnicodeDecodeError):
+        items = None
+    last = len(lines)
+    for index, (number, raw) in enumerate(numbered):
         try:
-            item = json.loads(raw, parse_constant=_reject_constant)
+            item = (
+                items[index]
+                if items is not None
+                else json.loads(raw, parse_constant=_reject_constant)
+            )
             if not isinstance(item, dict):
                 raise ValueError("not an object")
             if "s" in item:
@@ -315,7 +334,7 @@ def read_session(path: str | Path) -> Session:
                     raise ValueError("non-finite time")
                 phases.append((t, str(item["phase"])))
         except (ValueError, TypeError, KeyError, UnicodeDecodeError) as error:
-            if number - 1 == last and not complete_end:
+            if items is None and number == last and not complete_end:
                 truncated = True  # cut off by a crash: everything before it stands
                 break
             raise UnusableInput(f"{path}: line {number}: {error}") from None

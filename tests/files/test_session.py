@@ -247,3 +247,15 @@ def test_writer_killed_mid_session_reads_back_to_the_last_complete_line(tmp_path
     assert session.phases == [(0.0, "character")]
     strokes = session.strokes()
     assert all(len(s) == 25 for s in strokes[:-1])
+
+
+def test_a_long_stroke_is_flushed_every_flush_interval(tmp_path: Path) -> None:
+    path = tmp_path / "s.jsonl"
+    writer = SessionWriter(path, DEVICE, (1920, 1080), flush_interval=0.5)
+    # 2 s of pen-down at 200 Hz with no pen-up at all.
+    for i in range(400):
+        writer.sample(PenSample(i * 0.005, float(i), 0.0, 0.5, True, True))
+    on_disk = len(read_session(path).samples)
+    assert 300 <= on_disk < 400
+    writer.close()
+    assert len(read_session(path).samples) == 400
