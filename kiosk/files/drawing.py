@@ -1,6 +1,8 @@
 """Read any drawing file the contract lists into strokes, choosing the reader by its name.
 
-``.inkml`` -> :mod:`kiosk.files.inkml`; ``.jsonl`` -> :mod:`kiosk.files.session`;
+``.inkml`` -> :mod:`kiosk.files.inkml`; ``.jsonl`` -> :mod:`kiosk.files.session`
+(a session in device units, as ``convert`` makes from a device recording, is
+mapped onto the surface like the recording itself);
 ``.hid`` (hid-recorder) and ``.events`` / ``.ev`` / ``.evemu`` (evemu) ->
 decoded through the driver code (``drivers.hidrecorder`` and
 ``drivers.evemu``, imported only when such a file is read), device units
@@ -14,14 +16,15 @@ This module must not import pygame.
 from __future__ import annotations
 
 import importlib
+from dataclasses import replace
 from pathlib import Path
 
 from drivers.mapping import SurfaceMapping
-from drivers.raw import Recording
+from drivers.raw import AxisRanges, Recording
 from drivers.sample import PenSample
 from kiosk.errors import UnusableInput
 from kiosk.files.inkml import read_inkml
-from kiosk.files.session import read_session
+from kiosk.files.session import Session, read_session
 from kiosk.strokes import Stroke, strokes_from_samples
 
 __all__ = [
@@ -93,6 +96,41 @@ def recording_samples(recording: Recording, surface: tuple[int, int] = SURFACE) 
     return [mapping.to_sample(frame, recording.name) for frame in recording.frames]
 
 
+def _session_strokes(session: Session, phase: str | None) -> list[Stroke]:
+    """A session's strokes on the surface; a device-unit session (converted) is mapped first."""
+    if session.header.get("units", "surface") != "device":
+        return session.strokes(phase)
+    declared = session.header.get("ranges")
+    try:
+        if not isinstance(declared, dict):
+            raise TypeError("no ranges")
+        ranges = AxisRanges(
+            int(declared["x_min"]),
+            int(declared["x_max"]),
+            int(declared["y_min"]),
+            int(declared["y_max"]),
+            int(declared["pressure_max"]),
+            declared.get("width_mm"),
+            declared.get("height_mm"),
+        )
+        mapping = SurfaceMapping(ranges, SURFACE, keep_aspect=True)
+    except (KeyError, TypeError, ValueError):
+        raise UnusableInput(
+            f"{session.name}: a device-unit session needs valid ranges in its header"
+        ) from None
+    segmenter = session.segmenter()
+    strokes = []
+    for sample in session.samples_in(phase):
+        x, y = mapping.map(sample.x, sample.y)
+        stroke = segmenter.feed(replace(sample, x=x, y=y))
+        if stroke is not None:
+            strokes.append(stroke)
+    last = segmenter.flush()
+    if last is not None:
+        strokes.append(last)
+    return strokes
+
+
 def read_drawing(path: str | Path, phase: str | None = None) -> list[Stroke]:
     """The strokes of ``path`` in file order (at least one), or ``UnusableInput``.
 
@@ -110,7 +148,7 @@ def read_drawing(path: str | Path, phase: str | None = None) -> list[Stroke]:
     if suffix == ".inkml":
         strokes = read_inkml(path)
     elif suffix == ".jsonl":
-        strokes = read_session(path).strokes(phase)
+        strokes = _session_strokes(read_session(path), phase)
     else:
         strokes = strokes_from_samples(recording_samples(read_device_recording(path)))
     if not strokes:

@@ -105,6 +105,7 @@ def _header(device: dict[str, Any], surface: tuple[int, int], extra: dict[str, A
 class SessionWriter:
     """Appends a visit's samples and phase marks to a session file as they happen.
 
+    ``device`` describes the pen device (a dict, or just its name).
     Every line is written when its sample arrives; the file is flushed (and
     with ``fsync=True`` also synced to the disk) at every pen-up (a sample
     with the tip up after one with it down), at every phase change, on
@@ -115,7 +116,7 @@ class SessionWriter:
     def __init__(
         self,
         path: str | Path,
-        device: dict[str, Any],
+        device: dict[str, Any] | str,
         surface: tuple[int, int],
         *,
         fsync: bool = False,
@@ -135,7 +136,9 @@ class SessionWriter:
                 f"{self.path}: cannot write the session ({error.strerror or error})"
             ) from None
         self._tip_down = False
-        self._file.write(_header(device, surface, header))
+        self._last_time: float | None = None
+        described = {"name": device} if isinstance(device, str) else device
+        self._file.write(_header(described, surface, header))
         self._flush()
 
     def _flush(self) -> None:
@@ -153,6 +156,7 @@ class SessionWriter:
         if line is None:
             return
         self._file.write(line)
+        self._last_time = sample.time
         lifted = self._tip_down and not sample.tip_down
         self._tip_down = sample.tip_down
         if self._flushed_at is None:
@@ -161,10 +165,15 @@ class SessionWriter:
             self._flush()
             self._flushed_at = sample.time
 
-    def phase(self, name: str, t: float) -> None:
-        """Mark the start of phase ``name`` at sample time ``t``; flushes."""
+    def phase(self, name: str, t: float | None = None) -> None:
+        """Mark the start of phase ``name`` at sample time ``t``; flushes.
+
+        Without ``t``: the time of the last sample written (0 before any).
+        """
         if self._file is None:
             raise ValueError("the session is closed")
+        if t is None:
+            t = self._last_time if self._last_time is not None else 0.0
         self._file.write(json.dumps({"phase": name, "t": round(float(t), 6)}) + "\n")
         self._flush()
 

@@ -108,3 +108,31 @@ def test_broken_device_recording_is_unusable(shared_data: Path, tmp_path: Path) 
     with pytest.raises(UnusableInput) as caught:
         read_drawing(path)
     assert str(path) in str(caught.value)
+
+
+def test_a_device_unit_session_lands_where_its_recording_does(
+    shared_data: Path, tmp_path: Path
+) -> None:
+    import subprocess
+    import sys
+
+    source = shared_data / "hid" / "n-trig_1b96_1000.hid"
+    converted = tmp_path / "ntrig.jsonl"
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "kiosk",
+            "convert",
+            str(source),
+            "--to",
+            "jsonl",
+            "-o",
+            str(converted),
+        ],
+        check=True,
+    )
+    direct, via_session = read_drawing(source), read_drawing(converted)
+    assert len(direct) == len(via_session)
+    for a, b in zip(direct, via_session, strict=True):
+        np.testing.assert_allclose(a.points, b.points, atol=0.01)

@@ -259,3 +259,17 @@ def test_a_long_stroke_is_flushed_every_flush_interval(tmp_path: Path) -> None:
     assert 300 <= on_disk < 400
     writer.close()
     assert len(read_session(path).samples) == 400
+
+
+def test_phase_without_a_time_takes_the_last_samples_and_device_may_be_a_name(
+    tmp_path: Path,
+) -> None:
+    path = tmp_path / "s.jsonl"
+    with SessionWriter(path, "Mouse", (800, 600)) as writer:
+        writer.phase("character")
+        for sample in stroke_samples(3.0, 0.0, 4):
+            writer.sample(sample)
+        writer.phase("motion")
+    session = read_session(path)
+    assert session.device == {"name": "Mouse"}
+    assert session.phases == [(0.0, "character"), (pytest.approx(3.02), "motion")]
