@@ -410,10 +410,19 @@ def read_inkml(source: str | Path | bytes) -> list[Stroke]:
     return _settle(raw)
 
 
+#: Deepest ``<traceGroup>`` nesting read (far beyond any drawing program's).
+MAX_GROUP_DEPTH = 64
+
+
 def _traces(
-    document: _Document, parent: ElementTree.Element, inherited: tuple[Channel, ...]
+    document: _Document,
+    parent: ElementTree.Element,
+    inherited: tuple[Channel, ...],
+    depth: int = 0,
 ) -> Iterator[tuple[ElementTree.Element, tuple[Channel, ...]]]:
     """Every drawable trace under ``parent`` in document order, with its trace format."""
+    if depth > MAX_GROUP_DEPTH:
+        raise UnusableInput(f"{document.name}: trace groups nest deeper than {MAX_GROUP_DEPTH}")
     current = inherited
     for child in parent:
         kind = _local(child.tag)
@@ -421,7 +430,7 @@ def _traces(
             yield child, document.context_format(child.get("contextRef"), current)
         elif kind == "traceGroup":
             group = document.context_format(child.get("contextRef"), current)
-            yield from _traces(document, child, group)
+            yield from _traces(document, child, group, depth + 1)
         elif kind == "context" and _local(parent.tag) == "ink":
             # A context in the stream becomes the current one for what follows.
             current = document.format_of(child, current)

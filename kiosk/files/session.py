@@ -211,8 +211,13 @@ class Session:
 
     @property
     def surface(self) -> tuple[int, int]:
-        surface = self.header.get("surface", {})
-        return int(surface.get("width", 1920)), int(surface.get("height", 1080))
+        surface = self.header.get("surface")
+        try:
+            if isinstance(surface, dict):
+                return int(surface["width"]), int(surface["height"])
+        except (KeyError, TypeError, ValueError):
+            pass
+        raise UnusableInput(f"{self.name}: the session header has no valid surface")
 
     def samples_in(self, phase: str | None = None) -> list[PenSample]:
         """The samples of every span marked ``phase`` (all samples for None)."""

@@ -391,3 +391,51 @@ def test_device_recording_without_a_touch_is_refused() -> None:
     )
     with pytest.raises(UnusableInput, match="never touched"):
         write_device_inkml(hovering, io.StringIO())
+
+
+# ---------------------------------------------------------------- robustness
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.data())
+def test_mangled_documents_are_read_or_refused_in_one_line(data: st.DataObject) -> None:
+    original = (EXAMPLES / "scribble.inkml").read_bytes()
+    mangled = bytearray(original)
+    for _ in range(data.draw(st.integers(1, 6))):
+        position = data.draw(st.integers(0, len(mangled) - 1))
+        action = data.draw(st.sampled_from(["replace", "delete", "insert"]))
+        byte = data.draw(st.sampled_from(list(b"0123456789-'\"!,.#?*TF <>/=e x")))
+        if action == "replace":
+            mangled[position] = byte
+        elif action == "delete":
+            del mangled[position]
+        else:
+            mangled.insert(position, byte)
+    try:
+        strokes = read_inkml(bytes(mangled))
+    except UnusableInput as error:
+        assert "\n" not in str(error)
+        return
+    for stroke in strokes:
+        assert stroke.points.shape == (len(stroke), 2) and len(stroke) >= 1
+        assert np.isfinite(stroke.points).all() and np.isfinite(stroke.times).all()
+        assert np.all(np.diff(stroke.times) >= 0)
+        assert np.all((stroke.pressure >= 0) & (stroke.pressure <= 1))
+
+
+def test_absurdly_deep_trace_groups_are_refused() -> None:
+    depth = 500
+    document = ink("<traceGroup>" * depth + "<trace>1 2</trace>" + "</traceGroup>" * depth)
+    with pytest.raises(UnusableInput, match="nest deeper"):
+        read_inkml(document)
+
+
+def test_reference_cycles_are_refused() -> None:
+    document = ink(
+        '<definitions><context xml:id="a" contextRef="#b"/><context xml:id="b" contextRef="#a"/>'
+        '</definitions><trace contextRef="#a">1 2</trace>'
+    )
+    with pytest.raises(UnusableInput, match="cycle"):
+        read_inkml(document)

@@ -273,3 +273,30 @@ def test_phase_without_a_time_takes_the_last_samples_and_device_may_be_a_name(
     session = read_session(path)
     assert session.device == {"name": "Mouse"}
     assert session.phases == [(0.0, "character"), (pytest.approx(3.02), "motion")]
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.data())
+def test_mangled_sessions_are_read_or_refused_in_one_line(data: st.DataObject) -> None:
+    import tempfile
+
+    original = (REPO / "examples" / "session.jsonl").read_bytes()[:4000]
+    mangled = bytearray(original)
+    for _ in range(data.draw(st.integers(1, 5))):
+        position = data.draw(st.integers(0, len(mangled) - 1))
+        byte = data.draw(st.sampled_from(list(b'0123456789-.,:[]{}"\n eNaI')))
+        if data.draw(st.booleans()):
+            mangled[position] = byte
+        else:
+            del mangled[position]
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "m.jsonl"
+        path.write_bytes(bytes(mangled))
+        try:
+            session = read_session(path)
+        except UnusableInput as error:
+            assert "\n" not in str(error)
+            return
+        for stroke in session.strokes():
+            assert np.isfinite(stroke.points).all()
+            assert np.all(np.diff(stroke.times) >= 0)
