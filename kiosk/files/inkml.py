@@ -385,6 +385,8 @@ def read_inkml(source: str | Path | bytes) -> list[Stroke]:
         raise UnusableInput(
             f"{name}: broken XML at line {line}, column {column + 1}: {reason}"
         ) from None
+    except (LookupError, ValueError) as error:  # e.g. an unknown declared encoding
+        raise UnusableInput(f"{name}: cannot read the XML ({error})") from None
     if _local(root.tag) != "ink":
         raise UnusableInput(f"{name}: not an InkML document (the root element is not <ink>)")
     document = _Document(root, name)
