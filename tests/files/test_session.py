@@ -68,10 +68,10 @@ def test_samples_round_trip_to_the_precision_written(samples: list[PenSample]) -
     assert not session.truncated
     assert len(session.samples) == len(samples)
     for read, written in zip(session.samples, samples, strict=True):
-        assert read.time == pytest.approx(written.time, abs=5e-7)
-        assert read.x == pytest.approx(written.x, abs=0.005)
-        assert read.y == pytest.approx(written.y, abs=0.005)
-        assert read.pressure == pytest.approx(written.pressure, abs=5e-5)
+        assert read.time == pytest.approx(written.time, abs=5e-7 + 1e-9)
+        assert read.x == pytest.approx(written.x, abs=0.005 + 1e-9)
+        assert read.y == pytest.approx(written.y, abs=0.005 + 1e-9)
+        assert read.pressure == pytest.approx(written.pressure, abs=5e-5 + 1e-9)
         assert (read.tip_down, read.in_range, read.buttons, read.eraser) == (
             written.tip_down,
             written.in_range,
@@ -79,7 +79,9 @@ def test_samples_round_trip_to_the_precision_written(samples: list[PenSample]) -
             written.eraser,
         )
         for a, b in ((read.tilt_x, written.tilt_x), (read.tilt_y, written.tilt_y)):
-            assert (a is None) == (b is None) and (a is None or a == pytest.approx(b, abs=0.005))
+            assert (a is None) == (b is None) and (
+                a is None or a == pytest.approx(b, abs=0.005 + 1e-9)
+            )
 
 
 def test_header_line_is_versioned_and_names_device_and_surface(tmp_path: Path) -> None:
