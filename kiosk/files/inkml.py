@@ -31,7 +31,8 @@ reader's reading of the wildcard). A leading ``+`` sign is accepted too,
 as older drafts wrote it.
 
 Times: with a ``T`` channel, seconds from its values (plus the trace's
-``timeOffset``); without one, a nominal 200 Hz, continuing from stroke to
+``timeOffset``; units ``s``, ``ms``, ``us``, ``ns``, anything else read as
+ms); without one, a nominal 200 Hz, continuing from stroke to
 stroke. Pressure: ``F`` scaled to 0..1 by the channel's declared ``min`` /
 ``max``, else by the largest force in the file when any exceeds 1; 1 when
 the file has no ``F``. ``<trace type="penUp">`` (hover) is skipped;
@@ -468,11 +469,9 @@ def _decode_element(
     times: np.ndarray | None = None
     if "T" in names:
         channel = channels[names.index("T")]
-        scale = _TIME_UNITS.get((channel.units or "ms").strip())
-        if scale is None:
-            raise UnusableInput(
-                f"{document.name}: time channel units {channel.units!r} (not s or ms)"
-            )
+        # Device-specific units ("dev", as Microsoft Office writes) are read as
+        # the default, milliseconds, rather than refusing an otherwise good file.
+        scale = _TIME_UNITS.get((channel.units or "ms").strip(), 1e-3)
         offset = _float_attribute(trace, "timeOffset") or 0.0
         times = (values[:, names.index("T")] + offset) * scale
         if np.isinf(times).any():

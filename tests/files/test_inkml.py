@@ -439,3 +439,33 @@ def test_reference_cycles_are_refused() -> None:
     )
     with pytest.raises(UnusableInput, match="cycle"):
         read_inkml(document)
+
+
+def test_a_document_in_the_style_microsoft_office_writes() -> None:
+    # Prefixed namespace, integer channels with declared maxima, "dev" time units,
+    # differences throughout and a timeOffset per trace.
+    document = b"""<inkml:ink xmlns:inkml="http://www.w3.org/2003/InkML">
+      <inkml:definitions>
+        <inkml:context xml:id="ctx0">
+          <inkml:inkSource xml:id="inkSrc0">
+            <inkml:traceFormat>
+              <inkml:channel name="X" type="integer" max="32767" units="cm"/>
+              <inkml:channel name="Y" type="integer" max="32767" units="cm"/>
+              <inkml:channel name="F" type="integer" max="32767" units="dev"/>
+              <inkml:channel name="T" type="integer" max="2.14748E9" units="dev"/>
+            </inkml:traceFormat>
+            <inkml:channelProperties>
+              <inkml:channelProperty channel="X" name="resolution" value="1000" units="1/cm"/>
+            </inkml:channelProperties>
+          </inkml:inkSource>
+          <inkml:timestamp xml:id="ts0" timeString="2024-01-01T10:00:00Z"/>
+        </inkml:context>
+        <inkml:brush xml:id="br0"/>
+      </inkml:definitions>
+      <inkml:trace contextRef="#ctx0" brushRef="#br0" timeOffset="20"
+        >1000 2000 16384 0,'10'-5'0'8,10-5 0 8</inkml:trace>
+    </inkml:ink>"""
+    (stroke,) = read_inkml(document)
+    np.testing.assert_array_equal(stroke.points, [[1000, 2000], [1010, 1995], [1020, 1990]])
+    np.testing.assert_allclose(stroke.times, [0.02, 0.028, 0.036])
+    np.testing.assert_allclose(stroke.pressure, [0.5, 0.5, 0.5], atol=1e-4)
