@@ -187,11 +187,11 @@ def decode_trace(text: str, channel_count: int, regular_count: int | None = None
         if kind == "boolean":
             value = 1.0 if token == "T" else 0.0
         elif kind == "hex":
-            compact = token.replace(" ", "")
+            compact = "".join(token.split())
             negative = compact.startswith("-")
             value = float(int(compact.lstrip("-#"), 16)) * (-1.0 if negative else 1.0)
         else:
-            value = float(token.replace(" ", "").replace("\t", "").replace("\n", ""))
+            value = float("".join(token.split()))
         mode = modes[channel]
         if mode == _EXPLICIT or not known[channel]:
             # A difference with nothing before it counts from zero.
