@@ -25,7 +25,9 @@ def hover(t: float, x: float, y: float) -> PenSample:
 
 
 @st.composite
-def drawings(draw: st.DrawFn, chatter: bool = True) -> tuple[list[PenSample], list[np.ndarray]]:
+def drawings(
+    draw: st.DrawFn, chatter: bool = True, sag: bool = True
+) -> tuple[list[PenSample], list[np.ndarray]]:
     """A stream of samples and, for each stroke, the points it must yield.
 
     Strokes are separated by pen-ups well over ``MIN_UP``; inside a stroke the
@@ -47,7 +49,7 @@ def drawings(draw: st.DrawFn, chatter: bool = True) -> tuple[list[PenSample], li
         for index in range(count):
             x, y = float(draw(st.integers(0, 1920))), float(draw(st.integers(0, 1080)))
             # Pressing needs the press threshold; once down, pressure may sag to the release one.
-            pressure = draw(st.floats(0.011, 1.0) if pressed else st.floats(0.02, 1.0))
+            pressure = draw(st.floats(0.011, 1.0) if pressed and sag else st.floats(0.02, 1.0))
             pressed = True
             sample = down(t, x, y, pressure)
             samples.append(sample)
@@ -111,19 +113,28 @@ def test_live_feed_returns_each_stroke_once_and_flush_the_last(
 
 
 @settings(max_examples=100, deadline=None)
-@given(drawings(chatter=False), st.data())
+@given(drawings(chatter=False, sag=False), st.data())
 def test_dropped_samples_lose_only_those_points(
     drawing: tuple[list[PenSample], list[np.ndarray]], data: st.DataObject
 ) -> None:
-    # (Without chatter: a report lost right after a short lift can rightly make it a long one.)
-    samples, expected = drawing
+    # (Without chatter: a report lost right after a short lift can rightly make it a long
+    # one; without sagging pressure: a lost press can rightly leave the next one too light.)
+    samples, _ = drawing
     kept = [s for s in samples if not (s.tip_down and data.draw(st.integers(0, 4)) == 0)]
+    # What must remain: each run of tip-down reports, less the lost ones and repeats.
+    expected: list[list[tuple[float, float]]] = []
+    previous: PenSample | None = None
+    for sample in kept:
+        if sample.tip_down:
+            if previous is None or not previous.tip_down:
+                expected.append([])
+            if sample != previous:
+                expected[-1].append((sample.x, sample.y))
+        previous = sample
     strokes = strokes_from_samples(kept)
-    # Dropping samples can remove whole strokes or shorten them; it never invents points.
-    all_points = {tuple(p) for points in expected for p in points}
-    assert len(strokes) <= len(expected)
-    for stroke in strokes:
-        assert {tuple(p) for p in stroke.points} <= all_points
+    assert [s.points.tolist() for s in strokes] == [
+        [list(p) for p in run] for run in expected if run
+    ]
 
 
 @settings(max_examples=100, deadline=None)
