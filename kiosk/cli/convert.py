@@ -16,7 +16,6 @@ Without ``-o`` the result goes to stdout.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from pathlib import Path
 from typing import IO, Any
@@ -33,10 +32,6 @@ from kiosk.files.session import (
     write_session,
 )
 from kiosk.strokes import Stroke
-
-# Output may go to stdout, where pygame's import banner (printed when another
-# command module imports pygame) would corrupt it. Belongs in kiosk/__init__.py.
-os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 
 #: The drawing surface a converted InkML file is said to have been drawn on.
 NOMINAL_SURFACE = (1920, 1080)

@@ -70,6 +70,9 @@ def test_without_the_driver_code_device_recordings_are_refused(
         "hid/Wacom_Intuos_S_056a_030E.hid",
         "hid/Wacom_Bamboo_Pen_056a_00D4.hid",
         "hid/n-trig_1b96_1000.hid",
+        "hid/n-trig_1b96_1000.expected-pen.ev",
+        "evemu/UC-LOGIC_Tablet_WP5540U_Pen.events",
+        "evemu/Wacom_Intuos4_6x9.stylus-drag.events",
     ],
 )
 def test_real_device_recordings_fit_the_surface_keeping_aspect(
@@ -136,3 +139,11 @@ def test_a_device_unit_session_lands_where_its_recording_does(
     assert len(direct) == len(via_session)
     for a, b in zip(direct, via_session, strict=True):
         np.testing.assert_allclose(a.points, b.points, atol=0.01)
+
+
+def test_a_recording_of_a_hovering_pen_has_no_strokes(shared_data: Path) -> None:
+    # The Genius recording never reports BTN_TOUCH: the pen only hovers.
+    path = shared_data / "evemu" / "Genius_EasyPen_i405X.events"
+    assert not any(frame.tip_down for frame in read_device_recording(path).frames)
+    with pytest.raises(UnusableInput, match="no strokes"):
+        read_drawing(path)
