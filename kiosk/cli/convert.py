@@ -24,7 +24,7 @@ from drivers.raw import Recording
 from drivers.sample import PenSample
 from kiosk.errors import UnusableInput
 from kiosk.files.drawing import DEVICE_SUFFIXES, read_device_recording
-from kiosk.files.inkml import read_inkml, write_device_inkml, write_inkml
+from kiosk.files.inkml import pen_down_runs, read_inkml, write_device_inkml, write_inkml
 from kiosk.files.session import (
     PRESEGMENTED,
     read_session,
@@ -103,6 +103,8 @@ def run(args: argparse.Namespace) -> int:
     out: str | Path | IO[str] = Path(args.output) if args.output else sys.stdout
     if suffix in DEVICE_SUFFIXES:
         recording = read_device_recording(source)
+        if not pen_down_runs(recording):
+            raise UnusableInput(f"{source}: no strokes (the pen never touched)")
         if args.to == "inkml":
             write_device_inkml(recording, out, encoding=args.encoding)
         else:

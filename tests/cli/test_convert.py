@@ -147,3 +147,10 @@ def test_unusable_input_is_exit_2_one_line(
 def test_bad_arguments_are_exit_2() -> None:
     one_line_error(convert(EXAMPLES / "no-time.inkml"))
     one_line_error(convert(EXAMPLES / "no-time.inkml", "--to", "svg"))
+
+
+def test_a_hovering_pen_recording_is_exit_2(shared_data: Path) -> None:
+    source = shared_data / "evemu" / "Genius_EasyPen_i405X.events"
+    for target in ("inkml", "jsonl"):
+        line = one_line_error(convert(source, "--to", target))
+        assert "Genius_EasyPen_i405X.events" in line and "no strokes" in line
