@@ -2,8 +2,9 @@
 
 A session file lets a visit be replayed through the same loop, converted to
 InkML, or read as a drawing. It is written append-only and flushed at every
-pen-up and phase change, so a crash loses at most the samples since the last
-pen-up; the reader accepts a file whose last line was cut off.
+pen-up, every phase change and every second of a long stroke, so a crash
+loses at most the samples since then; the reader accepts a file whose last
+line was cut off.
 
 Format (UTF-8, one JSON object per line, ``\\n`` line ends)::
 
