@@ -412,8 +412,10 @@ def partial_labels(
     front = 1.0 if body.axis[0] >= 0 else -1.0
     used = {torso}
     neck_head: tuple[int, int] | None = None
+    away = body.area_distance(np.stack([link.centre for link in links]))
     for i in sorted(ends, key=lambda j: gap[torso, j]):
-        beyond = [j for j in neighbours(i, {torso, *hanging}) if j not in ends]
+        # The head touches the neck further from the body than the neck does.
+        beyond = [j for j in neighbours(i, {torso, *hanging}) if away[j] > away[i]]
         if beyond:
             neck_head = (i, beyond[0])
             front = 1.0 if contacts.position[torso, i] >= 0 else -1.0

@@ -244,9 +244,12 @@ class RecognitionSettings:
         ),
     )
     ground_tolerance: float = field(
-        default=0.2,
+        default=0.12,
         metadata=_meta(
-            "Both feet must end within this many standing heights of each other.", 0.01, 1.0
+            "Both feet must end within this many standing heights of each other"
+            " (plus what a tilt of 6 degrees makes of the distance between them).",
+            0.01,
+            1.0,
         ),
     )
     annotation_inside: float = field(

@@ -92,7 +92,7 @@ def _check_standing(
         - float(np.max(strokes[parts["rear_toes"]].points[:, 0]))
     )
     # A drawing tilted a few degrees lifts one foot a little above the other.
-    level = settings.ground_tolerance * height + np.tan(np.radians(10.0)) * feet_apart
+    level = settings.ground_tolerance * height + np.tan(np.radians(6.0)) * feet_apart
     if (
         height <= 0
         or abs(fore_low - rear_low) > level
@@ -115,6 +115,29 @@ def _check_standing(
             "The front and back legs cross; draw them apart, each under its end of the body.",
             "crossed_legs",
         )
+
+
+#: Quarter and half turns (y down): a drawing that reads once turned is not standing.
+_TURNS = (
+    np.array([[-1.0, 0.0], [0.0, -1.0]]),
+    np.array([[0.0, -1.0], [1.0, 0.0]]),
+    np.array([[0.0, 1.0], [-1.0, 0.0]]),
+)
+
+
+def _reads_turned(
+    strokes: Sequence[Stroke], candidates: Sequence[int], settings: RecognitionSettings
+) -> bool:
+    """True when the drawing has a consistent reading once turned upright."""
+    for turn in _TURNS:
+        turned = [Stroke(s.points @ turn.T, s.times, s.pressure) for s in strokes]
+        links = [link_geometry(stroke) for stroke in turned]
+        try:
+            label_links(links, contact_table(links), candidates, settings)
+        except NotInterpretable:
+            continue
+        return True
+    return False
 
 
 def recognize(
@@ -145,6 +168,10 @@ def recognize(
     except NotInterpretable as failure:
         if duplicates:
             raise _duplicate_message(links, duplicates[0]) from None
+        if _reads_turned(strokes, candidates, settings):
+            raise NotInterpretable(
+                "Draw the legs standing on the ground.", "not_standing"
+            ) from None
         # Say what is missing from the closest partial reading, when that is clear.
         missing = explain_missing(partial_labels(links, contacts, candidates, settings))
         raise (missing or failure) from None
