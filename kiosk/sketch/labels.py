@@ -129,7 +129,6 @@ def label_links(
     candidate_list = sorted(int(i) for i in candidates)
     if len(candidate_list) < LINK_COUNT:
         raise NotInterpretable(parts_so_far(len(candidate_list)), "too_few_parts")
-    gap = contacts.gap.tolist()
     position = contacts.position.tolist()
     side_of = contacts.end_side.tolist()
     inside = contacts.inside
@@ -137,7 +136,10 @@ def label_links(
     centre_y = [float(link.centre[1]) for link in links]
     low = [float(link.samples[:, 1].max()) for link in links]
     round_ = [link.roundness >= settings.round_ratio for link in links]
-    area_like = [link.area_like for link in links]
+    lengths = np.array(length)
+    area_array = np.array([link.area_like for link in links])
+    is_candidate = np.zeros(len(links), dtype=bool)
+    is_candidate[candidate_list] = True
 
     def end_cost(link: int, other: int) -> float:
         """0 when ``link`` meets ``other`` at one end of its axis, up to 1 in its middle."""
@@ -166,52 +168,24 @@ def label_links(
 
     best: Labelling | None = None
     best_progress = _Progress()
-    candidate_set = set(candidate_list)
     for torso in torsos:
         reference = length[torso]
         # Small links (a dachshund's toes) need a tolerance of their own size.
-        pair_tolerance = [
-            [
-                settings.gap_tolerance * min(reference, 2.5 * max(length[i], length[j]))
-                for j in range(len(links))
-            ]
-            for i in range(len(links))
-        ]
-        neighbours = {
-            i: [j for j in candidate_list if j != i and gap[i][j] <= pair_tolerance[i][j]]
-            for i in candidate_list
-        }
+        tolerance = settings.gap_tolerance * np.minimum(
+            reference, 2.5 * np.maximum(lengths[:, None], lengths[None, :])
+        )
+        adjacent = (contacts.gap <= tolerance) & is_candidate[:, None] & is_candidate[None, :]
+        neighbours = {i: np.flatnonzero(adjacent[i]).tolist() for i in candidate_list}
+        closeness_table = (contacts.gap / np.maximum(tolerance, 1e-9)).tolist()
 
-        def closeness(a: int, b: int, pair_tolerance: list[list[float]] = pair_tolerance) -> float:
-            return gap[a][b] / max(pair_tolerance[a][b], 1e-9)
+        def closeness(a: int, b: int, table: list[list[float]] = closeness_table) -> float:
+            return table[a][b]
 
         torso_inside = inside[:, torso]
-        area_parents = [j for j in candidate_list if area_like[j] and j != torso]
-
-        def leftover_cost(
-            stroke: int,
-            torso: int = torso,
-            reference: float = reference,
-            area_parents: list[int] = area_parents,
-            neighbours: dict[int, list[int]] = neighbours,
-        ) -> float:
-            """What leaving ``stroke`` out as an annotation costs."""
-            enclosed = float(inside[stroke, torso])
-            for parent in area_parents:
-                if parent != stroke:
-                    enclosed = max(enclosed, float(inside[stroke, parent]))
-            if enclosed >= settings.annotation_inside:
-                return 0.0
-            outside = 1.0 - enclosed / settings.annotation_inside
-            # A stroke joining two others end to end is a link left out, not an ear.
-            bridging = 0.0
-            for a, b in combinations(neighbours[stroke], 2):
-                spread = abs(side_of[stroke][a] - side_of[stroke][b]) / 2.0
-                bridging = max(bridging, min(1.0, spread))
-            size = min(1.0, length[stroke] / (0.4 * reference))
-            return _LEFTOVER_WEIGHT * size * outside * (0.3 + 1.4 * bridging)
-
-        leftover = {i: leftover_cost(i) for i in candidate_list}
+        leftover_array = _leftover_costs(
+            torso, reference, adjacent, is_candidate, lengths, area_array, contacts, settings
+        )
+        leftover = {i: float(leftover_array[i]) for i in candidate_list}
 
         def inside_penalty(stroke: int, torso_inside: np.ndarray = torso_inside) -> float:
             """A link that lies inside the torso is more likely a stripe."""
@@ -333,10 +307,40 @@ def label_links(
                         )
         if _better_progress(progress, best_progress):
             best_progress = progress
-    del candidate_set
     if best is None:
         raise _explain_failure(best_progress)
     return best
+
+
+def _leftover_costs(
+    torso: int,
+    reference: float,
+    adjacent: np.ndarray,
+    is_candidate: np.ndarray,
+    lengths: np.ndarray,
+    area_like: np.ndarray,
+    contacts: Contacts,
+    settings: RecognitionSettings,
+) -> np.ndarray:
+    """``(L,) float``: what leaving each stroke out as an annotation costs.
+
+    Little for a small stroke or one inside the head or body (an eye, a
+    stripe); much for a link-sized one, and most for one that joins two others
+    end to end, which is a link left out rather than an ear.
+    """
+    parents = area_like & is_candidate
+    parents[torso] = True
+    enclosing = np.where(parents[None, :], contacts.inside, 0.0)
+    np.fill_diagonal(enclosing, 0.0)
+    enclosed = enclosing.max(axis=1)
+    outside = np.clip(1.0 - enclosed / settings.annotation_inside, 0.0, 1.0)
+    side = contacts.end_side
+    highest = np.where(adjacent, side, -np.inf).max(axis=1)
+    lowest = np.where(adjacent, side, np.inf).min(axis=1)
+    two_or_more = adjacent.sum(axis=1) >= 2
+    bridging = np.where(two_or_more, np.clip((highest - lowest) / 2.0, 0.0, 1.0), 0.0)
+    size = np.minimum(1.0, lengths / (0.4 * reference))
+    return _LEFTOVER_WEIGHT * size * outside * (0.3 + 1.4 * bridging)
 
 
 def _disjoint_leg_count(legs: list[tuple[float, tuple[int, int, int, int]]]) -> int:

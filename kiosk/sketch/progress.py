@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from kiosk.errors import NotInterpretable, UnusableInput
-from kiosk.sketch.geometry import contact_table, link_geometry
+from kiosk.sketch.geometry import contact_table, link_geometries
 from kiosk.sketch.labels import ANNOTATION, LINK_COUNT, partial_labels, parts_so_far
 from kiosk.sketch.model import PART_NAMES, Character, RecognitionSettings
 from kiosk.sketch.recognize import link_candidates, recognize
@@ -89,7 +89,7 @@ def describe_progress(
             hint="Draw each part as one line: press, draw, lift.",
         )
     kept = [strokes[i] for i in usable]
-    links = [link_geometry(s) for s in kept]
+    links = link_geometries(kept)
     contacts = contact_table(links)
     candidates, _ = link_candidates(links, contacts)
     hint: str | None = None

@@ -19,7 +19,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from kiosk.errors import NotInterpretable, UnusableInput
-from kiosk.sketch.geometry import Contacts, LinkGeometry, contact_table, link_geometry
+from kiosk.sketch.geometry import Contacts, LinkGeometry, contact_table, link_geometries
 from kiosk.sketch.labels import (
     LINK_COUNT,
     Labelling,
@@ -131,7 +131,7 @@ def _reads_turned(
     """True when the drawing has a consistent reading once turned upright."""
     for turn in _TURNS:
         turned = [Stroke(s.points @ turn.T, s.times, s.pressure) for s in strokes]
-        links = [link_geometry(stroke) for stroke in turned]
+        links = link_geometries(turned)
         try:
             label_links(links, contact_table(links), candidates, settings)
         except NotInterpretable:
@@ -156,7 +156,7 @@ def recognize(
     """
     settings = settings or RecognitionSettings()
     check_strokes(strokes)
-    links = [link_geometry(stroke) for stroke in strokes]
+    links = link_geometries(strokes)
     contacts = contact_table(links)
     candidates, duplicates = link_candidates(links, contacts)
     if len(candidates) < LINK_COUNT:
