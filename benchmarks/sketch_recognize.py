@@ -71,7 +71,7 @@ def all_proportions_and_styles(rng: np.random.Generator) -> SyntheticDrawing:
         reverse=True,
         tilt=float(rng.uniform(-4, 4)),
         scale=float(rng.uniform(0.4, 2.5)),
-        joint_slack=float(rng.choice([0.0, 0.03])),
+        sloppy=float(rng.uniform(0.0, 1.0)),
     )
 
 

@@ -165,7 +165,12 @@ def _line(a: np.ndarray, b: np.ndarray, rng: np.random.Generator, bow: float = 0
 
 
 def _link_points(
-    a: np.ndarray, b: np.ndarray, style: str, width: float, rng: np.random.Generator
+    a: np.ndarray,
+    b: np.ndarray,
+    style: str,
+    width: float,
+    rng: np.random.Generator,
+    sloppy: float = 0.0,
 ) -> np.ndarray:
     """Points of a stroke drawn along the link from ``a`` to ``b`` in ``style``.
 
@@ -177,11 +182,11 @@ def _link_points(
     normal = np.array([-direction[1], direction[0]])
     centre = (a + b) / 2
     if style == "line":
-        return _line(a, b, rng, bow=rng.uniform(-0.03, 0.03))
+        return _line(a, b, rng, bow=rng.uniform(-0.03, 0.03) * (1 + sloppy))
     if style == "ellipse":
         count = max(40, int(np.pi * (length + 2 * width) / 3))
         start = rng.uniform(0, 2 * np.pi)
-        turns = rng.uniform(1.0, 1.08)
+        turns = rng.uniform(1.0 - 0.08 * sloppy, 1.08 + 0.05 * sloppy)
         angle = start + np.linspace(0, 2 * np.pi * turns, count)
         points = (
             centre
@@ -205,7 +210,7 @@ def _link_points(
             t = np.linspace(0.0, 1.0, count)[:, None]
             pieces.append(ends[0] + t * (ends[1] - ends[0]) + offset * normal)
         points = np.concatenate(pieces)
-    return points + rng.normal(0.0, 0.003 * length + 0.2, points.shape)
+    return points + rng.normal(0.0, 0.003 * length * (1 + sloppy) + 0.2, points.shape)
 
 
 def _annotation_points(
@@ -293,6 +298,7 @@ def make_drawing(
     shuffle: bool = False,
     reverse: bool = False,
     joint_slack: float = 0.0,
+    sloppy: float = 0.0,
 ) -> SyntheticDrawing:
     """A drawing of a quadruped with known parts and joints.
 
@@ -300,10 +306,14 @@ def make_drawing(
     and ``head_style`` (None: random too). ``tilt`` degrees rotate the whole
     drawing; ``joint_slack`` (torso lengths) moves leg links apart (> 0, gaps)
     or into each other (< 0, overlaps) at random up to that much.
+    ``sloppy`` (0 to 1 or so) draws less carefully: bent lines, unclosed or
+    overlapping ellipses, shakier strokes, necks and tails that stop short of
+    the body or run into it, gaps and overlaps between leg links.
     ``annotations`` kinds: ``ear``, ``whisker``, ``eye``, ``stripe``; they are
     drawn at random moments when ``shuffle`` is true, else after the links.
     """
     p = proportions or PRESETS["cat"]
+    joint_slack = max(joint_slack, 0.03 * sloppy)
     unit = torso_length
     rear = _leg(0.0, tuple(v * unit for v in p.rear), fore=False, lean=p.lean, rng=rng)
     # Put the fore leg so that the shoulder is one torso length ahead of the hip.
@@ -430,7 +440,12 @@ def make_drawing(
         style = style_for(part)
         if style == "line" and part == "torso":
             w = 0.0
-        strokes_by_part[part] = _link_points(a, b, style, max(w, 0.02 * unit), rng)
+        if sloppy and part in ("neck", "tail"):
+            # Necks and tails that stop short of the body or run into it.
+            direction = (b - a) / np.linalg.norm(b - a)
+            a = a + direction * rng.uniform(-0.04, 0.04) * sloppy * unit
+            links[part] = (a, b, w)
+        strokes_by_part[part] = _link_points(a, b, style, max(w, 0.02 * unit), rng, sloppy)
     if torso_style == "line":
         strokes_by_part["torso"] = _link_points(torso_rear_end, torso_front_end, "line", 0, rng)
 
@@ -438,6 +453,7 @@ def make_drawing(
         _annotation_points(kind, joints, unit, rng) for kind in annotations
     ]
 
+    neck_base, tail_base = links["neck"][0], links["tail"][0]
     named = {
         "root": root,
         "spine_1": root + (spine_3 - root) / 3,
