@@ -28,26 +28,31 @@ from kiosk.sketch.model import PART_NAMES, Character, RecognitionSettings
 from kiosk.sketch.recognize import link_candidates, recognize
 from kiosk.strokes import Stroke
 
-__all__ = ["ANNOTATION", "SketchProgress", "describe_progress"]
+__all__ = ["SketchProgress", "describe_progress"]
 
 
 @dataclass(frozen=True)
 class SketchProgress:
     """What the kiosk shows after each stroke.
 
-    ``labels`` has one entry per stroke, in drawing order: a part name of
-    :data:`~kiosk.sketch.model.PART_NAMES`, :data:`ANNOTATION`, or None when
-    the stroke cannot be placed yet. ``links`` counts the strokes that look
-    like links (labelled or not yet placed), at most twelve; ``missing`` lists
-    the parts not yet found, in contract order; ``hint`` is one sentence for
-    the visitor, or None. ``character`` is the recognised skeleton once the
-    drawing is complete and consistent.
+    ``labels`` has one entry per stroke, in drawing order: the probable part
+    (a name of :data:`~kiosk.sketch.model.PART_NAMES`) or None, for an
+    annotation or a stroke that cannot be placed yet; ``annotations`` are the
+    indices of the strokes read as annotations (ears, whiskers, stripes,
+    eyes). ``links`` counts the strokes that look like links (placed or not),
+    at most twelve; ``missing`` lists the parts not yet found, in contract
+    order; ``hint`` is one sentence for the visitor or None, and
+    ``hint_code`` its stable name (a :class:`~kiosk.errors.NotInterpretable`
+    code, ``too_few_parts`` while counting). ``character`` is the recognised
+    skeleton once the drawing is complete and consistent.
     """
 
     labels: tuple[str | None, ...]
     links: int
     missing: tuple[str, ...]
     hint: str | None
+    hint_code: str | None = None
+    annotations: tuple[int, ...] = ()
     character: Character | None = None
     total: int = LINK_COUNT
 
@@ -66,61 +71,76 @@ def _usable(stroke: Stroke) -> bool:
     return points.ndim == 2 and len(points) > 0 and bool(np.all(np.isfinite(points)))
 
 
+def _progress(
+    kinds: Sequence[str | None],
+    links: int,
+    missing: tuple[str, ...],
+    hint: str | None,
+    hint_code: str | None,
+    character: Character | None = None,
+) -> SketchProgress:
+    return SketchProgress(
+        labels=tuple(None if kind == ANNOTATION else kind for kind in kinds),
+        links=links,
+        missing=missing,
+        hint=hint,
+        hint_code=hint_code,
+        annotations=tuple(i for i, kind in enumerate(kinds) if kind == ANNOTATION),
+        character=character,
+    )
+
+
 def describe_progress(
     strokes: Sequence[Stroke], settings: RecognitionSettings | None = None
 ) -> SketchProgress:
     """The probable part of each stroke, the counter, the missing parts and a hint."""
     settings = settings or RecognitionSettings()
     if not strokes:
-        return SketchProgress(
-            labels=(),
-            links=0,
-            missing=PART_NAMES,
-            hint="Draw the animal from the side in twelve strokes: body, head, neck, tail "
+        return _progress(
+            (),
+            0,
+            PART_NAMES,
+            "Draw the animal from the side in twelve strokes: body, head, neck, tail "
             "and two legs of four strokes each.",
+            "start",
         )
     usable = [i for i, s in enumerate(strokes) if _usable(s)]
-    labels: list[str | None] = [None] * len(strokes)
+    kinds: list[str | None] = [None] * len(strokes)
     if not usable or all(strokes[i].path_length <= 0 for i in usable):
-        return SketchProgress(
-            labels=tuple(ANNOTATION if i in usable else None for i in range(len(strokes))),
-            links=0,
-            missing=PART_NAMES,
-            hint="Draw each part as one line: press, draw, lift.",
+        return _progress(
+            [ANNOTATION if i in usable else None for i in range(len(strokes))],
+            0,
+            PART_NAMES,
+            "Draw each part as one line: press, draw, lift.",
+            "no_lines",
         )
     kept = [strokes[i] for i in usable]
     links = link_geometries(kept)
     contacts = contact_table(links)
     candidates, _ = link_candidates(links, contacts)
     hint: str | None = None
+    hint_code: str | None = None
     if len(candidates) >= LINK_COUNT and len(usable) == len(strokes):
         try:
             character = recognize(strokes, settings)
         except NotInterpretable as error:
-            hint = error.message
+            hint, hint_code = error.message, error.code
         except UnusableInput:
-            hint = None
+            pass
         else:
             for part, index in character.parts.items():
-                labels[index] = part
+                kinds[index] = part
             for index in character.annotations:
-                labels[index] = ANNOTATION
-            return SketchProgress(
-                labels=tuple(labels),
-                links=LINK_COUNT,
-                missing=(),
-                hint=None,
-                character=character,
-            )
-    local = partial_labels(links, contacts, candidates, settings)
-    for position, label in enumerate(local):
-        labels[usable[position]] = label
-    found = {label for label in labels if label not in (None, ANNOTATION)}
+                kinds[index] = ANNOTATION
+            return _progress(kinds, LINK_COUNT, (), None, None, character)
+    for position, label in enumerate(partial_labels(links, contacts, candidates, settings)):
+        kinds[usable[position]] = label
+    found = {kind for kind in kinds if kind not in (None, ANNOTATION)}
     missing = tuple(part for part in PART_NAMES if part not in found)
-    count = min(LINK_COUNT, sum(1 for label in labels if label != ANNOTATION))
+    count = min(LINK_COUNT, sum(1 for kind in kinds if kind != ANNOTATION))
     if hint is None:
         if count < LINK_COUNT:
-            hint = parts_so_far(count)
-        elif None in labels:
-            hint = "Make each part touch the one it joins."
-    return SketchProgress(labels=tuple(labels), links=count, missing=missing, hint=hint)
+            hint, hint_code = parts_so_far(count), "too_few_parts"
+        elif None in kinds:
+            hint, hint_code = "Make each part touch the one it joins.", "disconnected"
+    return _progress(kinds, count, missing, hint, hint_code)

@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 
 from kiosk.sketch.model import PART_NAMES
-from kiosk.sketch.progress import ANNOTATION, describe_progress
+from kiosk.sketch.progress import describe_progress
 from kiosk.strokes import Stroke
 from tests.sketch.synthetic import SyntheticDrawing, make_drawing
 
 
-def _truth(drawing: SyntheticDrawing) -> list[str]:
-    labels = [ANNOTATION] * len(drawing.strokes)
+def _truth(drawing: SyntheticDrawing) -> list[str | None]:
+    labels: list[str | None] = [None] * len(drawing.strokes)
     for part, index in drawing.parts.items():
         labels[index] = part
     return labels
@@ -37,6 +37,7 @@ def test_the_counter_follows_the_links_drawn() -> None:
         else:
             expected = f"{count} parts so far, {12 - count} more."
         assert progress.hint == expected
+        assert progress.hint_code == "too_few_parts"
         assert not progress.complete
 
 
@@ -53,6 +54,7 @@ def test_a_complete_drawing_gives_the_character() -> None:
     progress = describe_progress(drawing.strokes)
     assert progress.complete and progress.character is not None
     assert list(progress.labels) == _truth(drawing)
+    assert progress.annotations == tuple(sorted(drawing.annotations))
     assert progress.counter == "12 of 12"
     assert progress.missing == () and progress.hint is None
 
@@ -78,6 +80,7 @@ def test_a_finished_drawing_with_a_problem_keeps_its_labels_and_says_why() -> No
     progress = describe_progress(strokes)
     assert not progress.complete
     assert progress.hint == "Draw a tail at the other end of the body."
+    assert progress.hint_code == "no_tail"
     assert "tail" in progress.missing
     assert progress.labels[drawing.parts["head"]] == "head"
 
@@ -87,6 +90,6 @@ def test_dots_and_nan_strokes_do_not_break_it() -> None:
     dot = Stroke.from_points([[10.0, 10.0]])
     broken = Stroke.from_points([[np.nan, 1.0], [2.0, 3.0]])
     progress = describe_progress([*drawing.strokes[:5], dot, broken])
-    assert progress.labels[5] == ANNOTATION
+    assert progress.labels[5] is None and progress.annotations == (5,)
     assert progress.labels[6] is None
     assert describe_progress([dot]).links == 0
