@@ -27,7 +27,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from itertools import combinations
+from itertools import combinations, pairwise
 from typing import Any
 
 import numpy as np
@@ -116,6 +116,248 @@ class _Progress:
     complete: bool = False
 
 
+Chain = tuple[int, ...]
+
+
+class _Drawing:
+    """Per-drawing tables the search reads many times, as plain Python lists for speed."""
+
+    def __init__(
+        self, links: Sequence[LinkGeometry], contacts: Contacts, settings: RecognitionSettings
+    ) -> None:
+        self.links = links
+        self.contacts = contacts
+        self.settings = settings
+        self.position = contacts.position.tolist()
+        self.side_of = contacts.end_side.tolist()
+        self.length = [link.length for link in links]
+        self.centre_y = [float(link.centre[1]) for link in links]
+        self.low = [float(link.samples[:, 1].max()) for link in links]
+        self.round = [link.roundness >= settings.round_ratio for link in links]
+        self.lengths = np.array(self.length)
+        self.area_like = np.array([link.area_like for link in links])
+
+    def end_cost(self, link: int, other: int) -> float:
+        """0 when ``link`` meets ``other`` at one end of its axis, up to 1 in its middle."""
+        if self.round[link]:
+            return 0.2
+        return 1.0 - min(abs(self.side_of[link][other]), 1.0)
+
+    def through_cost(self, link: int, before: int, after: int) -> float:
+        """0 when ``link`` meets its neighbours at opposite ends of its axis."""
+        side = self.side_of[link]
+        cost = 1.0 - min(abs(side[before] - side[after]), 2.0) / 2.0
+        if self.round[link]:
+            # A round blob has little axis to pass a chain along: trust it less.
+            ratio = self.settings.round_ratio
+            trust = max(0.0, (0.95 - self.links[link].roundness) / (0.95 - ratio))
+            return trust * cost + (1.0 - trust) * 0.6
+        return cost
+
+
+class _TorsoReading:
+    """The search for the best skeleton around one stroke taken as the torso.
+
+    Chains are scored on their own (gaps relative to the tolerance, links met
+    at their ends, legs going down), the best few of each kind are kept, then
+    every compatible combination of two legs, a neck with its head and a tail
+    is scored together (which end is the front, the order of attachments
+    along the torso, what is left out as annotations).
+    """
+
+    def __init__(self, drawing: _Drawing, torso: int, candidates: list[int]) -> None:
+        self.drawing = drawing
+        self.torso = torso
+        self.candidates = candidates
+        settings = drawing.settings
+        self.reference = drawing.length[torso]
+        is_candidate = np.zeros(len(drawing.links), dtype=bool)
+        is_candidate[candidates] = True
+        lengths = drawing.lengths
+        # Small links (a dachshund's toes) need a tolerance of their own size.
+        tolerance = settings.gap_tolerance * np.minimum(
+            self.reference, 2.5 * np.maximum(lengths[:, None], lengths[None, :])
+        )
+        gap = drawing.contacts.gap
+        adjacent = (gap <= tolerance) & is_candidate[:, None] & is_candidate[None, :]
+        self.neighbours = {i: np.flatnonzero(adjacent[i]).tolist() for i in candidates}
+        self.closeness = (gap / np.maximum(tolerance, 1e-9)).tolist()
+        costs = _leftover_costs(
+            torso,
+            self.reference,
+            adjacent,
+            is_candidate,
+            lengths,
+            drawing.area_like,
+            drawing.contacts,
+            settings,
+        )
+        self.leftover = {i: float(costs[i]) for i in candidates}
+        self.torso_inside = drawing.contacts.inside[:, torso].tolist()
+        body = drawing.links[torso]
+        self.downward = body.normal if body.normal[1] >= 0 else -body.normal
+        centres = np.stack([link.centre for link in drawing.links])
+        self.hangs_below = ((centres - body.centre) @ self.downward > 0.0).tolist()
+        self.away = body.area_distance(centres).tolist()
+
+    def inside_penalty(self, stroke: int) -> float:
+        """A link that lies inside the torso is more likely a stripe."""
+        fraction = self.torso_inside[stroke]
+        limit = max(self.drawing.settings.annotation_inside, 0.8)
+        return 0.0 if fraction <= limit else 3.0 * (fraction - limit) / (1.0 - limit)
+
+    def legs(self) -> list[tuple[float, Chain]]:
+        """The best leg chains (upper, lower, heel, toes) hanging from the torso."""
+        d, torso, near = self.drawing, self.torso, self.neighbours
+        close = self.closeness
+        found: list[tuple[float, Chain]] = []
+        for upper in near[torso]:
+            # Legs hang below the torso axis (which may slope, with long forelegs).
+            if not self.hangs_below[upper]:
+                continue
+            for lower in near[upper]:
+                if lower == torso:
+                    continue
+                for heel in near[lower]:
+                    if heel in (torso, upper):
+                        continue
+                    for toes in near[heel]:
+                        if toes in (torso, upper, lower):
+                            continue
+                        chain = (upper, lower, heel, toes)
+                        cost = (
+                            close[torso][upper]
+                            + close[upper][lower]
+                            + close[lower][heel]
+                            + close[heel][toes]
+                        )
+                        cost += d.through_cost(upper, torso, lower)
+                        cost += d.through_cost(lower, upper, heel)
+                        cost += d.through_cost(heel, lower, toes)
+                        cost += d.end_cost(toes, heel) + d.end_cost(upper, torso)
+                        cost += self._going_down(chain)
+                        cost += sum(self.inside_penalty(i) for i in chain)
+                        found.append((cost, chain))
+        return self._keep(found, _KEEP_LEGS)
+
+    def _going_down(self, chain: Chain) -> float:
+        """Cost of a leg whose links do not go down, each lower than the one above."""
+        d, cost = self.drawing, 0.0
+        for above, below in pairwise(chain):
+            cost += max(0.0, d.low[above] - d.low[below])
+            cost += max(0.0, d.centre_y[above] - d.centre_y[below])
+        return 4.0 * cost / self.reference
+
+    def heads(self) -> list[tuple[float, Chain]]:
+        """The best (neck, head) chains leaving the torso."""
+        d, torso, near = self.drawing, self.torso, self.neighbours
+        inside = d.contacts.inside
+        found: list[tuple[float, Chain]] = []
+        for neck in near[torso]:
+            for head in near[neck]:
+                if head == torso:
+                    continue
+                cost = self.closeness[torso][neck] + self.closeness[neck][head]
+                cost += d.end_cost(torso, neck) + d.through_cost(neck, torso, head)
+                cost += d.end_cost(head, neck)
+                cost += self.inside_penalty(neck) + self.inside_penalty(head)
+                # A head lies beyond its neck, not over it (as a whisker over a head does).
+                cost += 2.0 * float(inside[head, neck])
+                # The head is the far end of the chain, further from the body than the neck.
+                if self.away[head] < self.away[neck]:
+                    cost += 1.0
+                found.append((cost, (neck, head)))
+        return self._keep(found, _KEEP_HEADS)
+
+    def tails(self) -> list[tuple[float, Chain]]:
+        """The best tails: one link met at its end, at an end of the torso."""
+        d, torso = self.drawing, self.torso
+        found: list[tuple[float, Chain]] = []
+        for tail in self.neighbours[torso]:
+            cost = self.closeness[torso][tail] + d.end_cost(torso, tail)
+            cost += d.end_cost(tail, torso) + self.inside_penalty(tail)
+            found.append((cost, (tail,)))
+        return self._keep(found, _KEEP_TAILS)
+
+    def _keep(self, found: list[tuple[float, Chain]], count: int) -> list[tuple[float, Chain]]:
+        """The ``count`` best chains by their own fit, then charged with what they leave out."""
+        found.sort()
+        return [
+            (cost - sum(self.leftover[i] for i in chain), chain) for cost, chain in found[:count]
+        ]
+
+    def best(self, progress: _Progress) -> Labelling | None:
+        """The cheapest complete skeleton around this torso, or None; fills ``progress``."""
+        d, torso = self.drawing, self.torso
+        position = d.position[torso]
+        legs, heads, tails = self.legs(), self.heads(), self.tails()
+        progress.legs = _disjoint_leg_count(legs)
+        progress.heads, progress.tails = len(heads), len(tails)
+        base = sum(self.leftover.values()) - self.leftover[torso]
+        best: tuple[float, Chain, Chain, Chain, int] | None = None
+        for (cost_a, leg_a), (cost_b, leg_b) in combinations(legs, 2):
+            if set(leg_a) & set(leg_b):
+                continue
+            ground = max(d.low[leg_a[3]], d.low[leg_b[3]])
+            for cost_h, (neck, head) in heads:
+                if neck in leg_a or neck in leg_b or head in leg_a or head in leg_b:
+                    continue
+                # The front is the end the neck leaves from; the fore leg hangs nearer it.
+                side = 1.0 if position[neck] >= 0 else -1.0
+                along_a, along_b = side * position[leg_a[0]], side * position[leg_b[0]]
+                fore, rear = (leg_a, leg_b) if along_a >= along_b else (leg_b, leg_a)
+                along_fore, along_rear = max(along_a, along_b), min(along_a, along_b)
+                # A head resting lower than the feet is not a standing animal's head.
+                head_cost = 3.0 * max(0.0, d.low[head] - ground + 0.05 * self.reference)
+                head_cost /= self.reference
+                for cost_t, (tail,) in tails:
+                    if tail in (neck, head) or tail in leg_a or tail in leg_b:
+                        continue
+                    along_tail = side * position[tail]
+                    if along_tail >= 0:
+                        continue
+                    order = (
+                        max(0.0, along_tail - along_rear - 0.15)
+                        + max(0.0, along_rear - along_fore)
+                        + max(0.0, along_fore - side * position[neck] - 0.15)
+                    )
+                    total = base + cost_a + cost_b + cost_h + cost_t + head_cost + 3.0 * order
+                    progress.complete = True
+                    if best is None or total < best[0] - 1e-12:
+                        best = (total, fore, rear, (neck, head), tail)
+        if best is None:
+            return None
+        total, fore, rear, (neck, head), tail = best
+        parts = {"torso": torso, "neck": neck, "head": head, "tail": tail}
+        for prefix, chain in (("fore", fore), ("rear", rear)):
+            for segment, stroke in zip(_LEG_SEGMENTS, chain, strict=True):
+                parts[f"{prefix}_{segment}"] = stroke
+        used = set(parts.values())
+        meeting = d.contacts.meeting
+        facing: Facing = "right" if meeting[torso, neck][0] >= meeting[torso, tail][0] else "left"
+        return Labelling(
+            parts=parts,
+            annotations=tuple(i for i in range(len(d.links)) if i not in used),
+            facing=facing,
+            cost=float(total),
+        )
+
+
+def _torso_hypotheses(drawing: _Drawing, candidates: list[int]) -> list[int]:
+    """The strokes worth trying as the torso: the three longest and the three largest."""
+    length = drawing.length
+    by_length = sorted(candidates, key=lambda i: -length[i])
+    by_area = sorted(
+        candidates,
+        key=lambda i: -(length[i] * max(drawing.links[i].half_width, 0.1 * length[i])),
+    )
+    torsos: list[int] = []
+    for i in by_length[:3] + by_area[:3]:
+        if i not in torsos:
+            torsos.append(i)
+    return torsos
+
+
 def label_links(
     links: Sequence[LinkGeometry],
     contacts: Contacts,
@@ -129,182 +371,14 @@ def label_links(
     candidate_list = sorted(int(i) for i in candidates)
     if len(candidate_list) < LINK_COUNT:
         raise NotInterpretable(parts_so_far(len(candidate_list)), "too_few_parts")
-    position = contacts.position.tolist()
-    side_of = contacts.end_side.tolist()
-    inside = contacts.inside
-    length = [link.length for link in links]
-    centre_y = [float(link.centre[1]) for link in links]
-    low = [float(link.samples[:, 1].max()) for link in links]
-    round_ = [link.roundness >= settings.round_ratio for link in links]
-    lengths = np.array(length)
-    area_array = np.array([link.area_like for link in links])
-    is_candidate = np.zeros(len(links), dtype=bool)
-    is_candidate[candidate_list] = True
-
-    def end_cost(link: int, other: int) -> float:
-        """0 when ``link`` meets ``other`` at one end of its axis, up to 1 in its middle."""
-        if round_[link]:
-            return 0.2
-        return 1.0 - min(abs(side_of[link][other]), 1.0)
-
-    def through_cost(link: int, before: int, after: int) -> float:
-        """0 when ``link`` meets its neighbours at opposite ends of its axis."""
-        cost = 1.0 - min(abs(side_of[link][before] - side_of[link][after]), 2.0) / 2.0
-        if round_[link]:
-            # A round blob has little axis to pass a chain along: trust it less.
-            trust = max(0.0, (0.95 - links[link].roundness) / (0.95 - settings.round_ratio))
-            return trust * cost + (1.0 - trust) * 0.6
-        return cost
-
-    # Torso hypotheses: the longest and the largest strokes.
-    by_length = sorted(candidate_list, key=lambda i: -length[i])
-    by_area = sorted(
-        candidate_list, key=lambda i: -(length[i] * max(links[i].half_width, 0.1 * length[i]))
-    )
-    torsos: list[int] = []
-    for i in by_length[:3] + by_area[:3]:
-        if i not in torsos:
-            torsos.append(i)
-
+    drawing = _Drawing(links, contacts, settings)
     best: Labelling | None = None
     best_progress = _Progress()
-    for torso in torsos:
-        reference = length[torso]
-        # Small links (a dachshund's toes) need a tolerance of their own size.
-        tolerance = settings.gap_tolerance * np.minimum(
-            reference, 2.5 * np.maximum(lengths[:, None], lengths[None, :])
-        )
-        adjacent = (contacts.gap <= tolerance) & is_candidate[:, None] & is_candidate[None, :]
-        neighbours = {i: np.flatnonzero(adjacent[i]).tolist() for i in candidate_list}
-        closeness_table = (contacts.gap / np.maximum(tolerance, 1e-9)).tolist()
-
-        def closeness(a: int, b: int, table: list[list[float]] = closeness_table) -> float:
-            return table[a][b]
-
-        torso_inside = inside[:, torso]
-        leftover_array = _leftover_costs(
-            torso, reference, adjacent, is_candidate, lengths, area_array, contacts, settings
-        )
-        leftover = {i: float(leftover_array[i]) for i in candidate_list}
-
-        def inside_penalty(stroke: int, torso_inside: np.ndarray = torso_inside) -> float:
-            """A link that lies inside the torso is more likely a stripe."""
-            fraction = float(torso_inside[stroke])
-            limit = max(settings.annotation_inside, 0.8)
-            return 0.0 if fraction <= limit else 3.0 * (fraction - limit) / (1.0 - limit)
-
-        # Leg chains hanging from the torso.
-        legs: list[tuple[float, tuple[int, int, int, int]]] = []
-        torso_link = links[torso]
-        downward = torso_link.normal if torso_link.normal[1] >= 0 else -torso_link.normal
-        for upper in neighbours[torso]:
-            # Legs hang below the torso axis (which may slope, with long forelegs).
-            if float((links[upper].centre - torso_link.centre) @ downward) <= 0.0:
-                continue
-            for lower in neighbours[upper]:
-                if lower == torso:
-                    continue
-                for heel in neighbours[lower]:
-                    if heel in (torso, upper):
-                        continue
-                    for toes in neighbours[heel]:
-                        if toes in (torso, upper, lower):
-                            continue
-                        chain = (upper, lower, heel, toes)
-                        cost = (
-                            closeness(torso, upper)
-                            + closeness(upper, lower)
-                            + closeness(lower, heel)
-                            + closeness(heel, toes)
-                        )
-                        cost += through_cost(upper, torso, lower)
-                        cost += through_cost(lower, upper, heel)
-                        cost += through_cost(heel, lower, toes)
-                        cost += end_cost(toes, heel) + end_cost(upper, torso)
-                        lows = [low[i] for i in chain]
-                        centres = [centre_y[i] for i in chain]
-                        for k in range(3):
-                            cost += 4.0 * max(0.0, lows[k] - lows[k + 1]) / reference
-                            cost += 4.0 * max(0.0, centres[k] - centres[k + 1]) / reference
-                        cost += sum(inside_penalty(i) for i in chain)
-                        legs.append((cost, chain))
-        # Prune by how well each chain fits on its own, then count what it leaves out.
-        legs.sort()
-        legs = [(c - sum(leftover[i] for i in chain), chain) for c, chain in legs[:_KEEP_LEGS]]
-
-        heads: list[tuple[float, tuple[int, int]]] = []
-        link_centres = np.stack([link.centre for link in links])
-        away = torso_link.area_distance(link_centres).tolist()
-        for neck in neighbours[torso]:
-            for head in neighbours[neck]:
-                if head == torso:
-                    continue
-                cost = closeness(torso, neck) + closeness(neck, head)
-                cost += end_cost(torso, neck) + through_cost(neck, torso, head)
-                cost += end_cost(head, neck)
-                cost += inside_penalty(neck) + inside_penalty(head)
-                # A head lies beyond its neck, not over it (as a whisker over a head does).
-                cost += 2.0 * float(inside[head, neck])
-                # The head is the far end of the chain, further from the body than the neck.
-                if away[head] < away[neck]:
-                    cost += 1.0
-                heads.append((cost, (neck, head)))
-        heads.sort()
-        heads = [(c - leftover[n] - leftover[h], (n, h)) for c, (n, h) in heads[:_KEEP_HEADS]]
-
-        tails: list[tuple[float, int]] = []
-        for tail in neighbours[torso]:
-            cost = closeness(torso, tail) + end_cost(torso, tail) + end_cost(tail, torso)
-            cost += inside_penalty(tail)
-            tails.append((cost, tail))
-        tails.sort()
-        tails = [(c - leftover[t], t) for c, t in tails[:_KEEP_TAILS]]
-
-        progress = _Progress(
-            legs=_disjoint_leg_count(legs), heads=len(heads), tails=len(tails), complete=False
-        )
-        base = sum(leftover.values()) - leftover[torso]
-        for (cost_a, leg_a), (cost_b, leg_b) in combinations(legs, 2):
-            if set(leg_a) & set(leg_b):
-                continue
-            ground = max(low[leg_a[3]], low[leg_b[3]])
-            for cost_h, (neck, head) in heads:
-                if neck in leg_a or neck in leg_b or head in leg_a or head in leg_b:
-                    continue
-                side = 1.0 if position[torso][neck] >= 0 else -1.0
-                along_a = side * position[torso][leg_a[0]]
-                along_b = side * position[torso][leg_b[0]]
-                fore, rear = (leg_a, leg_b) if along_a >= along_b else (leg_b, leg_a)
-                along_fore, along_rear = max(along_a, along_b), min(along_a, along_b)
-                # A head resting lower than the feet is not a standing animal's head.
-                head_cost = 3.0 * max(0.0, low[head] - ground + 0.05 * reference) / reference
-                for cost_t, tail in tails:
-                    if tail in (neck, head) or tail in leg_a or tail in leg_b:
-                        continue
-                    along_tail = side * position[torso][tail]
-                    if along_tail >= 0:
-                        continue
-                    order = (
-                        max(0.0, along_tail - along_rear - 0.15)
-                        + max(0.0, along_rear - along_fore)
-                        + max(0.0, along_fore - side * position[torso][neck] - 0.15)
-                    )
-                    total = base + cost_a + cost_b + cost_h + cost_t + head_cost + 3.0 * order
-                    progress.complete = True
-                    if best is None or total < best.cost - 1e-12:
-                        parts = {"torso": torso, "neck": neck, "head": head, "tail": tail}
-                        for prefix, chain in (("fore", fore), ("rear", rear)):
-                            for segment, stroke in zip(_LEG_SEGMENTS, chain, strict=True):
-                                parts[f"{prefix}_{segment}"] = stroke
-                        used = set(parts.values())
-                        neck_x = float(contacts.meeting[torso, neck][0])
-                        tail_x = float(contacts.meeting[torso, tail][0])
-                        best = Labelling(
-                            parts=parts,
-                            annotations=tuple(i for i in range(len(links)) if i not in used),
-                            facing="right" if neck_x >= tail_x else "left",
-                            cost=float(total),
-                        )
+    for torso in _torso_hypotheses(drawing, candidate_list):
+        progress = _Progress()
+        found = _TorsoReading(drawing, torso, candidate_list).best(progress)
+        if found is not None and (best is None or found.cost < best.cost - 1e-12):
+            best = found
         if _better_progress(progress, best_progress):
             best_progress = progress
     if best is None:
@@ -343,7 +417,7 @@ def _leftover_costs(
     return _LEFTOVER_WEIGHT * size * outside * (0.3 + 1.4 * bridging)
 
 
-def _disjoint_leg_count(legs: list[tuple[float, tuple[int, int, int, int]]]) -> int:
+def _disjoint_leg_count(legs: list[tuple[float, Chain]]) -> int:
     if not legs:
         return 0
     for (_, a), (_, b) in combinations(legs, 2):
