@@ -13,7 +13,8 @@ segments are recognised so far and whether the last may still grow.
 The parse, following the report: each controller in the configured order is
 asked whether it recognises the start of the rest of the doodle; the first
 that does consumes what it can and its segment joins the queue; then all are
-asked about the rest. A piece nobody recognises is left out (the animal
+asked about the rest. A controller continues only over pieces no controller
+before it in the order recognises. A piece nobody recognises is left out (the animal
 holds its pose there); pieces too small to mean anything are ignored.
 
 Segments come in time order and do not overlap; each has direction +1.0 or
@@ -101,11 +102,19 @@ def parse(
     index = 0
     reaches_end = False
     while index < len(pieces):
-        for controller in controllers:
+        for position, controller in enumerate(controllers):
             if controller.recognises(doodle, index, context):
                 segment, following = controller.consume(doodle, index, context)
                 if following <= index:
                     raise RuntimeError(f"controller {controller.name} consumed nothing")
+                # A controller asked earlier gets the pieces it recognises, even in the middle
+                # of another's run: that is what the configured order means.
+                earlier = controllers[:position]
+                for claimed in range(index + 1, following):
+                    if any(c.recognises(doodle, claimed, context) for c in earlier):
+                        shorter = replace(doodle, pieces=pieces[:claimed])
+                        segment, following = controller.consume(shorter, index, context)
+                        break
                 segments.append(segment)
                 index = following
                 reaches_end = index >= len(pieces)

@@ -289,6 +289,24 @@ def _foothold(contacts: Sequence[Contact], index: int) -> float | None:
     return None
 
 
+def _separated(heights: np.ndarray, valleys: np.ndarray, context: DoodleContext) -> list[int]:
+    """The valleys with no real arc between them reduced to the lowest of each group.
+
+    Two equally low samples at the bottom of one bump both count as
+    prominent; only a rise of ``arc_min_height`` between them makes two.
+    """
+    kept: list[int] = []
+    for valley in (int(v) for v in valleys):
+        if kept:
+            between = heights[kept[-1] : valley + 1].max()
+            if between - max(heights[kept[-1]], heights[valley]) < context.arc_min_height:
+                if heights[valley] < heights[kept[-1]]:
+                    kept[-1] = valley
+                continue
+        kept.append(valley)
+    return kept
+
+
 def _arcs(
     path: PenPath, start: int, end: int, context: DoodleContext, contacts: Sequence[Contact]
 ) -> list[Piece]:
@@ -296,7 +314,7 @@ def _arcs(
         return []
     heights = path.heights[start : end + 1]
     valleys, _ = find_peaks(-heights, prominence=context.arc_min_height)
-    bounds = [start, *(start + int(v) for v in valleys), end]
+    bounds = [start, *(start + int(v) for v in _separated(heights, valleys, context)), end]
     return [_piece("arc", path, a, b, context, contacts) for a, b in itertools.pairwise(bounds)]
 
 

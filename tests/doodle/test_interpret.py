@@ -236,12 +236,13 @@ def test_shifting_the_doodle_across_shifts_every_x(seed: int, dx: float) -> None
 def test_the_doodle_is_read_against_the_characters_ground_and_size(
     seed: int, dy: float, scale: float
 ) -> None:
-    doodle = random_doodle(seed, jitter=0.0)
+    # Drawn in the same time: bigger is faster, so no hesitation becomes a stand.
+    doodle = random_doodle(seed, jitter=0.0, hesitations=False)
     cat = make_cat(scale=scale, offset=(0.0, 800.0 * (1 - scale) + dy))
     scaled = [
         Stroke(
             np.c_[s.points[:, 0] * scale, (s.points[:, 1] - 800.0) * scale + 800.0 + dy],
-            s.times * scale,
+            s.times,
             s.pressure,
         )
         for s in doodle.strokes

@@ -1,0 +1,41 @@
+"""DoodleSettings: every threshold documented, defaults in range, readable from TOML tables."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+
+from kiosk.doodle.model import DoodleSettings
+from kiosk.settings import ConfigError, section_from_table, section_to_table
+
+
+def test_every_setting_is_documented_and_its_default_in_range() -> None:
+    for field in dataclasses.fields(DoodleSettings):
+        assert len(field.metadata.get("doc", "")) > 20, field.name
+        default = getattr(DoodleSettings(), field.name)
+        if "range" in field.metadata:
+            low, high = field.metadata["range"]
+            assert low <= default <= high, field.name
+        else:
+            assert isinstance(default, tuple), field.name
+
+
+def test_the_contract_defaults() -> None:
+    settings = DoodleSettings()
+    assert settings.jump_line_factor == 1.0
+    assert settings.ground_tolerance == 0.08
+    assert settings.gallop_spacing == 1.2
+    assert settings.stand_tolerance == 0.05
+    assert settings.stand_min_time == 0.4
+
+
+def test_settings_round_trip_through_a_table() -> None:
+    table = section_to_table(DoodleSettings(arc_min_height=0.2, controllers=("trot", "walk")))
+    again = section_from_table(DoodleSettings, table, "doodle")
+    assert again == DoodleSettings(arc_min_height=0.2, controllers=("trot", "walk"))
+
+
+def test_a_value_out_of_range_names_the_key() -> None:
+    with pytest.raises(ConfigError, match=r"doodle\.loop_min_area"):
+        section_from_table(DoodleSettings, {"loop_min_area": -1.0}, "doodle")
