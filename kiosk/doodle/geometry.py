@@ -7,6 +7,7 @@ motions, characters or settings.
 from __future__ import annotations
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 __all__ = [
     "DIRECTION_NAMES",
@@ -97,13 +98,18 @@ def self_crossings(points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarr
         return empty
     start = points[:-1]
     step = points[1:] - start
-    # Only steps whose bounding boxes overlap can cross; prune the all-pairs matrix first.
-    low = np.minimum(start, points[1:])
-    high = np.maximum(start, points[1:])
-    overlap = (low[:, None, 0] <= high[None, :, 0]) & (low[None, :, 0] <= high[:, None, 0])
-    overlap &= (low[:, None, 1] <= high[None, :, 1]) & (low[None, :, 1] <= high[:, None, 1])
-    overlap = np.triu(overlap, k=2)
-    first, second = np.nonzero(overlap)
+    # Two steps can only cross when their middles are closer than the longer of them:
+    # a k-d tree finds those few pairs instead of testing all of them.
+    lengths = np.hypot(step[:, 0], step[:, 1])
+    reach = float(lengths.max())
+    if reach <= 0:
+        return empty
+    pairs = cKDTree(start + step / 2).query_pairs(reach * (1 + 1e-9), output_type="ndarray")
+    if len(pairs) == 0:
+        return empty
+    pairs = np.sort(pairs, axis=1)
+    pairs = pairs[pairs[:, 1] >= pairs[:, 0] + 2]
+    first, second = pairs[:, 0], pairs[:, 1]
     if len(first) == 0:
         return empty
     p, r = start[first], step[first]

@@ -25,6 +25,7 @@ from dataclasses import dataclass, field, replace
 from typing import Literal
 
 import numpy as np
+from scipy.ndimage import maximum_filter1d, minimum_filter1d
 from scipy.signal import find_peaks
 
 from kiosk.doodle.context import DoodleContext
@@ -133,9 +134,15 @@ def find_holds(path: PenPath, context: DoodleContext) -> list[tuple[int, int]]:
     window = int(np.ceil(context.settings.stand_min_time / step - 1e-6))
     if window < 1 or window >= count:
         return []
-    views = np.lib.stride_tricks.sliding_window_view(path.points, window + 1, axis=0)
-    extent = views.max(axis=2) - views.min(axis=2)
-    still = np.hypot(extent[:, 0], extent[:, 1]) <= context.still_spread
+    # Running max and min over windows of window + 1 samples; the window starting at i is
+    # centred at i + size // 2 for scipy's filters.
+    size = window + 1
+    starts = np.arange(count - window) + size // 2
+    extent = [
+        maximum_filter1d(axis, size)[starts] - minimum_filter1d(axis, size)[starts]
+        for axis in path.points.T
+    ]
+    still = np.hypot(extent[0], extent[1]) <= context.still_spread
     if not still.any():
         return []
     # A sample is held still when some still window covers it.

@@ -85,3 +85,28 @@ def test_pieces_tile_the_path_in_order(seed: int) -> None:
         heights = doodle.path.heights[piece.start : piece.end + 1]
         assert piece.apex_height == pytest.approx(heights.max())
         assert piece.start <= piece.apex <= piece.end
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.floats(0.1, 4.0))
+def test_holds_are_the_samples_some_still_window_covers(seed: int, wander: float) -> None:
+    from kiosk.doodle.path import PenPath
+
+    rng = np.random.default_rng(seed)
+    count = 150
+    points = 500 + np.cumsum(rng.normal(0, wander, (count, 2)), axis=0)
+    times = np.linspace(0, 1.5, count)
+    path = PenPath(points, times, np.ones(count, dtype=bool), 800 - points[:, 1])
+    window = int(np.ceil(0.4 / (times[1] - times[0]) - 1e-6))
+    covered = np.zeros(count, dtype=bool)
+    for i in range(count - window):
+        extent = np.ptp(points[i : i + window + 1], axis=0)
+        if np.hypot(*extent) <= CONTEXT.still_spread:
+            covered[i : i + window + 1] = True
+    expected = []
+    for i in np.flatnonzero(covered):
+        if expected and expected[-1][1] == i - 1:
+            expected[-1] = (expected[-1][0], int(i))
+        else:
+            expected.append((int(i), int(i)))
+    assert find_holds(path, CONTEXT) == expected
