@@ -17,6 +17,7 @@ import statistics
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -30,14 +31,15 @@ from tests.characters import make_cat
 from tests.doodle.synthetic import DoodleBuilder, random_doodle
 
 
-def accuracy(count: int) -> tuple[float, list[float], list[float], list[int]]:
+def accuracy(count: int, **drawing: Any) -> tuple[float, list[float], list[float], list[int]]:
+    """Share of doodles read right, jump apex and foothold errors, the seeds read wrong."""
     cat = make_cat()
     correct = 0
     apex_errors: list[float] = []
     foothold_errors: list[float] = []
     wrong: list[int] = []
     for seed in range(count):
-        doodle = random_doodle(seed)
+        doodle = random_doodle(seed, **drawing)
         try:
             segments = read(doodle.strokes, cat).segments
         except NotInterpretable:
@@ -58,6 +60,18 @@ def accuracy(count: int) -> tuple[float, list[float], list[float], list[int]]:
             elif want.type in ("trot", "gallop"):
                 foothold_errors.append(float("inf"))
     return correct / count, apex_errors, foothold_errors, wrong
+
+
+#: Harder drawing conditions than the default (1.5 px jitter, 200 Hz, 400-800 px/s).
+ROBUSTNESS: dict[str, dict[str, Any]] = {
+    "irregular arcs (+-15%, tops off centre)": {"irregular": 0.15},
+    "jitter 3 px": {"jitter": 3.0},
+    "jitter 5 px": {"jitter": 5.0},
+    "sampled at 133 Hz": {"rate": 133.0},
+    "sampled at 60 Hz": {"rate": 60.0},
+    "slow pen, 250-400 px/s": {"speed": (250.0, 400.0)},
+    "fast pen, 800-1500 px/s": {"speed": (800.0, 1500.0)},
+}
 
 
 def five_second_doodle() -> list:
@@ -103,6 +117,13 @@ def main() -> int:
             f"foothold error: median {np.median(feet):.2%}, 99th percentile "
             f"{np.percentile(feet, 99):.2%}, max {max(feet):.2%} of the torso length over "
             f"{len(feet)} footholds (target <= 3%)"
+        )
+    print("robustness (200 doodles each: types right; apex, foothold error max):")
+    for label, drawing in ROBUSTNESS.items():
+        share, apex, feet, _ = accuracy(200, **drawing)
+        print(
+            f"  {label:<40} {share:6.1%}   apex {max(apex, default=0):.2%}"
+            f"   footholds {max(feet, default=0):.2%}"
         )
     duration, median, baseline = speed(args.repeats)
     print(

@@ -108,7 +108,7 @@ class DoodleSettings:
         },
     )
     sample_rate: float = field(
-        default=100.0,
+        default=200.0,
         metadata=_meta(
             "The doodle is resampled evenly in time at this rate, per second.", 20.0, 1000.0
         ),

@@ -53,7 +53,9 @@ class DoodleBuilder:
 
     ``heading`` +1 draws toward +x, -1 right to left. ``speed`` is the pen's
     speed across, pixels per second. ``jitter`` the standard deviation of
-    the pen's noise in pixels.
+    the pen's noise in pixels. ``irregular`` > 0 varies each arc's width and
+    height by up to that fraction and moves its top off the middle by up to
+    half of it, as a hand does.
     """
 
     x: float = 300.0
@@ -65,6 +67,7 @@ class DoodleBuilder:
     ground_y: float = GROUND_Y
     standing_height: float = HEIGHT
     seed: int = 0
+    irregular: float = 0.0
     t: float = 0.0
     _x: list[float] = field(default_factory=list)
     _h: list[float] = field(default_factory=list)
@@ -95,30 +98,38 @@ class DoodleBuilder:
         self.t += duration
         self.x, self.height = float(self._x[-1]), float(self._h[-1])
 
+    def _vary(self, value: float) -> float:
+        if self.irregular <= 0:
+            return value
+        return value * (1 + self._rng.uniform(-self.irregular, self.irregular))
+
     def _arc(
         self, length: float, apex: float, end_height: float, pause_at_top: float = 0.0
     ) -> tuple[float, float]:
-        """An arc to ``end_height`` ``length`` across, its top ``apex`` high at the middle.
+        """An arc to ``end_height`` ``length`` across, its top ``apex`` high.
 
-        Returns the (time, x) of the top.
+        The top is at the middle, or off it when drawing irregularly. Returns
+        the (time, x) of the top.
         """
-        u = np.linspace(0, 1, 201)
+        top_at = 0.5
+        if self.irregular > 0:
+            top_at += self._rng.uniform(-self.irregular, self.irregular) / 2
+        rising = np.linspace(0, 1, 101)
+        falling = np.linspace(0, 1, 101)
         start_height = self.height
-        hs = np.where(
-            u <= 0.5,
-            start_height + (apex - start_height) * np.sin(np.pi * u),
-            end_height + (apex - end_height) * np.sin(np.pi * u),
-        )
-        xs = self.x + self.heading * length * u
-        path = float(np.hypot(np.diff(xs), np.diff(hs)).sum())
-        duration = max(0.15, path / self.speed)
-        half = len(u) // 2
-        t_top = self.t + duration / 2
-        x_top = float(xs[half])
-        self._emit(xs[: half + 1], hs[: half + 1], duration / 2)
+        rise_h = start_height + (apex - start_height) * np.sin(np.pi / 2 * rising)
+        fall_h = end_height + (apex - end_height) * np.cos(np.pi / 2 * falling)
+        rise_x = self.x + self.heading * length * top_at * rising
+        fall_x = rise_x[-1] + self.heading * length * (1 - top_at) * falling
+        rise_path = float(np.hypot(np.diff(rise_x), np.diff(rise_h)).sum())
+        fall_path = float(np.hypot(np.diff(fall_x), np.diff(fall_h)).sum())
+        scale = max(1.0, 0.15 * self.speed / max(rise_path + fall_path, 1e-9))
+        t_top = self.t + scale * rise_path / self.speed
+        x_top = float(rise_x[-1])
+        self._emit(rise_x, rise_h, scale * rise_path / self.speed)
         if pause_at_top > 0:
             self.pause(pause_at_top)
-        self._emit(xs[half:], hs[half:], duration / 2)
+        self._emit(fall_x, fall_h, scale * fall_path / self.speed)
         return t_top, x_top
 
     def pause(self, duration: float) -> None:
@@ -151,7 +162,7 @@ class DoodleBuilder:
         begin = self._begin()
         low, top = base * self.standing_height, (base + lift) * self.standing_height
         for _ in range(steps):
-            self._arc(stride, top, low)
+            self._arc(self._vary(stride), low + self._vary(top - low), low)
         self._record("walk", begin)
         return self
 
@@ -167,7 +178,8 @@ class DoodleBuilder:
             if contact and self.height <= 0.02 * self.standing_height and step > 0:
                 self._drag(contact, wave)
             # From the air, the first bump still rises clearly before it comes down.
-            self._arc(stride, max(top, self.height + 0.2 * self.standing_height), 0.0)
+            lifted = max(self._vary(top), self.height + 0.2 * self.standing_height)
+            self._arc(self._vary(stride), lifted, 0.0)
             if step + 1 < steps:
                 footholds.append(self.x + self.heading * contact / 2 if contact else self.x)
             else:
@@ -297,15 +309,25 @@ def random_doodle(
     jitter: float = 1.5,
     right_to_left: bool | None = None,
     hesitations: bool = True,
+    rate: float = 200.0,
+    speed: tuple[float, float] = (400.0, 800.0),
+    irregular: float = 0.0,
 ) -> SyntheticDoodle:
-    """A random sequence of 1-4 motions, drawn the way visitors draw, with known answers."""
+    """A random sequence of 1-4 motions, drawn the way visitors draw, with known answers.
+
+    ``jitter`` pixels of pen noise, sampled at ``rate`` Hz, the pen moving
+    at a speed drawn from ``speed`` (pixels per second), arcs varied by
+    ``irregular`` (see :class:`DoodleBuilder`).
+    """
     rng = np.random.default_rng(seed)
     count = int(rng.integers(1, 5)) if length is None else length
     heading = -1.0 if (rng.random() < 0.3 if right_to_left is None else right_to_left) else 1.0
     builder = DoodleBuilder(
         x=1400.0 if heading < 0 else 200.0,
         heading=heading,
-        speed=float(rng.uniform(400, 800)),
+        speed=float(rng.uniform(*speed)),
+        rate=rate,
+        irregular=irregular,
         jitter=jitter,
         seed=seed,
     )
@@ -328,7 +350,7 @@ def random_doodle(
             wavy = rng.random() < 0.3
             getattr(builder, motion)(
                 steps=int(rng.integers(2, 5)),
-                stride=float(rng.uniform(130, 290) if motion == "trot" else rng.uniform(420, 600)),
+                stride=float(rng.uniform(130, 290) if motion == "trot" else rng.uniform(440, 600)),
                 lift=float(rng.uniform(0.25, 0.5) if motion == "trot" else rng.uniform(0.35, 0.7)),
                 contact=float(rng.uniform(20, 50)) if wavy else 0.0,
                 wave=float(rng.uniform(3, 10)) if wavy else 0.0,

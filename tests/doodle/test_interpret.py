@@ -25,23 +25,33 @@ from tests.doodle.synthetic import DoodleBuilder, ExpectedSegment, SyntheticDood
 
 CAT = make_cat()
 TORSO = CAT.torso_length
-TIME_TOLERANCE = 0.06  # seconds: holds start where the pen slows into the still spread
+TIME_TOLERANCE = 0.04  # seconds
+HOLD_TOLERANCE = 0.12  # seconds, at the ends of a stand
 
 
 def check(doodle: SyntheticDoodle, segments: list[Segment] | None = None) -> list[Segment]:
     """Assert the interpreter finds the doodle's known segments; returns what it found."""
     found = interpret(doodle.strokes, CAT) if segments is None else segments
     assert [s.type for s in found] == doodle.types
-    for got, want in zip(found, doodle.expected, strict=True):
-        compare(got, want)
+    kinds = ["", *doodle.types, ""]
+    for index, (got, want) in enumerate(zip(found, doodle.expected, strict=True)):
+        # A hold begins where the pen slows into the still spread, a little before it stops.
+        at_start = HOLD_TOLERANCE if "stand" in kinds[index : index + 2] else TIME_TOLERANCE
+        at_end = HOLD_TOLERANCE if "stand" in kinds[index + 1 : index + 3] else TIME_TOLERANCE
+        compare(got, want, at_start, at_end)
     for before, after in itertools.pairwise(found):
         assert before.t_end <= after.t_start + 1e-9
     return found
 
 
-def compare(got: Segment, want: ExpectedSegment) -> None:
-    assert got.t_start == pytest.approx(want.t_start, abs=TIME_TOLERANCE)
-    assert got.t_end == pytest.approx(want.t_end, abs=TIME_TOLERANCE)
+def compare(
+    got: Segment,
+    want: ExpectedSegment,
+    at_start: float = TIME_TOLERANCE,
+    at_end: float = TIME_TOLERANCE,
+) -> None:
+    assert got.t_start == pytest.approx(want.t_start, abs=at_start)
+    assert got.t_end == pytest.approx(want.t_end, abs=at_end)
     if want.type != "stand":
         assert got.x_start == pytest.approx(want.x_start, abs=0.06 * TORSO)
         assert got.x_end == pytest.approx(want.x_end, abs=0.06 * TORSO)
@@ -189,9 +199,11 @@ def test_a_segment_that_does_not_travel_keeps_the_direction_before_it() -> None:
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.integers(0, 10_000))
-def test_random_sequences_have_the_right_segments_in_the_right_order(seed: int) -> None:
-    check(random_doodle(seed))
+@given(st.integers(0, 10_000), st.sampled_from([0.0, 0.15]))
+def test_random_sequences_have_the_right_segments_in_the_right_order(
+    seed: int, irregular: float
+) -> None:
+    check(random_doodle(seed, irregular=irregular))
 
 
 # -- properties -------------------------------------------------------------------------------

@@ -31,7 +31,8 @@ def test_times_run_from_the_first_sample_evenly() -> None:
     path = prepare_path([line((100, 700), (500, 700), 12.0, 13.0)], CONTEXT)
     assert path.times[0] == 0.0
     assert path.times[-1] == pytest.approx(1.0)
-    assert np.diff(path.times) == pytest.approx(np.full(len(path) - 1, 0.01))
+    step = 1 / DoodleSettings().sample_rate
+    assert np.diff(path.times) == pytest.approx(np.full(len(path) - 1, step))
     assert path.heights == pytest.approx(np.full(len(path), 100.0))
 
 
@@ -39,7 +40,7 @@ def test_a_pen_lift_is_bridged_and_marked_pen_up() -> None:
     first = line((100, 700), (300, 700), 0.0, 0.5)
     second = line((400, 700), (600, 700), 1.0, 1.5)
     path = prepare_path([first, second], CONTEXT)
-    lifted = (path.times > 0.505) & (path.times < 0.995)
+    lifted = (path.times > 0.502) & (path.times < 0.998)
     assert not path.pen_down[lifted].any()
     assert path.pen_down[~lifted].all()
     middle = np.argmin(np.abs(path.times - 0.75))
@@ -72,7 +73,7 @@ def test_unusable_doodles_say_what_is_wrong() -> None:
 
 def test_a_long_press_in_one_place_is_not_a_tap() -> None:
     press = Stroke.from_points(np.tile([[500.0, 790.0]], (200, 1)), np.linspace(0, 1, 200))
-    assert len(prepare_path([press], CONTEXT)) == 101
+    assert len(prepare_path([press], CONTEXT)) == DoodleSettings().sample_rate + 1
 
 
 @settings(max_examples=50, deadline=None)
@@ -96,7 +97,7 @@ def test_no_smoothing_setting_keeps_the_samples() -> None:
     context = DoodleContext.from_character(make_cat(), DoodleSettings(smoothing=0.0))
     stroke = Stroke.from_points([[100, 700], [200, 600], [300, 700]], [0.0, 0.5, 1.0])
     path = prepare_path([stroke], context)
-    assert path.points[50] == pytest.approx([200, 600])
+    assert path.points[len(path) // 2] == pytest.approx([200, 600])
 
 
 def test_movements_are_runs_of_eight_directions() -> None:
