@@ -101,6 +101,7 @@ def parse(
     unmatched: list[Piece] = []
     index = 0
     reaches_end = False
+    unmatched_since = False
     while index < len(pieces):
         for position, controller in enumerate(controllers):
             if controller.recognises(doodle, index, context):
@@ -115,13 +116,15 @@ def parse(
                         shorter = replace(doodle, pieces=pieces[:claimed])
                         segment, following = controller.consume(shorter, index, context)
                         break
-                segments.append(segment)
+                _append(segments, segment, merge=not unmatched_since)
+                unmatched_since = False
                 index = following
                 reaches_end = index >= len(pieces)
                 break
         else:
             if not pieces[index].fragment:
                 unmatched.append(pieces[index])
+                unmatched_since = True
             index += 1
             reaches_end = reaches_end and pieces[index - 1].fragment
     return Reading(
@@ -129,6 +132,26 @@ def parse(
         tuple(unmatched),
         doodle,
         reaches_end and bool(segments),
+    )
+
+
+#: Segment types that, one right after the other, are one longer segment.
+_MERGING = ("stand", "sit")
+
+
+def _append(segments: list[Segment], segment: Segment, merge: bool) -> None:
+    """Append ``segment``, or lengthen the last one when both stand (or both sit) with only
+    fragments between them."""
+    last = segments[-1] if segments else None
+    if not (merge and last is not None and last.type == segment.type in _MERGING):
+        segments.append(segment)
+        return
+    segments[-1] = replace(
+        last,
+        t_end=segment.t_end,
+        x_end=segment.x_end,
+        path=np.concatenate([last.path, segment.path]),
+        path_times=np.concatenate([last.path_times, segment.path_times]),
     )
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -24,6 +25,9 @@ def fake_readers(monkeypatch, tmp_path):
     """Drawings by name without the file readers and recogniser (they are tested elsewhere)."""
     import kiosk.files.drawing
     import kiosk.sketch.recognize
+
+    # See test_the_example_doodles_end_to_end: pygame's banner is not this command's output.
+    monkeypatch.setenv("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 
     drawings: dict[str, list[Stroke]] = {"cat.inkml": list(make_cat().strokes)}
 
@@ -110,12 +114,16 @@ def test_the_example_doodles_end_to_end(name: str, tmp_path: Path) -> None:
     if not cat.exists():
         cat = tmp_path / "cat.inkml"
         cat.write_text(inkml(make_cat().strokes, "the test cat"))
+    # pygame prints a banner on stdout when some command module imports it at start-up;
+    # that is not this command's output (reported to the integrator), so keep it quiet here.
+    env = {**os.environ, "PYGAME_HIDE_SUPPORT_PROMPT": "1"}
     result = subprocess.run(
         [sys.executable, "-m", "kiosk", "interpret", str(cat), str(EXAMPLES / name), "--json"],
         capture_output=True,
         text=True,
         cwd=REPO,
         timeout=120,
+        env=env,
     )
     assert result.returncode == 0, result.stderr
     types = [s["type"] for s in json.loads(result.stdout)["segments"]]
