@@ -24,6 +24,8 @@ class Pose:
     coordinates. ``contacts`` maps each of the four legs to whether its foot is
     planted. ``segment`` is the index of the segment being played (-1 before
     the first). ``angles`` may carry the joint angles the pose came from.
+    ``direction`` is +1.0 when the animal faces +x, -1.0 when it faces -x
+    (0.0: not known; then it is inferred from the joints).
     """
 
     t: float
@@ -32,6 +34,7 @@ class Pose:
     ends: np.ndarray
     contacts: dict[str, bool]
     angles: np.ndarray | None = None
+    direction: float = 0.0
 
     def to_json(self) -> dict[str, Any]:
         return {

@@ -1,0 +1,342 @@
+"""The animator: segments in, one :class:`~kiosk.animation.model.Pose` per frame out.
+
+:func:`animate` plays the segments one after another, each in its drawn time
+divided by the speed. For each it asks the segment type's controller
+(:data:`~kiosk.animation.plan.CONTROLLERS`) for a plan in the segment's local
+frame, then, over all frames at once where it can:
+
+1. poses the body (root position, body pitch, spine bend, key-frame angles)
+   by forward kinematics, which gives each leg's shoulder or hip;
+2. solves each leg by CCD inverse kinematics toward its foot goal, frame by
+   frame, each frame starting from the previous frame's solution (so a leg
+   changes little between frames and a sweep or two suffices);
+3. lays planted toes flat, folds lifted ones, keeps every toe above the
+   ground line;
+4. adds the tail's follow-through: the tail joints turn with the body's
+   vertical speed, each a little later than the one before;
+5. mirrors each segment into the drawing: an animal moving toward -x turns
+   round and faces -x.
+
+Joint angles are held inside the limits throughout, and bone lengths are
+those of the drawing because every pose comes from forward kinematics.
+
+Pure: numpy/scipy only; no clocks.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from kiosk.animation import controllers as _controllers  # noqa: F401  (registers them)
+from kiosk.animation.ik import solve_ccd
+from kiosk.animation.model import Animation, Pose
+from kiosk.animation.plan import CONTROLLERS, MotionPlan, SegmentContext, posed_angles
+from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX, Skeleton, wrap_angle
+from kiosk.doodle.model import Segment
+from kiosk.errors import UnusableInput
+from kiosk.sketch.model import JOINT_NAMES, LEG_NAMES, Character
+
+__all__ = ["animate"]
+
+_MOVING = frozenset({"walk", "trot", "gallop", "jump"})
+_SPINE = [NODE_INDEX[n] for n in ("spine_1", "spine_2", "spine_3")]
+_TAIL = [NODE_INDEX[n] for n in ("tail_1", "tail_2", "tail_3", "tail_4", "tail_end")]
+_ROOT = NODE_INDEX["root"]
+_JOINTS = len(JOINT_NAMES)
+
+#: Seconds each tail joint lags the one before it.
+TAIL_LAG = 0.05
+#: Radians a tail joint turns per standing height per second of body vertical speed.
+TAIL_GAIN = 0.05
+
+
+def animate(
+    character: Character, segments: Sequence[Segment], fps: float = 60.0, speed: float = 1.0
+) -> Animation:
+    """The animation of ``segments`` played by ``character`` at ``fps`` frames per second.
+
+    Frames are at ``k / fps`` seconds for ``k = 0 .. floor(duration * fps)``;
+    ``duration`` is the sum of the segments' durations divided by ``speed``.
+    An empty segment list gives one standing frame. Raises
+    :class:`~kiosk.errors.UnusableInput` for a non-positive ``fps`` or
+    ``speed`` or a segment type no controller plays.
+    """
+    if not (math.isfinite(fps) and fps > 0.0):
+        raise UnusableInput(f"frames per second must be positive, got {fps}")
+    if not (math.isfinite(speed) and speed > 0.0):
+        raise UnusableInput(f"speed must be positive, got {speed}")
+    for segment in segments:
+        if segment.type not in CONTROLLERS:
+            raise UnusableInput(f"no controller plays a {segment.type!r} segment")
+    skeleton = Skeleton.from_character(character)
+    durations = np.array([max(0.0, float(s.duration)) / speed for s in segments])
+    total = float(durations.sum())
+    count = math.floor(total * fps + 1e-9) + 1
+    times = np.arange(count) / fps
+    starts = np.concatenate([[0.0], np.cumsum(durations)])
+
+    # Which segment each frame plays (the last frame belongs to the last segment).
+    owner = np.clip(np.searchsorted(starts, times, side="right") - 1, 0, max(len(segments) - 1, 0))
+    plans: list[MotionPlan] = []
+    placements: list[tuple[float, float]] = []  # (world x of the local origin, direction)
+    body_x = float((character.joint("root")[0] + character.joint("spine_3")[0]) / 2.0)
+    facing = character.direction
+    for index, segment in enumerate(segments):
+        frames = np.flatnonzero(owner == index)
+        direction = facing
+        delta = float(segment.x_end - segment.x_start)
+        if segment.type in _MOVING:
+            if abs(delta) > 1e-6:
+                direction = 1.0 if delta > 0 else -1.0
+            elif segment.direction in (1.0, -1.0):
+                direction = float(segment.direction)
+        if len(frames) == 0:
+            continue
+        context = _context(
+            skeleton,
+            segment,
+            index,
+            times[frames] - starts[index],
+            float(durations[index]),
+            direction,
+            speed,
+            index == len(segments) - 1,
+        )
+        plan = CONTROLLERS[segment.type](context)
+        plans.append(plan)
+        placements.append((body_x, direction))
+        body_x += direction * plan.end_body_x
+        facing = direction
+    if not plans:
+        context = _context(
+            skeleton,
+            Segment("stand", 0.0, 0.0, body_x, body_x),
+            -1,
+            np.zeros(1),
+            0.0,
+            facing,
+            1.0,
+            True,
+        )
+        plans.append(CONTROLLERS["stand"](context))
+        placements.append((body_x, facing))
+        owner = np.full(1, -1)
+
+    plan = _concatenate(plans)
+    frame_counts = [len(p.body) for p in plans]
+    origin = np.repeat(np.array([p[0] for p in placements]), frame_counts)
+    directions = np.repeat(np.array([p[1] for p in placements]), frame_counts)
+    nodes = _solve(skeleton, plan, fps)
+    world = nodes.copy()
+    world[..., 0] = origin[:, None] + directions[:, None] * nodes[..., 0]
+
+    poses = [
+        Pose(
+            t=float(times[f]),
+            segment=int(owner[f]),
+            joints=world[f, :_JOINTS],
+            ends=world[f, _JOINTS:],
+            contacts={leg: bool(plan.contacts[f, k]) for k, leg in enumerate(LEG_NAMES)},
+            angles=plan.angles[f],
+            direction=float(directions[f]),
+        )
+        for f in range(len(times))
+    ]
+    return Animation(fps=fps, duration=total, ground_y=float(character.ground_y), frames=poses)
+
+
+def _context(
+    skeleton: Skeleton,
+    segment: Segment,
+    index: int,
+    times: np.ndarray,
+    duration: float,
+    direction: float,
+    speed: float,
+    is_last: bool,
+) -> SegmentContext:
+    """The segment seen from its local frame: x from where it starts, toward its direction."""
+    moving = segment.type in _MOVING
+    distance = abs(float(segment.x_end - segment.x_start)) if moving else 0.0
+    footholds = direction * (np.asarray(segment.footholds, dtype=np.float64) - segment.x_start)
+    footholds = footholds[(footholds > 0.0) & (footholds < distance)] if moving else footholds[:0]
+    apex = None
+    if segment.apex_x is not None:
+        apex = direction * (float(segment.apex_x) - float(segment.x_start))
+    path = np.asarray(segment.path, dtype=np.float64).reshape(-1, 2).copy()
+    path[:, 0] = direction * (path[:, 0] - segment.x_start)
+    path_times = (np.asarray(segment.path_times, dtype=np.float64) - segment.t_start) / speed
+    return SegmentContext(
+        skeleton=skeleton,
+        segment=segment,
+        index=index,
+        times=times,
+        duration=duration,
+        distance=distance,
+        footholds=footholds,
+        apex=apex,
+        path=path,
+        path_times=path_times,
+        is_last=is_last,
+    )
+
+
+def _concatenate(plans: list[MotionPlan]) -> MotionPlan:
+    first = plans[0]
+    if len(plans) == 1:
+        return first
+    return MotionPlan(
+        body=np.concatenate([p.body for p in plans]),
+        pitch=np.concatenate([p.pitch for p in plans]),
+        spine_bend=np.concatenate([p.spine_bend for p in plans]),
+        angles=np.concatenate([p.angles for p in plans]),
+        goals=np.concatenate([p.goals for p in plans]),
+        solve=np.concatenate([p.solve for p in plans]),
+        contacts=np.concatenate([p.contacts for p in plans]),
+        toes_flex=np.concatenate([p.toes_flex for p in plans]),
+        end_body_x=plans[-1].end_body_x,
+        end_standing=plans[-1].end_standing,
+    )
+
+
+def _solve(skeleton: Skeleton, plan: MotionPlan, fps: float) -> np.ndarray:
+    """``(F, 32, 2)`` node positions in the local frames; ``plan.angles`` is updated in place."""
+    angles, roots = posed_angles(skeleton, plan)
+    plan.angles = angles
+    # Tail follow-through from the body's vertical speed, each joint a little later.
+    times = np.arange(len(angles)) / fps
+    if len(times) > 1:
+        speed = np.gradient(roots[:, 1], times) / max(skeleton.standing_height, 1e-6)
+        kernel = np.ones(5) / 5.0
+        speed = np.convolve(np.pad(speed, 2, mode="edge"), kernel, mode="valid")
+        for i, node in enumerate(_TAIL):
+            angles[:, node] += np.clip(
+                TAIL_GAIN * np.interp(times - TAIL_LAG * (i + 1), times, speed), -0.3, 0.3
+            )
+        angles[:] = skeleton.clip_angles(angles)
+
+    # Body first: the legs' bases do not depend on the legs.
+    nodes = skeleton.forward(roots, angles)
+    absolute = skeleton.absolute_angles(angles)
+    _solve_legs(skeleton, plan, angles, nodes, absolute)
+    _place_toes(skeleton, plan, angles)
+    nodes = skeleton.forward(roots, angles)
+    _keep_toes_above_ground(skeleton, angles, nodes)
+    return skeleton.forward(roots, angles)
+
+
+def _solve_legs(
+    skeleton: Skeleton,
+    plan: MotionPlan,
+    angles: np.ndarray,
+    nodes: np.ndarray,
+    absolute: np.ndarray,
+) -> np.ndarray:
+    """Solve every leg of every frame toward its goal; returns the ``(F, 4)`` remaining error.
+
+    Each chain starts from a seed that puts the foot on the goal when no limit
+    is in the way (the two long links by the law of cosines, the heel link
+    tilted with the leg as in the rest pose); CCD then works off whatever the
+    joint limits left over, for all frames and legs in one batch.
+    """
+    legs = list(LEG_CHAINS.values())
+    rest_nodes = skeleton.rest
+    rest_absolute = skeleton.absolute_angles(skeleton.rest_angles[None])[0]
+    frames = len(angles)
+    errors = np.zeros((frames, len(legs)))
+    for k, (base_name, chain, toe, _) in enumerate(legs):
+        rows = np.flatnonzero(plan.solve[:, k])
+        if len(rows) == 0:
+            continue
+        base_i = NODE_INDEX[base_name]
+        chain_i = np.array([NODE_INDEX[n] for n in chain])
+        upper_len, lower_len, heel_len = (float(skeleton.lengths[i]) for i in chain_i)
+        base = nodes[rows, base_i]
+        base_angle = absolute[rows, base_i]
+        goal = plan.goals[rows, k]
+        # The cat's elbow points back and its knee forward, whatever the drawing's bend.
+        rest_base = rest_nodes[base_i]
+        side = 1.0 if base_name.startswith("fore") else -1.0
+        rest_reach = rest_nodes[NODE_INDEX[toe]] - rest_base
+        tilt = np.arctan2(goal[:, 1] - base[:, 1], goal[:, 0] - base[:, 0]) - np.arctan2(
+            rest_reach[1], rest_reach[0]
+        )
+        fold = 0.8 if base_name.startswith("fore") else 0.0
+        heel = rest_absolute[chain_i[2]] + 0.5 * wrap_angle(tilt) + fold * plan.toes_flex[rows, k]
+        wrist = goal - heel_len * np.c_[np.cos(heel), np.sin(heel)]
+        to_wrist = wrist - base
+        reach = np.clip(
+            np.hypot(to_wrist[:, 0], to_wrist[:, 1]),
+            abs(upper_len - lower_len) + 1e-3,
+            upper_len + lower_len - 1e-3,
+        )
+        cos_knee = (upper_len**2 + reach**2 - lower_len**2) / (2.0 * upper_len * reach)
+        first = np.arctan2(to_wrist[:, 1], to_wrist[:, 0]) + side * np.arccos(
+            np.clip(cos_knee, -1.0, 1.0)
+        )
+        knee_at = base + upper_len * np.c_[np.cos(first), np.sin(first)]
+        second = np.arctan2(wrist[:, 1] - knee_at[:, 1], wrist[:, 0] - knee_at[:, 0])
+        seed = np.c_[
+            wrap_angle(first - base_angle), wrap_angle(second - first), wrap_angle(heel - second)
+        ]
+        lower = skeleton.lower[chain_i]
+        upper = skeleton.upper[chain_i]
+        # Limits are ranges about the rest angle: bring each seed angle to its nearest turn.
+        middle = (lower + upper) / 2.0
+        seed = middle + wrap_angle(seed - middle)
+        seed = np.clip(seed, lower, upper)
+        solved, error = solve_ccd(
+            base,
+            base_angle,
+            seed,
+            np.array([upper_len, lower_len, heel_len]),
+            goal,
+            lower,
+            upper,
+            iterations=30,
+            tolerance=0.05,
+        )
+        angles[np.ix_(rows, chain_i)] = solved
+        errors[rows, k] = error
+    return errors
+
+
+def _place_toes(skeleton: Skeleton, plan: MotionPlan, angles: np.ndarray) -> None:
+    """Planted toes lie at their rest angle to the ground; lifted ones fold by ``toes_flex``."""
+    absolute = skeleton.absolute_angles(angles)
+    rest_absolute = skeleton.absolute_angles(skeleton.rest_angles[None])[0]
+    for k, (_, chain, toe, toes_end) in enumerate(LEG_CHAINS.values()):
+        end = NODE_INDEX[toes_end]
+        parent = NODE_INDEX[toe]
+        target = rest_absolute[end] + plan.toes_flex[:, k]
+        angles[:, end] = np.clip(
+            target - absolute[:, parent], skeleton.lower[end], skeleton.upper[end]
+        )
+        del chain
+
+
+def _keep_toes_above_ground(skeleton: Skeleton, angles: np.ndarray, nodes: np.ndarray) -> None:
+    """Turn any toes link whose end dips below the ground line up onto it."""
+    ground = skeleton.ground_y
+    absolute = skeleton.absolute_angles(angles)
+    for _, _, toe, toes_end in LEG_CHAINS.values():
+        end = NODE_INDEX[toes_end]
+        length = skeleton.lengths[end]
+        if length <= 0.0:
+            continue
+        toe_y = nodes[:, NODE_INDEX[toe], 1]
+        end_y = nodes[:, end, 1]
+        low = end_y > ground
+        if not low.any():
+            continue
+        room = np.clip((ground - toe_y[low]) / length, -1.0, 1.0)
+        current = wrap_angle(absolute[low, end])
+        forward = np.cos(current) >= 0.0
+        highest = np.arcsin(room)
+        behind = np.where(current > 0.0, np.maximum(current, np.pi - highest), current)
+        fixed = np.where(forward, np.minimum(current, highest), behind)
+        angles[low, end] += wrap_angle(fixed - current)
+    angles[:] = skeleton.clip_angles(angles)

@@ -1,0 +1,247 @@
+"""The character's skeleton as a bone tree: rest angles, joint limits and forward kinematics.
+
+The 26 joints of the contract and the 6 free ends of the end links are the
+32 *nodes* of one tree rooted at ``root`` (joints first, in
+:data:`~kiosk.sketch.model.JOINT_NAMES` order, then
+:data:`~kiosk.sketch.model.END_NAMES`). Every node but the root ends one
+bone (parent -> node), so a pose is 32 numbers: the root's absolute angle
+(that of the ``root -> spine_1`` bone) and each other bone's angle relative
+to its parent bone, plus the root's position.
+
+Everything here works in the *canonical frame*: the drawing mirrored so that
+the animal faces +x (y stays down). Controllers animate in it; the caller
+mirrors the result back for an animal facing or moving left.
+
+Pure: numpy only. Forward kinematics is two matrix products over any number
+of frames at once.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from kiosk.sketch.model import END_NAMES, END_PARENTS, JOINT_NAMES, Character
+
+__all__ = [
+    "LEG_CHAINS",
+    "NODE_INDEX",
+    "NODE_NAMES",
+    "Skeleton",
+    "wrap_angle",
+]
+
+#: The 32 nodes: the contract's 26 joints, then the 6 free ends.
+NODE_NAMES: tuple[str, ...] = (*JOINT_NAMES, *END_NAMES)
+NODE_INDEX: dict[str, int] = {name: i for i, name in enumerate(NODE_NAMES)}
+
+#: Per leg (in ``LEG_NAMES`` order): the base node whose position the leg hangs
+#: from, the three nodes whose angles inverse kinematics turns (upper, lower,
+#: heel links), the end effector (the toe joint) and the toes link's end.
+LEG_CHAINS: dict[str, tuple[str, tuple[str, str, str], str, str]] = {
+    "fore_near": (
+        "fore_near_shoulder",
+        ("fore_near_elbow", "fore_near_wrist", "fore_near_toe"),
+        "fore_near_toe",
+        "fore_near_toes_end",
+    ),
+    "fore_far": (
+        "fore_far_shoulder",
+        ("fore_far_elbow", "fore_far_wrist", "fore_far_toe"),
+        "fore_far_toe",
+        "fore_far_toes_end",
+    ),
+    "rear_near": (
+        "rear_near_hip",
+        ("rear_near_knee", "rear_near_hock", "rear_near_toe"),
+        "rear_near_toe",
+        "rear_near_toes_end",
+    ),
+    "rear_far": (
+        "rear_far_hip",
+        ("rear_far_knee", "rear_far_hock", "rear_far_toe"),
+        "rear_far_toe",
+        "rear_far_toes_end",
+    ),
+}
+
+# Joint limits in degrees, relative to the rest angle, in the canonical frame
+# (y down, so a positive turn swings a hanging bone backward). The bend
+# directions are the cat's: the fore elbow flexes the forearm forward, the
+# carpus folds the paw back, the knee folds the shin back, the hock folds the
+# foot forward. Ranges are wide enough for a gallop and a sit.
+_LIMITS_DEGREES: dict[str, tuple[float, float]] = {
+    "root": (-60.0, 60.0),  # absolute body pitch, not relative
+    "spine_1": (-25.0, 25.0),
+    "spine_2": (-25.0, 25.0),
+    "spine_3": (-25.0, 25.0),
+    "neck": (-45.0, 45.0),
+    "head": (-50.0, 50.0),
+    "head_end": (-45.0, 45.0),
+    "tail_1": (-40.0, 40.0),
+    "tail_2": (-50.0, 50.0),
+    "tail_3": (-50.0, 50.0),
+    "tail_4": (-50.0, 50.0),
+    "tail_end": (-50.0, 50.0),
+    "shoulder": (0.0, 0.0),  # the spine_3 -> shoulder and root -> hip bones are rigid
+    "hip": (0.0, 0.0),
+    "fore_elbow": (-75.0, 75.0),  # the upper arm swings about the shoulder
+    "fore_wrist": (-135.0, 25.0),  # elbow
+    "fore_toe": (-60.0, 130.0),  # carpus
+    "fore_toes_end": (-70.0, 100.0),
+    "rear_knee": (-75.0, 65.0),  # the thigh swings about the hip
+    "rear_hock": (-25.0, 130.0),  # knee
+    "rear_toe": (-130.0, 50.0),  # hock
+    "rear_toes_end": (-70.0, 100.0),
+}
+
+
+def _limit_key(name: str) -> str:
+    if name in _LIMITS_DEGREES:
+        return name
+    for side in ("_near", "_far"):
+        name = name.replace(side, "")
+    if name.endswith("_shoulder"):
+        return "shoulder"
+    if name.endswith("_hip"):
+        return "hip"
+    return name
+
+
+def wrap_angle(angle: np.ndarray | float) -> np.ndarray:
+    """Angles wrapped into ``[-pi, pi)``."""
+    return (np.asarray(angle) + np.pi) % (2.0 * np.pi) - np.pi
+
+
+@dataclass(frozen=True, eq=False)
+class Skeleton:
+    """A character's bone tree in the canonical (facing +x) frame.
+
+    ``rest`` is ``(32, 2) float`` node positions; ``parents`` ``(32,) int``
+    (-1 for the root); ``lengths`` ``(32,) float`` the length of the bone
+    ending at each node (0 for the root); ``rest_angles`` ``(32,) float`` the
+    root's absolute angle then relative bone angles; ``lower`` / ``upper``
+    ``(32,) float`` the allowed range of those angles (absolute values, not
+    offsets); ``ancestors`` ``(32, 32) float`` with ``[i, j] = 1`` when node
+    ``j`` lies on the path from the root to node ``i`` (itself included).
+    ``mirror`` is -1.0 when the drawing faced left (the canonical frame is
+    the drawing mirrored about x = 0), else 1.0.
+    """
+
+    rest: np.ndarray
+    parents: np.ndarray
+    lengths: np.ndarray
+    rest_angles: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    ancestors: np.ndarray
+    mirror: float
+    ground_y: float
+    standing_height: float
+    torso_length: float
+
+    @classmethod
+    def from_character(cls, character: Character) -> Skeleton:
+        mirror = 1.0 if character.facing == "right" else -1.0
+        rest = np.vstack([character.joints, character.ends]).astype(np.float64)
+        rest[:, 0] *= mirror
+        parent_of = {child: parent for parent, child in character.bones}
+        parent_of.update(END_PARENTS)
+        parents = np.array(
+            [-1 if name == "root" else NODE_INDEX[parent_of[name]] for name in NODE_NAMES]
+        )
+        root = NODE_INDEX["root"]
+        vectors = rest - rest[np.where(parents < 0, root, parents)]
+        lengths = np.hypot(vectors[:, 0], vectors[:, 1])
+        absolute = np.arctan2(vectors[:, 1], vectors[:, 0])
+        absolute[root] = absolute[NODE_INDEX["spine_1"]]
+        # A zero-length bone has no direction: let it follow its parent.
+        order = _topological_order(parents)
+        for i in order:
+            if i != root and lengths[i] < 1e-9:
+                absolute[i] = absolute[parents[i]]
+        relative = absolute.copy()
+        has_parent = parents >= 0
+        relative[has_parent] = wrap_angle(absolute[has_parent] - absolute[parents[has_parent]])
+        limits = np.radians(np.array([_LIMITS_DEGREES[_limit_key(n)] for n in NODE_NAMES]))
+        lower = relative + limits[:, 0]
+        upper = relative + limits[:, 1]
+        ancestors = np.zeros((len(NODE_NAMES), len(NODE_NAMES)))
+        for i in range(len(NODE_NAMES)):
+            j = i
+            while j >= 0:
+                ancestors[i, j] = 1.0
+                j = int(parents[j])
+        return cls(
+            rest=rest,
+            parents=parents,
+            lengths=lengths,
+            rest_angles=relative,
+            lower=lower,
+            upper=upper,
+            ancestors=ancestors,
+            mirror=mirror,
+            ground_y=float(character.ground_y),
+            standing_height=float(character.standing_height),
+            torso_length=float(character.torso_length),
+        )
+
+    # -- kinematics -------------------------------------------------------------------
+
+    def absolute_angles(self, angles: np.ndarray) -> np.ndarray:
+        """``(F, 32) float`` absolute bone angles from ``(F, 32)`` pose angles."""
+        return angles @ self.ancestors.T
+
+    def forward(self, root_positions: np.ndarray, angles: np.ndarray) -> np.ndarray:
+        """``(F, 32, 2) float`` node positions from ``(F, 2)`` roots and ``(F, 32)`` angles."""
+        absolute = self.absolute_angles(angles)
+        steps_x = np.cos(absolute) * self.lengths
+        steps_y = np.sin(absolute) * self.lengths
+        out = np.empty((*angles.shape[:-1], len(NODE_NAMES), 2))
+        out[..., 0] = steps_x @ self.ancestors.T + root_positions[..., None, 0]
+        out[..., 1] = steps_y @ self.ancestors.T + root_positions[..., None, 1]
+        return out
+
+    def clip_angles(self, angles: np.ndarray) -> np.ndarray:
+        """``angles`` with every joint held inside its limits."""
+        return np.clip(angles, self.lower, self.upper)
+
+    # -- measures the controllers use ------------------------------------------------
+
+    def node(self, name: str) -> np.ndarray:
+        """``(2,) float`` rest position of a node in the canonical frame."""
+        return self.rest[NODE_INDEX[name]]
+
+    @property
+    def body_centre(self) -> np.ndarray:
+        """``(2,) float`` rest midpoint of ``root`` and ``spine_3``: the point a doodle moves."""
+        return (self.node("root") + self.node("spine_3")) / 2.0
+
+    def toe_height(self, leg: str) -> float:
+        """Height of the leg's toe joint above the ground line at rest (>= 0)."""
+        return max(0.0, self.ground_y - float(self.node(LEG_CHAINS[leg][2])[1]))
+
+    def leg_length(self, leg: str) -> float:
+        """Sum of the three bones inverse kinematics moves (base to toe joint)."""
+        return float(sum(self.lengths[NODE_INDEX[n]] for n in LEG_CHAINS[leg][1]))
+
+    def leg_height(self, leg: str) -> float:
+        """Vertical distance from the leg's base (shoulder or hip) down to its toe joint at rest."""
+        base, _, toe, _ = LEG_CHAINS[leg]
+        return float(self.node(toe)[1] - self.node(base)[1])
+
+    @property
+    def body_length(self) -> float:
+        """Horizontal distance between the fore and rear toe joints at rest."""
+        return float(self.node("fore_near_toe")[0] - self.node("rear_near_toe")[0])
+
+
+def _topological_order(parents: np.ndarray) -> list[int]:
+    depth = np.zeros(len(parents), dtype=int)
+    for i in range(len(parents)):
+        j = i
+        while parents[j] >= 0:
+            depth[i] += 1
+            j = int(parents[j])
+    return [int(i) for i in np.argsort(depth, kind="stable")]
