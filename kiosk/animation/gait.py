@@ -74,8 +74,41 @@ def count_arcs(context: SegmentContext) -> int:
     return len(peaks)
 
 
+#: Largest horizontal distance of a foot goal from its shoulder or hip, in leg lengths,
+#: before the planner takes more, shorter steps.
+COMFORTABLE_REACH = 0.5
+
+
 def plan_gait(context: SegmentContext, gait: Gait, cycles: int) -> MotionPlan:
-    """The plan of ``cycles`` cycles of ``gait`` over the segment (see the module docstring)."""
+    """The plan of ``cycles`` cycles of ``gait`` over the segment (see the module docstring).
+
+    When a foot would have to reach further than :data:`COMFORTABLE_REACH`
+    from its shoulder or hip, the segment is replanned with more, shorter
+    cycles (a short segment with a long way to go gets quick steps).
+    """
+    cycles = max(1, int(cycles))
+    most = max(cycles, math.ceil(context.duration / 0.15))
+    plan = _plan_cycles(context, gait, cycles)
+    best, best_reach = plan, _worst_reach(context, plan)
+    while best_reach > COMFORTABLE_REACH and cycles < most:
+        cycles += 1
+        plan = _plan_cycles(context, gait, cycles)
+        reach = _worst_reach(context, plan)
+        if reach < best_reach:
+            best, best_reach = plan, reach
+    return best
+
+
+def _worst_reach(context: SegmentContext, plan: MotionPlan) -> float:
+    worst = 0.0
+    for k, leg in enumerate(LEG_NAMES):
+        base_x = plan.body[:, 0] + context.base_offset(leg)[0]
+        reach = np.abs(plan.goals[:, k, 0] - base_x) / context.skeleton.leg_length(leg)
+        worst = max(worst, float(reach.max(initial=0.0)))
+    return worst
+
+
+def _plan_cycles(context: SegmentContext, gait: Gait, cycles: int) -> MotionPlan:
     plan = MotionPlan.standing(context)
     skeleton = context.skeleton
     times = context.times
@@ -99,14 +132,16 @@ def plan_gait(context: SegmentContext, gait: Gait, cycles: int) -> MotionPlan:
     stance_mid = np.empty((legs, cycles))
     stance_mid[:, :-1] = (ends[:, :-1] + starts[:, 1:]) / 2.0
     stance_mid[:, -1] = duration
-    anchored = _anchors(context, gait, ends, offsets)
+    anchored: dict[tuple[int, int], float] = {}
 
     # The body centre rides over the centroid of its feet: start from an eased
     # progress, place the footholds under it, move the body to their smoothed
     # centroid and place them again. Footholds a doodle names stay where it says.
     body_grid = distance * ease(grid, duration, min(period, duration / 3.0))
     footholds = np.empty((legs, cycles + 1))
-    for _ in range(3):
+    for round_ in range(4):
+        if round_ == 1:
+            anchored = _anchors(context, gait, ends, footholds - offsets[:, None])
         footholds[:, 0] = offsets
         footholds[:, 1:] = np.interp(stance_mid, grid, body_grid) + offsets[:, None]
         footholds[:, -1] = distance + offsets
@@ -173,35 +208,34 @@ def plan_gait(context: SegmentContext, gait: Gait, cycles: int) -> MotionPlan:
 
 
 def _anchors(
-    context: SegmentContext, gait: Gait, ends: np.ndarray, offsets: np.ndarray
+    context: SegmentContext, gait: Gait, ends: np.ndarray, planned: np.ndarray
 ) -> dict[tuple[int, int], float]:
     """Footholds the doodle names, as {(leg, swing): x}.
 
     A foothold is where the doodle touched the ground, that is where the body
-    centre comes down: the lead foot (and a partner landing with it, trot's
-    diagonal) lands there plus its rest distance from the body centre. Every
-    landing of the lead foot but its last (which brings the animal back to
-    standing) may take one, in order.
+    centre comes down: a landing of the lead foot (and of a partner landing
+    with it, trot's diagonal) is moved so that the foot lands there plus its
+    rest distance from the body centre. Each foothold takes the landing
+    planned nearest to it (``planned`` ``(4, n + 1)``: each landing's x minus
+    the foot's rest offset); the last landing of each foot, which brings the
+    animal back to standing, takes none.
     """
     if len(context.footholds) == 0:
         return {}
     leads = [gait.lead]
     if gait.touches_per_cycle == 2:
         leads.append("fore_far" if gait.lead == "fore_near" else "fore_near")
-    landings: list[tuple[float, int, int]] = []
-    for leg in leads:
-        k = LEG_NAMES.index(leg)
-        landings += [(float(ends[k, j]), k, j) for j in range(ends.shape[1] - 1)]
-    landings.sort()
+    free = [(LEG_NAMES.index(leg), j) for leg in leads for j in range(ends.shape[1] - 1)]
     out: dict[tuple[int, int], float] = {}
-    for (_, lead, j), foothold in zip(landings, np.sort(context.footholds), strict=False):
-        partners = [
-            k
-            for k, leg in enumerate(LEG_NAMES)
-            if abs(gait.footfall[leg] - gait.footfall[LEG_NAMES[lead]]) < 1e-9
-        ]
-        for k in partners:
-            out[(k, j)] = float(foothold) + offsets[k]
+    offsets = np.array([context.foot_offset(leg) for leg in LEG_NAMES])
+    for foothold in np.sort(context.footholds):
+        if not free:
+            break
+        lead, j = min(free, key=lambda kj: abs(planned[kj[0], kj[1] + 1] - foothold))
+        free.remove((lead, j))
+        for k, leg in enumerate(LEG_NAMES):
+            if abs(gait.footfall[leg] - gait.footfall[LEG_NAMES[lead]]) < 1e-9:
+                out[(k, j)] = float(foothold) + offsets[k]
     return out
 
 

@@ -158,7 +158,9 @@ def posed_angles(skeleton: Skeleton, plan: MotionPlan) -> tuple[np.ndarray, np.n
     """The plan's ``(F, 32)`` pose angles (key frames, pitch, spine bend; within limits) and
     its ``(F, 2)`` root positions."""
     angles = plan.angles.copy()
-    angles[:, NODE_INDEX["root"]] += plan.pitch
+    # The bend turns each spine bone by the same step; starting the first bone two steps
+    # back keeps the torso's chord at the body's pitch, so the arch is symmetric.
+    angles[:, NODE_INDEX["root"]] += plan.pitch - 2.0 * plan.spine_bend
     for node in ("spine_1", "spine_2", "spine_3"):
         angles[:, NODE_INDEX[node]] += plan.spine_bend
     angles = skeleton.clip_angles(angles)

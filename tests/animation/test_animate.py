@@ -22,9 +22,6 @@ from tests.animation.conftest import MOTIONS
 from tests.characters import make_cat
 
 BODIES = [(1.0, "right"), (0.6, "right"), (1.4, "left")]
-#: Known weakness: in the mixed sequence a fore foot creeps by up to ~4 px in a few
-#: frames of the leftward trot where inverse kinematics meets a joint limit (see the report).
-SLIDE = {"sequence": 0.025}  # in standing heights
 #: Joints a standing pose must give back exactly; a nearly straight drawn leg may come
 #: back with its elbow on the anatomical side, a few pixels off.
 STILL = [
@@ -91,7 +88,7 @@ def test_physically_sane_in_every_frame(motion: str, scale: float, facing: str) 
     # Nothing below the ground line.
     assert nodes[..., 1].max() <= cat.ground_y + 0.5
     # Planted feet do not slide (a turn round, which mirrors the animal, is not a slide).
-    tolerance = SLIDE[motion] * cat.standing_height if motion in SLIDE else 0.5
+    tolerance = 0.5
     contacts = _contacts(animation)
     facing = np.array([p.direction for p in animation.frames])
     same_facing = facing[1:] == facing[:-1]

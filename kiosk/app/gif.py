@@ -1,0 +1,59 @@
+"""Animated GIF (and PNG) export of rendered frames, with Pillow, for the gallery.
+
+:func:`save_gif` takes pygame surfaces or Pillow images and writes one GIF
+that loops forever. GIF frame times are whole centiseconds, and viewers
+stretch anything under 20 ms, so the frame time is rounded to 10 ms with a
+floor of 20 ms: render at 50 fps or less for true timing. Pillow folds
+identical consecutive frames into one longer frame.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from pathlib import Path
+
+import pygame
+from PIL import Image
+
+from kiosk.errors import UnusableInput
+
+__all__ = ["frame_duration_ms", "save_gif", "surface_to_image"]
+
+
+def surface_to_image(surface: pygame.Surface) -> Image.Image:
+    """A Pillow RGB copy of ``surface``."""
+    return Image.frombytes("RGB", surface.get_size(), pygame.image.tobytes(surface, "RGB"))
+
+
+def frame_duration_ms(fps: float) -> int:
+    """Milliseconds per GIF frame for ``fps``: whole centiseconds, at least 20 ms."""
+    if not fps > 0:
+        raise UnusableInput(f"frames per second must be positive, got {fps}")
+    return max(20, round(100.0 / fps) * 10)
+
+
+def save_gif(path: str | Path, frames: Iterable[pygame.Surface | Image.Image], fps: float) -> int:
+    """Write ``frames`` as a looping GIF at ``fps``; returns how many frames were given."""
+    duration = frame_duration_ms(fps)
+    images = [
+        frame if isinstance(frame, Image.Image) else surface_to_image(frame) for frame in frames
+    ]
+    if not images:
+        raise UnusableInput("no frames to write")
+    # One palette for the whole animation, so colours do not flicker between frames.
+    palette = images[len(images) // 2].convert("RGB").quantize(colors=64)
+    paletted = [
+        image.convert("RGB").quantize(palette=palette, dither=Image.Dither.NONE) for image in images
+    ]
+    try:
+        paletted[0].save(
+            Path(path),
+            save_all=True,
+            append_images=paletted[1:],
+            duration=duration,
+            loop=0,
+            disposal=1,
+        )
+    except OSError as error:
+        raise UnusableInput(f"{path}: cannot write: {error.strerror or error}") from None
+    return len(images)
