@@ -1,18 +1,94 @@
-"""``motion-doodles animate``: see the contract (``shared/spec/contract.md``)."""
+"""``motion-doodles animate CAT DOODLE [--fps 60] [--speed 1.0] [--json]``: the animation's poses.
+
+Reads both drawings (any format the contract lists), recognises the cat,
+interprets the doodle and animates it. With ``--json`` prints the contract's
+object (``fps``, ``duration``, ``ground_y``, ``bones`` and every frame's
+``t``, ``segment``, 26 ``joints`` and four ``contacts``); otherwise one line
+per segment and a summary. ``--config FILE`` lays that file's ``[doodle]``
+table over the defaults. Exit codes as the contract says.
+"""
 
 from __future__ import annotations
 
 import argparse
+import json
+import math
+import os
 from typing import Any
 
+from kiosk.animation.model import Animation
 from kiosk.errors import UnusableInput
+from kiosk.sketch.model import Character
+
+# pygame prints a banner on stdout when first imported, which would corrupt ``--json``;
+# this module is imported before any command that imports pygame.
+os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+
+
+def positive(text: str) -> float:
+    """argparse type: a finite number above zero."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not (math.isfinite(value) and value > 0.0):
+        raise argparse.ArgumentTypeError(f"must be above zero: {text!r}")
+    return value
+
+
+def add_inputs(parser: argparse.ArgumentParser, fps: float) -> None:
+    """The arguments ``animate`` and ``render`` share."""
+    parser.add_argument("cat", metavar="CAT", help="the character drawing")
+    parser.add_argument("doodle", metavar="DOODLE", help="the motion doodle drawing")
+    parser.add_argument(
+        "--fps", type=positive, default=fps, help=f"frames per second (default {fps:g})"
+    )
+    parser.add_argument("--speed", type=positive, default=1.0, help="playback speed (default 1.0)")
+    parser.add_argument(
+        "--config", metavar="FILE", help="a TOML configuration whose [doodle] table is used"
+    )
 
 
 def register(sub: Any) -> None:
-    parser = sub.add_parser("animate", help="(not built yet)")
-    parser.add_argument("rest", nargs=argparse.REMAINDER)
+    parser = sub.add_parser(
+        "animate",
+        help="animate the cat along its motion doodle (poses per frame)",
+        description="Recognise the cat, read the doodle, and print the animation's poses.",
+    )
+    add_inputs(parser, 60.0)
+    parser.add_argument("--json", action="store_true", help="print the contract's JSON object")
     parser.set_defaults(handler=run)
 
 
+def load(args: argparse.Namespace) -> tuple[Character, Animation]:
+    """The recognised cat and its animation for the command line ``args``."""
+    # Imported here: the readers and the recogniser are heavy and not needed for --help.
+    from kiosk.animation import animate
+    from kiosk.cli.interpret import doodle_settings
+    from kiosk.doodle.interpret import interpret
+    from kiosk.files.drawing import read_drawing
+    from kiosk.sketch.recognize import recognize
+
+    settings = doodle_settings(args.config)
+    character = recognize(read_drawing(args.cat), jump_line_factor=settings.jump_line_factor)
+    segments = interpret(read_drawing(args.doodle), character, settings)
+    if not segments:
+        raise UnusableInput(f"{args.doodle}: the doodle gave no motion to play")
+    return character, animate(character, segments, fps=args.fps, speed=args.speed)
+
+
 def run(args: argparse.Namespace) -> int:
-    raise UnusableInput("this command is not built yet")
+    character, animation = load(args)
+    if args.json:
+        print(json.dumps(animation.to_json(list(character.bones))))
+        return 0
+    counts: dict[int, int] = {}
+    for pose in animation.frames:
+        counts[pose.segment] = counts.get(pose.segment, 0) + 1
+    print(
+        f"{len(animation.frames)} frames at {animation.fps:g} fps, "
+        f"{animation.duration:.2f} s, ground at y {animation.ground_y:.1f}"
+    )
+    for index, count in sorted(counts.items()):
+        print(f"segment {index}: {count} frames")
+    return 0

@@ -1,0 +1,81 @@
+"""render_frame draws the drawing on its pose: far legs behind in their shade, skeleton on top."""
+
+from __future__ import annotations
+
+import numpy as np
+import pygame
+
+from kiosk.animation import animate
+from kiosk.animation.model import Pose
+from kiosk.animation.skinning import bind
+from kiosk.app.render import BONE, INK, far_colour, fit_view, render_frame
+from kiosk.doodle.model import Segment
+from kiosk.sketch.model import LEG_NAMES
+from tests.characters import make_cat
+
+PAPER = (250, 248, 240)
+
+
+def _pixels(surface: pygame.Surface, colour: tuple[int, int, int]) -> np.ndarray:
+    """``(K, 2)`` x, y of the pixels exactly ``colour``."""
+    rgb = pygame.surfarray.array3d(surface)
+    xs, ys = np.nonzero(np.all(rgb == colour, axis=2))
+    return np.c_[xs, ys]
+
+
+def _frame(cat, skin, pose, **options) -> pygame.Surface:  # type: ignore[no-untyped-def]
+    surface = pygame.Surface((1200, 900))
+    surface.fill(PAPER)
+    render_frame(surface, cat, skin, pose, **options)
+    return surface
+
+
+def test_rest_pose_draws_the_strokes_where_they_were_drawn() -> None:
+    cat = make_cat()
+    skin = bind(cat)
+    pose = Pose(0.0, 0, cat.joints, cat.ends, dict.fromkeys(LEG_NAMES, True), direction=1.0)
+    ink = _pixels(_frame(cat, skin, pose, ground_line=False), INK)
+    drawn = np.vstack([s.points for s in cat.strokes])
+    assert len(ink) > 500
+    # Every inked pixel is near a drawn point, and the ink spans the drawing.
+    distance = np.linalg.norm(ink[::3, None, :] - drawn[None, :, :], axis=2).min(axis=1)
+    assert distance.max() < 10.0  # half the widest gap between drawn points, plus the pen
+    assert ink[:, 0].min() < 360 and ink[:, 0].max() > 940
+
+
+def test_far_legs_in_their_shade_and_the_skeleton_on_top() -> None:
+    cat = make_cat()
+    skin = bind(cat)
+    animation = animate(cat, [Segment("walk", 0.0, 2.0, 650.0, 1000.0)])
+    pose = animation.frames[len(animation.frames) // 2]
+    plain = _frame(cat, skin, pose)
+    far = _pixels(plain, far_colour(INK))
+    assert len(far) > 50
+    assert far[:, 1].min() > 540  # legs only: below the torso axis
+    assert len(_pixels(plain, BONE)) == 0
+    overlay = _frame(cat, skin, pose, show_skeleton=True)
+    assert len(_pixels(overlay, BONE)) > 200
+
+
+def test_the_drawing_moves_with_the_walk_and_fits_the_view() -> None:
+    cat = make_cat()
+    skin = bind(cat)
+    animation = animate(cat, [Segment("walk", 0.0, 2.0, 650.0, 1250.0)], fps=10.0)
+    scale, offset = fit_view(cat, skin, animation, (640, 360))
+    assert 0.1 < scale < 1.0
+    centres = []
+    for pose in animation.frames:
+        surface = pygame.Surface((640, 360))
+        surface.fill(PAPER)
+        render_frame(surface, cat, skin, pose, scale=scale, offset=offset, ground_line=False)
+        ink = _pixels(surface, INK)
+        assert ink[:, 0].min() >= 0 and ink[:, 0].max() < 640
+        centres.append(ink.mean(axis=0))
+    xs = np.array(centres)[:, 0]
+    assert xs[-1] - xs[0] > 0.8 * (1250 - 650) * scale
+    assert np.all(np.diff(xs) > -3.0)
+
+
+def test_far_colour() -> None:
+    assert sum(far_colour((200, 200, 200))) < 600
+    assert sum(far_colour((20, 20, 20))) > 60
