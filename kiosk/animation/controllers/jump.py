@@ -126,25 +126,16 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
         "fore_near": landing_x + context.foot_offset("fore_near"),
         "fore_far": landing_x + context.foot_offset("fore_far") - 0.04 * body_length,
     }
-    rear_land = {
-        leg: fore_land["fore_near"]
-        - GATHER * body_length
-        - (0.04 * body_length if "far" in leg else 0.0)
-        for leg in ("rear_near", "rear_far")
-    }
+    # Both hind feet land where they will stand when the animal has finished the jump.
+    rear_land = {leg: final_x + context.foot_offset(leg) for leg in ("rear_near", "rear_far")}
+    # The far feet leave a moment before the near ones (so no planted foot is dragged into
+    # the flight) and land a moment after.
+    lead = 0.015 * duration
     schedules = {
         "fore_near": (t_fore_off, t_fore_land, fore_land["fore_near"]),
-        "fore_far": (
-            t_fore_off + 0.01 * duration,
-            t_fore_land + 0.02 * duration,
-            fore_land["fore_far"],
-        ),
+        "fore_far": (t_fore_off - lead, t_fore_land + lead, fore_land["fore_far"]),
         "rear_near": (t_takeoff, t_rear_land, rear_land["rear_near"]),
-        "rear_far": (
-            t_takeoff + 0.01 * duration,
-            t_rear_land + 0.02 * duration,
-            rear_land["rear_far"],
-        ),
+        "rear_far": (t_takeoff - lead, t_rear_land + lead, rear_land["rear_far"]),
     }
     for k, leg in enumerate(LEG_NAMES):
         lift_t, land_t, land_x = schedules[leg]
