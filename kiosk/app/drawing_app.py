@@ -7,17 +7,21 @@ where a hovering pen is, ``command("motion")`` switches to the doodle ink,
 ``command("play")`` ends the run shortly after, ``command("reset")`` clears.
 Key ``Delete`` or ``C`` clears the canvas too.
 
-Strokes are split at the tip going down and coming up (``tip_down``), which
-is all the canvas needs; the recogniser gets its strokes elsewhere.
+Strokes are split by :class:`~kiosk.strokes.StrokeSegmenter` (pressure
+hysteresis, a minimum pen-up time), so a chattering tip continues its
+stroke on the canvas instead of starting a new one.
 """
 
 from __future__ import annotations
+
+import math
 
 import pygame
 
 from drivers.sample import PenSample
 from kiosk.app.canvas import Canvas
 from kiosk.config import KioskConfig
+from kiosk.strokes import StrokeSegmenter
 
 __all__ = ["DOODLE_INK", "DrawingApp"]
 
@@ -44,6 +48,7 @@ class DrawingApp:
         self.now = now
         self.linger = linger
         self.samples_handled = 0
+        self.segmenter = StrokeSegmenter()
         self._hover: tuple[float, float] | None = None
         self._play_at: float | None = None
         self._play_requested = False
@@ -56,13 +61,18 @@ class DrawingApp:
 
     def handle_sample(self, sample: PenSample) -> None:
         self.samples_handled += 1
-        if sample.tip_down:
+        if not (math.isfinite(sample.x) and math.isfinite(sample.y)):
+            return
+        if self.segmenter.feed(sample) is not None:
+            self.canvas.end_stroke()  # the stroke on the canvas is complete: its pen-up settled
+        if self.segmenter.pen_down:
             if not self.canvas.drawing:
                 self.canvas.begin_stroke(self.ink)
-            self.canvas.add_point(sample.x, sample.y, sample.pressure)
+            # A device without pressure (the mouse, some digitizers) draws at full width.
+            pressure = sample.pressure if sample.pressure > 0 else 1.0
+            self.canvas.add_point(sample.x, sample.y, min(pressure, 1.0))
             self._hover = None
         else:
-            self.canvas.end_stroke()
             self._hover = (sample.x, sample.y) if sample.in_range else None
 
     def handle_event(self, event: pygame.event.Event) -> None:
@@ -70,11 +80,12 @@ class DrawingApp:
             self.canvas.clear()
 
     def command(self, name: str) -> None:
-        if name == "motion":
+        if name in ("motion", "play", "reset"):
+            self.segmenter.reset()
             self.canvas.end_stroke()
+        if name == "motion":
             self.ink = DOODLE_INK
         elif name == "play":
-            self.canvas.end_stroke()
             self._play_requested = True
         elif name == "reset":
             self.canvas.clear()

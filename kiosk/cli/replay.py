@@ -20,6 +20,9 @@ from kiosk.app.replay import ReplayDirector, ReplayFeed, load_parts, load_sample
 from kiosk.app.runner import RunOptions, load_kiosk_config, run_application
 from kiosk.config import KioskConfig
 
+_CLOCK_NOTE = {
+    True: " (simulated clock: latency and frame intervals are this machine's processing time)"
+}
 #: Seconds the director waits after the last sample of a part before the next phase.
 _PAUSE = 0.5
 #: Seconds added to the estimated animation length before giving up on ``finished``.
@@ -111,4 +114,5 @@ def run(args: argparse.Namespace) -> int:
         )
     if args.stats:
         print(result.stats.format())
+        print(f"stopped: {result.reason}" + _CLOCK_NOTE.get(getattr(args, "headless", False), ""))
     return 0

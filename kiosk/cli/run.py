@@ -71,4 +71,5 @@ def run(args: argparse.Namespace) -> int:
     result = run_application(config, options, plan, notifier=service_notifier())
     if args.stats:
         print(result.stats.format())
+        print(f"stopped: {result.reason}")
     return 0

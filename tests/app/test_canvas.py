@@ -128,6 +128,20 @@ def pen(t: float, x: float, y: float, down: bool) -> PenSample:
     return PenSample(time=t, x=x, y=y, pressure=0.8 if down else 0.0, tip_down=down)
 
 
+def test_drawing_app_keeps_a_chattering_stroke_whole() -> None:
+    app = DrawingApp(surface_size=(200, 100))
+    samples = [pen(i * 0.005, 10 + 4 * i, 50, True) for i in range(20)]
+    samples[8] = pen(0.04, 42, 50, False)  # the tip lifts for 5 ms mid-stroke
+    for sample in samples:
+        app.handle_sample(sample)
+    app.handle_sample(pen(0.2, 100, 50, False))
+    app.handle_sample(pen(0.3, 100, 80, False))  # the pen-up has settled
+    for i in range(5):
+        app.handle_sample(pen(0.4 + i * 0.005, 20 + 5 * i, 80, True))
+    assert len(app.canvas.strokes) == 2
+    assert len(app.canvas.strokes[0].points) == 19
+
+
 def test_drawing_app_draws_strokes_and_switches_ink_for_the_doodle() -> None:
     app = DrawingApp(surface_size=(200, 100), linger=0.5)
     for i, x in enumerate(range(10, 90, 5)):
