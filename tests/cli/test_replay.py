@@ -79,7 +79,7 @@ def replay(*args: str, frames: Path, config: Path) -> tuple[str, list[str]]:
 @needs_readers
 def test_replay_of_an_inkml_cat_and_doodle_is_byte_identical(tmp_path: Path) -> None:
     config = tmp_path / "small.toml"
-    config.write_text("[display]\nwidth = 320\nheight = 200\n")
+    config.write_text("[display]\nwidth = 320\nheight = 240\n")
     cat = inkml(tmp_path / "cat.inkml", [wave(k, 400 * k) for k in range(3)])
     doodle = inkml(tmp_path / "doodle.inkml", [wave(4, 0)])
     stdout, first = replay(str(cat), str(doodle), frames=tmp_path / "a", config=config)
@@ -100,7 +100,7 @@ def test_replay_of_a_session_recording(tmp_path: Path) -> None:
             "format": "motion-doodles-session",
             "version": 1,
             "device": {"name": "test"},
-            "surface": {"width": 320, "height": 200},
+            "surface": {"width": 320, "height": 240},
         },
         {"phase": "character", "t": 10.0},
     ]
@@ -114,7 +114,7 @@ def test_replay_of_a_session_recording(tmp_path: Path) -> None:
     recording = tmp_path / "visit.jsonl"
     recording.write_text("".join(json.dumps(line) + "\n" for line in lines))
     config = tmp_path / "small.toml"
-    config.write_text("[display]\nwidth = 320\nheight = 200\n")
+    config.write_text("[display]\nwidth = 320\nheight = 240\n")
     try:
         stdout, frames = replay(str(recording), frames=tmp_path / "frames", config=config)
     except AssertionError as error:
