@@ -20,7 +20,15 @@ import numpy as np
 
 from kiosk.errors import NotInterpretable, UnusableInput
 from kiosk.sketch.geometry import Contacts, LinkGeometry, contact_table, link_geometry
-from kiosk.sketch.labels import LINK_COUNT, Labelling, find_duplicates, label_links, parts_so_far
+from kiosk.sketch.labels import (
+    LINK_COUNT,
+    Labelling,
+    explain_missing,
+    find_duplicates,
+    label_links,
+    partial_labels,
+    parts_so_far,
+)
 from kiosk.sketch.model import Character, RecognitionSettings
 from kiosk.sketch.skeleton import build_character
 from kiosk.strokes import Stroke
@@ -79,9 +87,15 @@ def _check_standing(
     rear_low = float(np.max(strokes[parts["rear_toes"]].points[:, 1]))
     height = character.standing_height
     torso_axis = links[parts["torso"]].axis
+    feet_apart = abs(
+        float(np.max(strokes[parts["fore_toes"]].points[:, 0]))
+        - float(np.max(strokes[parts["rear_toes"]].points[:, 0]))
+    )
+    # A drawing tilted a few degrees lifts one foot a little above the other.
+    level = settings.ground_tolerance * height + np.tan(np.radians(10.0)) * feet_apart
     if (
         height <= 0
-        or abs(fore_low - rear_low) > settings.ground_tolerance * height
+        or abs(fore_low - rear_low) > level
         or abs(torso_axis[1]) > np.sin(np.radians(45.0))
     ):
         raise NotInterpretable("Draw the legs standing on the ground.", "not_standing")
@@ -128,10 +142,12 @@ def recognize(
         raise NotInterpretable(parts_so_far(len(candidates)), "too_few_parts")
     try:
         labelling = label_links(links, contacts, candidates, settings)
-    except NotInterpretable:
+    except NotInterpretable as failure:
         if duplicates:
             raise _duplicate_message(links, duplicates[0]) from None
-        raise
+        # Say what is missing from the closest partial reading, when that is clear.
+        missing = explain_missing(partial_labels(links, contacts, candidates, settings))
+        raise (missing or failure) from None
     character = build_character(strokes, links, contacts, labelling, settings, jump_line_factor)
     _check_standing(character, links, contacts, labelling, settings)
     character.annotations = bind_annotations(labelling, contacts)
@@ -145,8 +161,8 @@ def bind_annotations(labelling: Labelling, contacts: Contacts) -> dict[int, str]
     part_strokes = np.array([labelling.parts[p] for p in part_names])
     bound: dict[int, str] = {}
     for stroke in labelling.annotations:
-        gaps = contacts.gap[stroke, part_strokes]
-        # Ties (touching several parts) go to the part the stroke lies most inside.
-        order = np.lexsort((-contacts.inside[stroke, part_strokes], gaps))
-        bound[int(stroke)] = part_names[int(order[0])]
+        # Closest on average over the stroke, so an ear at the base of the head,
+        # touching the neck too, still goes with the head.
+        mean = contacts.point_distance[stroke][:, part_strokes].mean(axis=0)
+        bound[int(stroke)] = part_names[int(np.argmin(mean))]
     return bound
