@@ -2,21 +2,22 @@
 
 ``SOURCE`` is one of
 
-- ``auto`` (the default): every pen device the drivers find, re-scanned as
-  devices come and go (``drivers.hotplug.HotplugInput``), or failing that the
-  best device found once (``drivers.selection.discover`` / ``choose``); the
-  mouse and touch fallback is on while no tablet is in use;
+- ``auto`` (the default): the best pen device by the configured preference
+  (``drivers.selection.discover``), kept running by
+  ``drivers.hotplug.HotplugInput``: when it is unplugged the mouse and touch
+  fallback takes over, and a tablet plugged in later takes over again;
 - ``mouse``: only the mouse and touch fallback;
-- ``hid``: the first HID tablet (``drivers.hid.device.discover_hid``);
-- ``evdev:PATH`` / ``serial:PORT``: that event node or serial port;
+- ``hid``: HID tablets only (profiled, then generic);
+- ``evdev:PATH`` / ``serial:PORT``: that event node or serial port only;
 - ``replay:FILE``: a recorded drawing played back at its own pace as if a
   tablet were drawing it.
 
-The device drivers are separate modules, imported only when asked for; a
-build without one (or a machine without the device) logs a notice and falls
-back to the mouse, so the kiosk always starts. What is opened is described by
-an :class:`InputPlan`: the pen sources to start and whether pygame's mouse and
-finger events should become pen samples.
+Every device form runs under the hot-plug watcher with the mouse as
+fallback, so the kiosk always starts and always has an input. The drivers
+are imported only when asked for; a build without them logs a notice and
+uses the mouse. What is opened is described by an :class:`InputPlan`: the
+pen sources to start, and where pygame's mouse and finger samples go while
+the fallback is in use.
 
 This module opens devices; it must not read or interpret samples.
 """
@@ -24,15 +25,15 @@ This module opens devices; it must not read or interpret samples.
 from __future__ import annotations
 
 import importlib
-import inspect
 import logging
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from drivers.queue import SampleQueue
-from drivers.source import DeviceCandidate, PenSource
+from drivers.sample import PenSample
+from drivers.source import DeviceCandidate, PenSource, SampleSink
 from kiosk.config import KioskConfig
 from kiosk.errors import UnusableInput
 
@@ -68,13 +69,16 @@ class InputPlan:
     ``sources`` are started with :meth:`start` (each gets the queue's ``put``);
     ``pointer`` says whether mouse and touch events are pen input at all, and
     ``pointer_enabled()`` whether they are right now (off while a tablet is in
-    use: its kernel driver moves the system cursor too).
+    use: its kernel driver moves the system cursor too); ``pointer_sink``
+    receives them instead of the queue when set.
     """
 
     description: str
     sources: list[PenSource] = field(default_factory=list)
     pointer: bool = True
     pointer_enabled: Callable[[], bool] = lambda: True
+    #: Where pointer samples go (None: straight into the loop's queue).
+    pointer_sink: SampleSink | None = None
 
     def start(self, queue: SampleQueue) -> None:
         for source in self.sources:
@@ -111,11 +115,15 @@ def open_input(spec: str, config: KioskConfig, surface_size: tuple[int, int]) ->
         return _mouse()
     if kind == "replay":
         return _replay(Path(argument))
-    if kind == "auto":
-        return _auto(config, surface_size)
+    preference: tuple[str, ...] = tuple(config.input.preference)
+    ports: tuple[str, ...] = tuple(config.input.serial_ports)
     if kind == "hid":
-        return _hid(config, surface_size)
-    return _by_path(kind, argument, config, surface_size)
+        preference = ("profiled-hid", "generic-hid")
+    elif kind == "evdev":
+        preference = ("evdev",)
+    elif kind == "serial":
+        preference, ports = ("serial",), (argument,)
+    return _watched(kind, argument, preference, ports, config, surface_size)
 
 
 def _replay(path: Path) -> InputPlan:
@@ -125,117 +133,106 @@ def _replay(path: Path) -> InputPlan:
     return InputPlan(description=f"replay of {path}", sources=[feed], pointer=False)
 
 
-def _auto(config: KioskConfig, surface_size: tuple[int, int]) -> InputPlan:
-    hotplug = _optional("drivers.hotplug")
-    if hotplug is not None and hasattr(hotplug, "HotplugInput"):
-        try:
-            source = _call_flexibly(hotplug.HotplugInput, config, surface_size)
-        except Exception as error:
-            return _mouse(f"device watching failed ({error})")
-
-        def tablet_idle() -> bool:
-            # The hot-plug source says whether a tablet is in use; without that, assume not.
-            active = getattr(source, "pen_active", False)
-            return not (active() if callable(active) else bool(active))
-
-        return InputPlan(
-            description=f"auto ({getattr(source, 'name', 'hotplug')})",
-            sources=[source],
-            pointer=True,
-            pointer_enabled=tablet_idle,
-        )
-    chosen = _discover_and_choose(config, surface_size)
-    if chosen is None:
-        return _mouse("no pen device found" if hotplug is None else None)
-    if chosen.kind == "mouse":
-        return _mouse()
-    return _open_candidate(chosen)
-
-
-def _discover(config: KioskConfig, surface_size: tuple[int, int]) -> list[DeviceCandidate] | None:
+def _watched(
+    kind: str,
+    path: str,
+    preference: tuple[str, ...],
+    ports: tuple[str, ...],
+    config: KioskConfig,
+    surface_size: tuple[int, int],
+) -> InputPlan:
+    """The devices of ``preference`` (only the one at ``path`` when given) under hot-plug."""
     selection = _optional("drivers.selection")
-    if selection is None or not hasattr(selection, "discover"):
-        log.info("device discovery is not part of this build")
-        return None
+    hotplug = _optional("drivers.hotplug")
+    mapping_module = _optional("drivers.mapping")
+    if selection is None or hotplug is None or mapping_module is None:
+        return _mouse("pen devices are not supported in this build" if kind != "auto" else None)
     try:
-        return list(_call_flexibly(selection.discover, config, surface_size))
-    except Exception as error:
-        log.warning("device discovery failed: %s", error)
-        return None
-
-
-def _discover_and_choose(
-    config: KioskConfig, surface_size: tuple[int, int]
-) -> DeviceCandidate | None:
-    candidates = _discover(config, surface_size)
-    if not candidates:
-        return None
-    selection = importlib.import_module("drivers.selection")
-    choose = getattr(selection, "choose", None)
-    if choose is None:
-        return candidates[0]
-    try:
-        chosen = choose(candidates, config.input.preference)
-    except TypeError:
-        chosen = choose(candidates)
-    return chosen
-
-
-def _call_flexibly(function: Callable[..., Any], config: KioskConfig, size: tuple[int, int]) -> Any:
-    """Call a driver entry point with as many of (config, surface size) as it requires.
-
-    The drivers are built separately; this keeps ``open_input`` working
-    whether an entry point takes both, only the configuration, or nothing.
-    """
-    try:
-        parameters = inspect.signature(function).parameters.values()
-    except (TypeError, ValueError):
-        return function(config)
-    required = [
-        parameter
-        for parameter in parameters
-        if parameter.kind in (parameter.POSITIONAL_ONLY, parameter.POSITIONAL_OR_KEYWORD)
-        and parameter.default is parameter.empty
-    ]
-    return function(*(config, size)[: len(required)])
-
-
-def _hid(config: KioskConfig, surface_size: tuple[int, int]) -> InputPlan:
-    device = _optional("drivers.hid.device")
-    if device is None or not hasattr(device, "discover_hid"):
-        return _mouse("HID tablets are not supported in this build")
-    try:
-        candidates: Sequence[DeviceCandidate] = _call_flexibly(
-            device.discover_hid, config, surface_size
+        mapping = mapping_module.mapping_factory(
+            surface_size,
+            area=config.tablet.area,
+            rotation=config.tablet.rotation,
+            keep_aspect=config.tablet.keep_aspect,
+            pressure_gamma=config.input.pressure_gamma,
+            tip_threshold=config.input.tip_threshold,
         )
-    except Exception as error:
-        return _mouse(f"HID discovery failed ({error})")
-    if not candidates:
-        return _mouse("no HID tablet found")
-    return _open_candidate(candidates[0])
+    except ValueError as error:
+        raise UnusableInput(f"config: tablet mapping: {error}") from error
 
+    def discover() -> list[DeviceCandidate]:
+        found: list[DeviceCandidate] = selection.discover(
+            preference, ports, mapping=mapping, hid_backend=config.input.hid_backend
+        )
+        if path:
+            found = [candidate for candidate in found if candidate.path == path]
+        return found
 
-def _by_path(kind: str, path: str, config: KioskConfig, surface_size: tuple[int, int]) -> InputPlan:
-    candidates = _discover(config, surface_size)
-    if candidates is None:
-        return _mouse(f"{kind} input is not supported in this build")
-    for candidate in candidates:
-        if candidate.path == path and candidate.kind.endswith(kind):
-            return _open_candidate(candidate)
-    for candidate in candidates:
-        if candidate.path == path:
-            return _open_candidate(candidate)
-    return _mouse(f"no pen device at {path}")
-
-
-def _open_candidate(candidate: DeviceCandidate) -> InputPlan:
-    try:
-        source = candidate.open()
-    except Exception as error:
-        return _mouse(f"opening {candidate.name} at {candidate.path} failed ({error})")
-    log.info("pen input: %s %s at %s", candidate.kind, candidate.name, candidate.path)
+    source = WatchedInput(hotplug.HotplugInput, discover, selection.PointerSource, config)
+    label = kind if not path else f"{kind} {path}"
     return InputPlan(
-        description=f"{candidate.kind} {candidate.name} ({candidate.path})",
+        description=f"{label} (mouse until a pen device is in use)",
         sources=[source],
-        pointer=False,
+        pointer=True,
+        pointer_enabled=source.on_fallback,
+        pointer_sink=source.feed_pointer,
     )
+
+
+class WatchedInput:
+    """A :class:`~drivers.source.PenSource` over ``drivers.hotplug.HotplugInput``.
+
+    While the fallback runs, the loop's pointer samples go in through
+    :meth:`feed_pointer`, so the watcher sees them as the current source's
+    (and ends a mouse stroke in progress with a pen-up when a tablet takes over).
+    """
+
+    name = "pen input (hot-plug)"
+
+    def __init__(
+        self,
+        hotplug_class: Callable[..., Any],
+        discover: Callable[[], list[DeviceCandidate]],
+        pointer_class: Callable[[], Any],
+        config: KioskConfig,
+    ) -> None:
+        self._hotplug_class = hotplug_class
+        self._discover = discover
+        self._pointer_class = pointer_class
+        self._config = config
+        self._hotplug: Any = None
+        self._pointer: Any = None
+
+    def _make_pointer(self) -> Any:
+        self._pointer = self._pointer_class()
+        return self._pointer
+
+    def start(self, put: SampleSink) -> None:
+        self._hotplug = self._hotplug_class(
+            self._discover,
+            put,
+            fallback=self._make_pointer,
+            rescan_interval=self._config.input.hotplug_interval,
+            on_notice=lambda text: log.warning("%s", text),
+        )
+        self._hotplug.start(monitor=True)
+        candidate = self._hotplug.candidate
+        if candidate is not None:
+            log.info("pen input: %s %s at %s", candidate.kind, candidate.name, candidate.path)
+        else:
+            log.warning("no pen device found; using the mouse and touch fallback")
+
+    def stop(self) -> None:
+        if self._hotplug is not None:
+            self._hotplug.stop()
+
+    @property
+    def alive(self) -> bool:
+        return True
+
+    def on_fallback(self) -> bool:
+        return self._hotplug is None or bool(self._hotplug.on_fallback)
+
+    def feed_pointer(self, sample: PenSample) -> None:
+        pointer = self._pointer
+        if pointer is not None and self.on_fallback():
+            pointer.feed(sample)

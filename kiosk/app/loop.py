@@ -53,6 +53,7 @@ import pygame
 
 from drivers.mouse import POINTER_EVENT_TYPES, PointerInput
 from drivers.queue import SampleQueue
+from drivers.sample import PenSample
 from kiosk.app.application import Application
 from kiosk.app.stats import LoopStats
 
@@ -248,8 +249,10 @@ class FixedRateLoop:
     a :class:`SimulatedClock` and its ``sleep`` for deterministic headless runs.
     ``pointer`` turns mouse and finger events into samples while
     ``pointer_enabled()`` is true (off while a tablet is in use, whose driver
-    also moves the system cursor). ``pump_events`` False skips pygame's event
-    queue entirely (tests without a display). ``start_time`` is the simulated
+    also moves the system cursor), into ``pointer_sink`` (the queue by
+    default; the hot-plug watcher while the mouse is its fallback).
+    ``pump_events`` False skips pygame's event queue entirely (tests without
+    a display). ``start_time`` is the simulated
     time of the first tick.
     """
 
@@ -266,6 +269,7 @@ class FixedRateLoop:
         sleep: Callable[[float], None] = time.sleep,
         pointer: PointerInput | None = None,
         pointer_enabled: Callable[[], bool] = lambda: True,
+        pointer_sink: Callable[[PenSample], None] | None = None,
         hooks: LoopHooks | None = None,
         frames_out: FrameWriter | None = None,
         stats: LoopStats | None = None,
@@ -288,6 +292,7 @@ class FixedRateLoop:
         self.sleep = sleep
         self.pointer = pointer
         self.pointer_enabled = pointer_enabled
+        self.pointer_sink = pointer_sink or queue.put
         self.hooks = hooks or LoopHooks()
         self.frames_out = frames_out
         self.stats = stats or LoopStats()
@@ -369,7 +374,7 @@ class FixedRateLoop:
                 if self.pointer is not None and self.pointer_enabled():
                     sample = self.pointer.convert(event)
                     if sample is not None:
-                        self.queue.put(sample)
+                        self.pointer_sink(sample)
                 continue
             if event.type == pygame.QUIT:
                 self.request_stop("window closed")

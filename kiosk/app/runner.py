@@ -194,9 +194,11 @@ def run_application(
 
     pointer = None
     pointer_enabled = _never
+    pointer_sink = None
     if plan is not None and plan.pointer:
         pointer = PointerInput(surface_size)
         pointer_enabled = plan.pointer_enabled
+        pointer_sink = plan.pointer_sink
 
     frames_out = FrameWriter(options.frames_out) if options.frames_out is not None else None
     loop = FixedRateLoop(
@@ -210,6 +212,7 @@ def run_application(
         sleep=sleep,
         pointer=pointer,
         pointer_enabled=pointer_enabled,
+        pointer_sink=pointer_sink,
         hooks=hooks,
         frames_out=frames_out,
         start_time=start_time,

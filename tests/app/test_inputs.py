@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import sys
-import types
-
 import pytest
 
+from drivers.queue import SampleQueue
+from drivers.sample import PenSample
 from drivers.source import DeviceCandidate
 from kiosk.app import inputs
 from kiosk.app.inputs import open_input, parse_source
@@ -50,35 +49,61 @@ def test_missing_drivers_fall_back_to_the_mouse(monkeypatch: pytest.MonkeyPatch)
 
 class FakeSource:
     name = "fake"
-    started = False
+
+    def __init__(self) -> None:
+        self.put: object = None
 
     def start(self, put: object) -> None:
-        self.started = True
+        self.put = put
 
     def stop(self) -> None:
-        pass
+        self.put = None
 
     @property
     def alive(self) -> bool:
         return True
 
 
-def test_evdev_path_opens_the_discovered_candidate(monkeypatch: pytest.MonkeyPatch) -> None:
-    source = FakeSource()
-    selection = types.ModuleType("drivers.selection")
-    candidates = [
-        DeviceCandidate("serial", "ISDV4", "/dev/ttyS0", open=FakeSource),
-        DeviceCandidate("evdev", "Wacom Pen", "/dev/input/event5", open=lambda: source),
-    ]
-    selection.discover = lambda config: candidates  # type: ignore[attr-defined]
-    selection.choose = lambda found, preference: found[0]  # type: ignore[attr-defined]
-    monkeypatch.setitem(sys.modules, "drivers.selection", selection)
+def test_evdev_path_runs_that_device_under_hot_plug(monkeypatch: pytest.MonkeyPatch) -> None:
+    import drivers.selection
+
+    wanted, other = FakeSource(), FakeSource()
+    asked: list[tuple[object, ...]] = []
+
+    def discover(preference: object, ports: object, **options: object) -> list[DeviceCandidate]:
+        asked.append((preference, ports))
+        return [
+            DeviceCandidate("evdev", "Other Pen", "/dev/input/event4", open=lambda: other),
+            DeviceCandidate("evdev", "Wacom Pen", "/dev/input/event5", open=lambda: wanted),
+        ]
+
+    monkeypatch.setattr(drivers.selection, "discover", discover)
     plan = open_input("evdev:/dev/input/event5", KioskConfig(), SIZE)
-    assert plan.sources == [source] and not plan.pointer
-    plan_auto = open_input("auto", KioskConfig(), SIZE)
-    assert plan_auto.description.startswith("serial ISDV4")
-    missing = open_input("evdev:/dev/input/event7", KioskConfig(), SIZE)
-    assert missing.description == "mouse"
+    queue = SampleQueue(16)
+    plan.start(queue)
+    try:
+        assert asked[0][0] == ("evdev",)
+        assert wanted.put is not None and other.put is None
+        assert not plan.pointer_enabled()  # the tablet is in use: the mouse is not pen input
+    finally:
+        plan.stop()
+    assert wanted.put is None
+
+
+def test_no_device_means_the_mouse_feeds_the_queue(monkeypatch: pytest.MonkeyPatch) -> None:
+    import drivers.selection
+
+    monkeypatch.setattr(drivers.selection, "discover", lambda *a, **k: [])
+    plan = open_input("serial:/dev/ttyUSB7", KioskConfig(), SIZE)
+    queue = SampleQueue(16)
+    plan.start(queue)
+    try:
+        assert plan.pointer and plan.pointer_enabled()
+        assert plan.pointer_sink is not None
+        plan.pointer_sink(PenSample(time=1.0, x=5, y=6, tip_down=True, pressure=1.0))
+        assert [(s.x, s.y) for s in queue.drain()] == [(5, 6)]
+    finally:
+        plan.stop()
 
 
 def test_replay_source_needs_an_existing_file(tmp_path: object) -> None:
