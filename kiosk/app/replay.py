@@ -18,7 +18,8 @@ releases it.
 
 Directing: :class:`ReplayDirector` wraps the application. Once every sample
 of the character part has been handled and the pen has rested for
-``pause`` seconds it sends ``command("motion")`` and releases the doodle;
+``pause`` seconds it sends ``command("motion")`` and, ``pause`` simulated
+seconds later, releases the doodle;
 after the doodle ``command("play")``; then it waits until the application
 reports ``finished`` or ``play_timeout`` seconds pass (the estimated length
 of the animation plus a margin). With one file it sends ``play`` after it.
@@ -324,6 +325,7 @@ class ReplayDirector:
         self._play_started: float | None = None
         self._timed_out = False
         self._now = 0.0
+        self._release_at: float | None = None
 
     def handle_sample(self, sample: PenSample) -> None:
         if self.part < len(self._handled):
@@ -344,6 +346,15 @@ class ReplayDirector:
             if now - self._play_started >= self.play_timeout:
                 self._timed_out = True
             return
+        if self._release_at is not None:
+            # The next part starts ``pause`` simulated seconds after the phase
+            # change, so a screen that takes long to build (a stall: simulated
+            # time stands still) is ready before the pen moves again, as a
+            # visitor would wait for it.
+            if now >= self._release_at:
+                self._release_at = None
+                self.feed.release(self.part, self.clock() if self.clock else now + dt)
+            return
         part = self.part
         handled_all = self.feed.part_done(part) and self._handled[part] >= len(
             self.feed.parts[part]
@@ -354,7 +365,7 @@ class ReplayDirector:
         if part + 1 < len(self.feed.parts):
             self._send("motion")
             self.part += 1
-            self.feed.release(self.part, self.clock() if self.clock else now + dt)
+            self._release_at = now + self.pause
         else:
             self._send("play")
             self.part += 1
