@@ -19,6 +19,7 @@ from __future__ import annotations
 import importlib
 import json
 import logging
+import threading
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -242,6 +243,42 @@ class Pipeline:
                 self.missing.add(key)
                 log.info("%s.%s is not available; using a placeholder", module, name)
         return self._resolved[key]
+
+    #: Every stage, as (key, module, name), in the order :meth:`preload` imports them.
+    STAGES: tuple[tuple[str, str, str], ...] = (
+        ("segmenter", "kiosk.strokes", "StrokeSegmenter"),
+        ("progress", "kiosk.sketch.progress", "describe_progress"),
+        ("recognize", "kiosk.sketch.recognize", "recognize"),
+        ("interpret", "kiosk.doodle.interpret", "interpret"),
+        ("partial", "kiosk.doodle.interpret", "interpret_partial"),
+        ("animate", "kiosk.animation", "animate"),
+        ("skinning", "kiosk.animation", "skinning"),
+        ("render", "kiosk.app.render", "render_frame"),
+        ("session", "kiosk.files.session", "SessionWriter"),
+    )
+
+    def preload(self) -> None:
+        """Import every stage now (seconds for scipy), so no visitor waits for it later.
+
+        Safe on a worker thread: Python's import lock makes a stage the visit
+        asks for meanwhile wait for the same import rather than repeat it.
+        """
+        for key, module, name in self.STAGES:
+            self._stage(key, module, name)
+
+    def start_preload(self) -> threading.Thread:
+        """:meth:`preload` on a daemon thread; the thread."""
+        thread = threading.Thread(
+            target=self._preload_quietly, name="pipeline-preload", daemon=True
+        )
+        thread.start()
+        return thread
+
+    def _preload_quietly(self) -> None:
+        try:
+            self.preload()
+        except Exception:
+            log.exception("preloading the pipeline failed")
 
     # strokes
     def make_segmenter(self) -> StrokeFeeder:

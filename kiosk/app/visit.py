@@ -117,6 +117,7 @@ class KioskApp:
         kiosk_mode: bool | None = None,
         finish_after_play: bool = False,
         use_gallery: bool = True,
+        preload: bool = True,
     ) -> None:
         self.config = config
         if gallery is None and use_gallery:
@@ -131,6 +132,7 @@ class KioskApp:
         self.source = source
         self.kiosk_mode = config.display.fullscreen if kiosk_mode is None else kiosk_mode
         self.finish_after_play = finish_after_play
+        self.preload = preload
         self.gesture = CornerGesture.from_settings(config.lockdown)
 
         self.now = now
@@ -345,6 +347,9 @@ class KioskApp:
             except Exception:
                 surface.fill((250, 248, 240))
         self.rendered_frames += 1
+        if self.rendered_frames == 1 and self.preload:
+            # After the first frame, so start-up is not slowed: nobody waits at stroke twelve.
+            self.pipeline.start_preload()
         self._show_cursor()
 
     def _show_cursor(self) -> None:
