@@ -32,7 +32,7 @@ from drivers.sample import PenSample
 from kiosk.animation.model import Animation, Pose
 from kiosk.app.draw import draw_stroke
 from kiosk.doodle.model import DoodleSettings, Segment
-from kiosk.errors import NotInterpretable
+from kiosk.errors import MotionDoodlesError, NotInterpretable
 from kiosk.sketch.model import JOINT_INDEX, LEG_NAMES, PART_NAMES, Character
 from kiosk.strokes import Stroke
 
@@ -59,6 +59,10 @@ class Progress:
     missing: list[str] = field(default_factory=list)
     hint: str | None = None
     hint_code: str | None = None
+    #: One flag per stroke: the recogniser takes it for an annotation (ears, whiskers...).
+    annotations: list[bool] = field(default_factory=list)
+    #: The recognised animal, when the progress reader already recognised it.
+    character: Character | None = None
 
 
 class StrokeFeeder(Protocol):
@@ -167,6 +171,28 @@ class _JsonlSession:
 
     def close(self) -> None:
         self._file.close()
+
+
+class _SessionAdapter:
+    """``kiosk.files.session.SessionWriter`` behind :class:`SessionRecorder`.
+
+    Its ``phase(name, t)`` wants the sample time; the visit knows only the
+    phase, so the time of the last sample recorded is used.
+    """
+
+    def __init__(self, writer: Any) -> None:
+        self._writer = writer
+        self._last_time = 0.0
+
+    def sample(self, sample: PenSample) -> None:
+        self._last_time = sample.time
+        self._writer.sample(sample)
+
+    def phase(self, name: str) -> None:
+        self._writer.phase(name, self._last_time)
+
+    def close(self) -> None:
+        self._writer.close()
 
 
 def _placeholder_segments(doodle: Sequence[Stroke], character: Character) -> list[Segment]:
@@ -308,23 +334,32 @@ class Pipeline:
 
     # doodles
     def interpret(
-        self, doodle: Sequence[Stroke], character: Character, settings: DoodleSettings
+        self,
+        doodle: Sequence[Stroke],
+        character: Character,
+        settings: DoodleSettings,
+        surface: tuple[int, int] | None = None,
     ) -> list[Segment]:
+        """The finished doodle's segments; raises NotInterpretable or UnusableInput."""
         interpret = self._stage("interpret", "kiosk.doodle.interpret", "interpret")
         if interpret is None:
             return _placeholder_segments(doodle, character)
-        return list(interpret(list(doodle), character, settings))
+        return list(interpret(list(doodle), character, settings, surface=surface))
 
     def interpret_partial(
-        self, doodle: Sequence[Stroke], character: Character, settings: DoodleSettings
+        self,
+        doodle: Sequence[Stroke],
+        character: Character,
+        settings: DoodleSettings,
+        surface: tuple[int, int] | None = None,
     ) -> list[Segment]:
-        """Segments of an unfinished doodle, for colouring it while it is drawn."""
+        """Segments of an unfinished doodle, for colouring it while it is drawn; never raises."""
         partial = self._stage("partial", "kiosk.doodle.interpret", "interpret_partial")
         if partial is not None:
-            return list(partial(list(doodle), character, settings))
+            return list(partial(list(doodle), character, settings, surface=surface))
         try:
-            return self.interpret(doodle, character, settings)
-        except NotInterpretable:
+            return self.interpret(doodle, character, settings, surface)
+        except MotionDoodlesError:
             return []
 
     # animation
@@ -368,24 +403,28 @@ class Pipeline:
     def open_session(self, path: Path, device: str, surface: tuple[int, int]) -> SessionRecorder:
         writer = self._stage("session", "kiosk.files.session", "SessionWriter")
         if writer is not None:
-            recorder: SessionRecorder = writer(path, device, surface)
-            return recorder
+            return _SessionAdapter(writer(path, {"name": device}, surface))
         return _JsonlSession(path, device, surface)
 
 
 def _as_progress(value: Any, stroke_count: int) -> Progress:
+    """``kiosk.sketch.progress.SketchProgress`` (labels, links, missing, hint) as a Progress."""
     if isinstance(value, Progress):
         return value
-    parts = list(getattr(value, "parts", [None] * stroke_count))
-    count = int(getattr(value, "count", sum(p is not None for p in parts)))
-    missing = list(getattr(value, "missing", ()))
-    hint = getattr(value, "hint", None)
+    labels = list(getattr(value, "labels", getattr(value, "parts", [None] * stroke_count)))
+    parts: list[str | None] = [label if label in PART_NAMES else None for label in labels]
+    annotations = [label is not None and label not in PART_NAMES for label in labels]
+    count = int(getattr(value, "links", getattr(value, "count", sum(p is not None for p in parts))))
+    character = getattr(value, "character", None)
     return Progress(
         parts=parts,
-        count=count,
-        missing=missing,
-        hint=hint,
+        count=min(count, TOTAL_PARTS),
+        total=int(getattr(value, "total", TOTAL_PARTS)),
+        missing=list(getattr(value, "missing", ())),
+        hint=getattr(value, "hint", None),
         hint_code=getattr(value, "hint_code", None),
+        annotations=annotations,
+        character=character if isinstance(character, Character) else None,
     )
 
 

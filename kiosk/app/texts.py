@@ -67,10 +67,16 @@ class Texts:
         return self.get(f"motions.{name}") if f"motions.{name}" in self else name
 
     def reason(self, code: str | None, sentence: str) -> str:
-        """The translated reason for ``code``, or ``sentence`` when there is none."""
-        if code and f"reasons.{code}" in self:
+        """The translated reason for ``code``; else ``sentence`` (English) or a generic one.
+
+        The recogniser's sentences are English; a German screen shows the
+        generic translated hint rather than mix languages.
+        """
+        if code and f"reasons.{code}" in self._table:
             return self.get(f"reasons.{code}")
-        return sentence
+        if self.language == "en" or "reasons.generic" not in self._table:
+            return sentence
+        return self.get("reasons.generic")
 
     def __contains__(self, key: str) -> bool:
         return key in self._table or key in self._fallback

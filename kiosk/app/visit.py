@@ -44,7 +44,7 @@ from kiosk.app.texts import Texts, load_texts
 from kiosk.app.widgets import Button, button_at
 from kiosk.config import KioskConfig
 from kiosk.doodle.model import Segment
-from kiosk.errors import NotInterpretable
+from kiosk.errors import MotionDoodlesError, NotInterpretable
 from kiosk.gallery import Gallery, GalleryFrames
 from kiosk.lockdown import (
     CornerGesture,
@@ -161,7 +161,7 @@ class KioskApp:
         self._pressed: str | None = None
         self._input_seen = False
         self.last_input = now
-        self.live: list[tuple[float, float, float]] = []
+        self.live: list[tuple[float, float, float, float]] = []  # x, y, pressure, time
 
         self._wipe()
 
@@ -411,7 +411,7 @@ class KioskApp:
             self._recorder.sample(sample)
         if self._target == "canvas" or self._segmenter_pending:
             if sample.tip_down and self._target == "canvas":
-                self.live.append((x, y, sample.pressure))
+                self.live.append((x, y, sample.pressure, sample.time))
             stroke = self._segmenter.feed(sample)
             self._segmenter_pending = True
             if stroke is not None:
@@ -578,8 +578,9 @@ class KioskApp:
 
     def _after_strokes_changed(self) -> None:
         self.progress = self.pipeline.progress(self.strokes)
-        self.hint = self.progress.hint
-        if self.progress.hint and self.progress.hint_code:
+        # The progress reader's hints are English sentences; other languages show the checklist.
+        self.hint = None
+        if self.progress.hint and (self.progress.hint_code or self.texts.language == "en"):
             self.hint = self.texts.reason(self.progress.hint_code, self.progress.hint)
         self._recognize(force=False)
 
@@ -593,9 +594,10 @@ class KioskApp:
         if not self.strokes:
             return
         try:
-            character = self.pipeline.recognize(self.strokes)
-        except NotInterpretable as reason:
-            self.hint = self.texts.reason(reason.code, reason.message)
+            character = self.progress.character or self.pipeline.recognize(self.strokes)
+        except MotionDoodlesError as reason:
+            code = reason.code if isinstance(reason, NotInterpretable) else None
+            self.hint = self.texts.reason(code, reason.message)
             if self.phase is Phase.DECORATE and self.character is not None:
                 return  # keep the animal recognised before this stroke
             self.character = None
@@ -637,14 +639,11 @@ class KioskApp:
     def _interpret_live(self) -> None:
         if self.character is None or len(self.live) < 3:
             return
-        points = np.array([(x, y) for x, y, _ in self.live])
-        stroke = Stroke.from_points(points)
-        try:
-            self.partial_segments = self.pipeline.interpret_partial(
-                [*self.doodle, stroke], self.character, self.config.doodle
-            )
-        except NotInterpretable:
-            self.partial_segments = []
+        live = np.array(self.live)
+        stroke = Stroke.from_points(live[:, :2], live[:, 3], live[:, 2])
+        self.partial_segments = self.pipeline.interpret_partial(
+            [*self.doodle, stroke], self.character, self.config.doodle, self.size
+        )
 
     # --- playing ------------------------------------------------------------------------
 

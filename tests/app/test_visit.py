@@ -226,6 +226,11 @@ def test_an_exception_during_play_returns_to_attract_and_keeps_the_recording(
 
 
 class _BrokenRecogniser(CatPipeline):
+    def progress(self, strokes):  # type: ignore[no-untyped-def]
+        if len(strokes) >= 12:
+            raise ZeroDivisionError("recogniser bug")
+        return super().progress(strokes)
+
     def recognize(self, strokes):  # type: ignore[no-untyped-def]
         raise ZeroDivisionError("recogniser bug")
 

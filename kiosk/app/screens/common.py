@@ -39,7 +39,8 @@ MOTION_COLORS: dict[str, Color] = {
     "sit": (150, 70, 190),
 }
 
-_KEY: Color = (255, 0, 255)
+# The ink layer's transparent colour: next to the paper's, so anti-aliased edges blend as on paper.
+_KEY: Color = (BACKGROUND[0], BACKGROUND[1], BACKGROUND[2] + 1)
 
 
 class Painter:
@@ -100,8 +101,9 @@ class Painter:
     def live_ink(self, surface: pygame.Surface, app: KioskApp, color: Color = LIVE_INK) -> None:
         if not app.live:
             return
-        points = np.array([(x, y) for x, y, _ in app.live])
-        pressure = np.array([max(p, 0.5) for _, _, p in app.live])
+        live = np.array(app.live)
+        points = live[:, :2]
+        pressure = np.maximum(live[:, 2], 0.5)
         draw_stroke(surface, points, pressure, color, app.config.display.stroke_width)
 
     def dashed_line(

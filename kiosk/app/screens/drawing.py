@@ -74,29 +74,24 @@ def render(surface: pygame.Surface, app: KioskApp, painter: Painter) -> None:
             surface.blit(line, (x + painter.px(8), y))
             y += size + painter.px(3)
     y += painter.px(14)
-    if progress.parts and app.strokes:
-        last = progress.parts[-1] if len(progress.parts) >= len(app.strokes) else None
-        said = (
-            texts.get("draw.probable", part=texts.part(last))
-            if last
-            else texts.get("draw.annotation")
-            if len(app.strokes) > progress.total
-            else None
-        )
+    if progress.parts and len(progress.parts) == len(app.strokes):
+        last = progress.parts[-1]
+        decoration = bool(progress.annotations and progress.annotations[-1])
+        said = None
+        if last:
+            said = texts.get("draw.probable", part=texts.part(last))
+        elif decoration or len(app.strokes) > progress.total:
+            said = texts.get("draw.annotation")
         if said:
-            y = painter.wrapped(
-                surface,
-                said,
-                painter.px(30),
-                INK,
-                pygame.Rect(x, y, panel.width - painter.px(40), 200),
-            )
+            width = panel.width - painter.px(40)
+            y = painter.wrapped(surface, said, painter.px(30), INK, pygame.Rect(x, y, width, 200))
     if app.hint:
+        # Before twelve strokes a hint is guidance; after, it says what is wrong.
         painter.wrapped(
             surface,
             app.hint,
             painter.px(30),
-            HINT,
+            HINT if len(app.strokes) >= progress.total else INK,
             pygame.Rect(x, y + painter.px(10), panel.width - painter.px(40), canvas.bottom - y),
         )
 
