@@ -6,7 +6,7 @@ Layers, later ones winning: the defaults in the section dataclasses (which
 then command-line flags. Everything is validated before the kiosk starts; a
 problem raises :class:`~kiosk.settings.ConfigError` naming the key (exit 2).
 
-Sections owned by pure modules (``doodle``) are defined there; the others here.
+Sections owned by pure modules (``sketch``, ``doodle``) are defined there; the others here.
 """
 
 from __future__ import annotations
@@ -22,6 +22,7 @@ from typing import Any
 
 from kiosk.doodle.model import DoodleSettings
 from kiosk.settings import ConfigError, section_from_table, section_to_table
+from kiosk.sketch.model import RecognitionSettings
 
 __all__ = [
     "SYSTEM_CONFIG",
@@ -261,6 +262,7 @@ class KioskConfig:
     loop: LoopSettings = field(default_factory=LoopSettings)
     input: InputSettings = field(default_factory=InputSettings)
     tablet: TabletSettings = field(default_factory=TabletSettings)
+    sketch: RecognitionSettings = field(default_factory=RecognitionSettings)
     doodle: DoodleSettings = field(default_factory=DoodleSettings)
     animation: AnimationSettings = field(default_factory=AnimationSettings)
     idle: IdleSettings = field(default_factory=IdleSettings)

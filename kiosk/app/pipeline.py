@@ -318,18 +318,22 @@ class Pipeline:
         return _EdgeSegmenter()
 
     # recognition
-    def progress(self, strokes: Sequence[Stroke]) -> Progress:
+    def progress(self, strokes: Sequence[Stroke], settings: Any = None) -> Progress:
+        """Probable part per stroke, the count, what is missing (``settings``: ``[sketch]``)."""
         describe = self._stage("progress", "kiosk.sketch.progress", "describe_progress")
         if describe is not None:
-            return _as_progress(describe(list(strokes)), len(strokes))
+            return _as_progress(describe(list(strokes), settings), len(strokes))
         count = min(len(strokes), TOTAL_PARTS)
         return Progress(parts=[None] * len(strokes), count=count, missing=list(PART_NAMES[count:]))
 
-    def recognize(self, strokes: Sequence[Stroke]) -> Character:
+    def recognize(
+        self, strokes: Sequence[Stroke], settings: Any = None, jump_line_factor: float = 1.0
+    ) -> Character:
+        """The recognised animal; raises NotInterpretable (or UnusableInput) with a sentence."""
         recognize = self._stage("recognize", "kiosk.sketch.recognize", "recognize")
         if recognize is None:
             raise NotInterpretable("Recognition is not available yet.", "recognition_unavailable")
-        character: Character = recognize(list(strokes))
+        character: Character = recognize(list(strokes), settings, jump_line_factor)
         return character
 
     # doodles

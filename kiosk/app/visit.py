@@ -577,7 +577,7 @@ class KioskApp:
     # --- drawing the animal -------------------------------------------------------------
 
     def _after_strokes_changed(self) -> None:
-        self.progress = self.pipeline.progress(self.strokes)
+        self.progress = self.pipeline.progress(self.strokes, self.config.sketch)
         # The progress reader's hints are English sentences; other languages show the checklist.
         self.hint = None
         if self.progress.hint and (self.progress.hint_code or self.texts.language == "en"):
@@ -594,7 +594,9 @@ class KioskApp:
         if not self.strokes:
             return
         try:
-            character = self.progress.character or self.pipeline.recognize(self.strokes)
+            character = self.progress.character or self.pipeline.recognize(
+                self.strokes, self.config.sketch, self.config.doodle.jump_line_factor
+            )
         except MotionDoodlesError as reason:
             code = reason.code if isinstance(reason, NotInterpretable) else None
             self.hint = self.texts.reason(code, reason.message)

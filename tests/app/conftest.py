@@ -20,8 +20,13 @@ CAT_SCALE = 0.6
 CAT_OFFSET = (60.0, 50.0)
 
 
+#: Idle timeouts short enough that walking away takes few ticks in a test.
+TEST_IDLE = {"warning_after": 4.0, "countdown": 3.0, "play_warning_after": 3.0}
+
+
 def small_config(**sections: dict[str, object]) -> KioskConfig:
     config = KioskConfig()
+    config = dataclasses.replace(config, idle=dataclasses.replace(config.idle, **TEST_IDLE))
     changes = {}
     for name, values in sections.items():
         changes[name] = dataclasses.replace(getattr(config, name), **values)

@@ -60,10 +60,14 @@ def test_whole_visit(visitor: Visitor, gallery: Gallery) -> None:
     lines = (entries[0] / "session.jsonl").read_text().splitlines()
     assert len(lines) > 200 and json.loads(lines[0])  # a header, then the samples
     # Walk away: the countdown shows first, then attract, the drawing gone.
-    visitor.wait(app.config.idle.play_warning_after + 1.0)
+    quiet_since = app.last_input
+    while app.countdown_left() is None and app.phase is Phase.PLAY:
+        visitor.wait(0.1)
+    assert app.phase is Phase.PLAY  # the countdown comes before the reset
+    assert visitor.now - quiet_since >= app.config.idle.play_warning_after
     left = app.countdown_left()
-    assert left is not None and 0 < left < app.config.idle.countdown
-    visitor.wait(app.config.idle.countdown)
+    assert left is not None and 0 < left <= app.config.idle.countdown
+    visitor.wait(left + 0.05)
     assert app.phase is Phase.ATTRACT
     assert app.strokes == [] and app.character is None and app.doodle == []
     assert app.animation is None and app.live == []
@@ -226,12 +230,12 @@ def test_an_exception_during_play_returns_to_attract_and_keeps_the_recording(
 
 
 class _BrokenRecogniser(CatPipeline):
-    def progress(self, strokes):  # type: ignore[no-untyped-def]
+    def progress(self, strokes, settings=None):  # type: ignore[no-untyped-def]
         if len(strokes) >= 12:
             raise ZeroDivisionError("recogniser bug")
-        return super().progress(strokes)
+        return super().progress(strokes, settings)
 
-    def recognize(self, strokes):  # type: ignore[no-untyped-def]
+    def recognize(self, strokes, *args, **kwargs):  # type: ignore[no-untyped-def]
         raise ZeroDivisionError("recogniser bug")
 
 

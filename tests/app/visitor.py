@@ -33,7 +33,7 @@ class CatPipeline(Pipeline):
         self.scale = scale
         self.offset = offset
 
-    def recognize(self, strokes: Sequence[Stroke]) -> Character:
+    def recognize(self, strokes: Sequence[Stroke], *args: object, **kwargs: object) -> Character:
         if len(strokes) < 12:
             raise NotInterpretable("Some parts are missing: draw all 12.", "too_few_parts")
         cat = make_cat(self.scale, self.offset)
