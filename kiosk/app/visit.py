@@ -205,7 +205,7 @@ class KioskApp:
         if self._recorder is not None and phase is not Phase.ATTRACT:
             recorder_phase = {Phase.DRAW: "character", Phase.MOTION: "motion"}.get(phase)
             if recorder_phase is not None:
-                self._guard("recording", self._recorder.phase, recorder_phase, self.now)
+                self._guard("recording", self._recorder.phase, recorder_phase)
 
     def _start_visit(self) -> None:
         self._wipe()
@@ -214,7 +214,7 @@ class KioskApp:
         self._open_recording()
         self._set_phase(Phase.DRAW)
         if self._recorder is not None:
-            self._guard("recording", self._recorder.phase, "character", self.now)
+            self._guard("recording", self._recorder.phase, "character")
 
     def _open_recording(self) -> None:
         path: Path | None = None
