@@ -208,13 +208,15 @@ class WatchedInput:
 
     def start(self, put: SampleSink) -> None:
         self._hotplug = self._hotplug_class(
-            self._discover,
-            put,
+            self._config,
+            None,
+            discover=self._discover,
             fallback=self._make_pointer,
             rescan_interval=self._config.input.hotplug_interval,
             on_notice=lambda text: log.warning("%s", text),
+            monitor=True,
         )
-        self._hotplug.start(monitor=True)
+        self._hotplug.start(put)
         candidate = self._hotplug.candidate
         if candidate is not None:
             log.info("pen input: %s %s at %s", candidate.kind, candidate.name, candidate.path)
