@@ -42,6 +42,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from drivers.datafiles import config_directory
 from drivers.raw import AxisRanges
 
 __all__ = [
@@ -55,7 +56,7 @@ __all__ = [
 ]
 
 #: ``config/tablets`` of this checkout.
-PROFILE_DIRECTORY = Path(__file__).resolve().parents[2] / "config" / "tablets"
+PROFILE_DIRECTORY = config_directory() / "tablets"
 
 
 class ProfileError(ValueError):
