@@ -17,7 +17,7 @@ Pure: numpy and scipy only; never changes the strokes it is given.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.spatial.distance import cdist
@@ -29,6 +29,7 @@ __all__ = [
     "Contacts",
     "LinkGeometry",
     "contact_table",
+    "levelled",
     "link_geometries",
     "link_geometry",
     "resample",
@@ -102,6 +103,27 @@ class LinkGeometry:
         """``(2,) float``: the major-axis endpoint furthest from ``point``."""
         ends = self.ends
         return ends[int(np.argmax(np.linalg.norm(ends - point, axis=1)))]
+
+
+def levelled(link: LinkGeometry) -> LinkGeometry:
+    """``link`` with a horizontal axis through its box: the axis of a round torso.
+
+    A body drawn as a circle has no principal axis (PCA picks any direction);
+    in a side view the body runs left to right, so its axis is taken level.
+    """
+    xs = link.samples[:, 0]
+    low, high = float(xs.min()), float(xs.max())
+    centre = np.array([(low + high) / 2.0, float(link.centre[1])])
+    return replace(
+        link,
+        centre=centre,
+        axis=np.array([1.0, 0.0]),
+        normal=np.array([0.0, 1.0]),
+        half_length=(high - low) / 2.0,
+        # Narrower than round, so that joints trust the level axis; still as wide as
+        # a fat body, so that legs meeting its outline are near it.
+        half_width=min(link.half_width, 0.25 * (high - low)),
+    )
 
 
 def resample(points: np.ndarray, count: int = SAMPLES_PER_LINK) -> np.ndarray:

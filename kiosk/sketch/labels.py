@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from kiosk.errors import NotInterpretable
-from kiosk.sketch.geometry import Contacts, LinkGeometry
+from kiosk.sketch.geometry import Contacts, LinkGeometry, levelled
 from kiosk.sketch.model import Facing, RecognitionSettings
 
 __all__ = [
@@ -171,6 +171,14 @@ class _TorsoReading:
         self.candidates = candidates
         settings = drawing.settings
         self.reference = drawing.length[torso]
+        body = drawing.links[torso]
+        if drawing.round[torso]:
+            # A round body has no axis of its own: in a side view it runs left to right.
+            level = levelled(body)
+            meeting = drawing.contacts.meeting[torso]
+            self.along_torso = ((meeting[:, 0] - level.centre[0]) / level.half_length).tolist()
+        else:
+            self.along_torso = drawing.position[torso]
         is_candidate = np.zeros(len(drawing.links), dtype=bool)
         is_candidate[candidates] = True
         lengths = drawing.lengths
@@ -194,8 +202,10 @@ class _TorsoReading:
         )
         self.leftover = {i: float(costs[i]) for i in candidates}
         self.torso_inside = drawing.contacts.inside[:, torso].tolist()
-        body = drawing.links[torso]
-        self.downward = body.normal if body.normal[1] >= 0 else -body.normal
+        if drawing.round[torso]:
+            self.downward = np.array([0.0, 1.0])
+        else:
+            self.downward = body.normal if body.normal[1] >= 0 else -body.normal
         centres = np.stack([link.centre for link in drawing.links])
         self.hangs_below = ((centres - body.centre) @ self.downward > 0.0).tolist()
         self.away = body.area_distance(centres).tolist()
@@ -289,7 +299,7 @@ class _TorsoReading:
     def best(self, progress: _Progress) -> Labelling | None:
         """The cheapest complete skeleton around this torso, or None; fills ``progress``."""
         d, torso = self.drawing, self.torso
-        position = d.position[torso]
+        position = self.along_torso
         legs, heads, tails = self.legs(), self.heads(), self.tails()
         progress.legs = _disjoint_leg_count(legs)
         progress.heads, progress.tails = len(heads), len(tails)

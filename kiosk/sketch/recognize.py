@@ -81,23 +81,22 @@ def _check_standing(
     labelling: Labelling,
     settings: RecognitionSettings,
 ) -> None:
+    """Raise ``not_standing`` or ``crossed_legs`` for a reading that is not a standing animal."""
     parts = labelling.parts
     strokes = character.strokes
     fore_low = float(np.max(strokes[parts["fore_toes"]].points[:, 1]))
     rear_low = float(np.max(strokes[parts["rear_toes"]].points[:, 1]))
     height = character.standing_height
-    torso_axis = links[parts["torso"]].axis
+    torso = links[parts["torso"]]
+    # A round body has no axis to be steep; its feet and legs still tell.
+    steep = torso.roundness < settings.round_ratio and abs(torso.axis[1]) > np.sin(np.radians(45))
     feet_apart = abs(
         float(np.max(strokes[parts["fore_toes"]].points[:, 0]))
         - float(np.max(strokes[parts["rear_toes"]].points[:, 0]))
     )
     # A drawing tilted a few degrees lifts one foot a little above the other.
     level = settings.ground_tolerance * height + np.tan(np.radians(6.0)) * feet_apart
-    if (
-        height <= 0
-        or abs(fore_low - rear_low) > level
-        or abs(torso_axis[1]) > np.sin(np.radians(45.0))
-    ):
+    if height <= 0 or abs(fore_low - rear_low) > level or steep:
         raise NotInterpretable("Draw the legs standing on the ground.", "not_standing")
     direction = character.direction
     fore_toe = character.joint("fore_near_toe")[0] * direction

@@ -20,7 +20,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from kiosk.errors import NotInterpretable
-from kiosk.sketch.geometry import Contacts, LinkGeometry
+from kiosk.sketch.geometry import Contacts, LinkGeometry, levelled
 from kiosk.sketch.labels import Labelling
 from kiosk.sketch.model import (
     BONES,
@@ -66,7 +66,7 @@ def joint_between(
     s = float(offset[0] * b.axis[1] - offset[1] * b.axis[0]) / sine
     crossing = a.centre + s * a.axis
     # Axes that cross far from where the links meet say nothing about the joint.
-    reach = 0.5 * min(a.length, b.length) + a.half_width + b.half_width
+    reach = 0.5 * min(a.length, b.length) + 1.5 * (a.half_width + b.half_width)
     if float(np.linalg.norm(crossing - meeting)) > reach:
         return _nearest_ends_midpoint(a, b)
     return crossing
@@ -99,8 +99,12 @@ def build_character(
     """The :class:`~kiosk.sketch.model.Character` of a labelled drawing."""
     parts = labelling.parts
 
+    torso = links[parts["torso"]]
+    if torso.roundness >= settings.round_ratio:
+        torso = levelled(torso)
+
     def link(part: str) -> LinkGeometry:
-        return links[parts[part]]
+        return torso if part == "torso" else links[parts[part]]
 
     def joint(first: str, second: str) -> np.ndarray:
         meeting = contacts.meeting[parts[first], parts[second]]

@@ -311,3 +311,17 @@ def test_a_dot_among_eleven_links_is_not_the_twelfth() -> None:
     strokes = [*drawing.strokes[:11], Stroke.from_points([[500.0, 500.0], [500.0, 500.0]])]
     with pytest.raises(NotInterpretable, match=r"^11 parts so far, one more\.$"):
         recognize(strokes)
+
+
+def test_a_round_body_is_read_level() -> None:
+    """A body drawn as a circle has no principal axis; the torso bone is then level."""
+    rng = np.random.default_rng(60)
+    right = 0
+    for _ in range(10):
+        proportions = replace(random_proportions(rng, "kitten"), torso_thickness=0.65)
+        drawing = make_drawing(rng, proportions, styles=STYLES, head_style=None)
+        character = recognize(drawing.strokes)
+        right += character.parts == drawing.parts
+        spine = character.joint("spine_3") - character.joint("root")
+        assert abs(spine[1]) < 1e-9 * abs(spine[0]) + 1e-9
+    assert right >= 9
