@@ -7,8 +7,9 @@ Prints, against the targets of issue 3:
   (>= 97%) and on the structure cases (>= 90%);
 - the median joint error as a percentage of the torso length (<= 5%);
 - the median time to recognise twelve strokes of 300 samples (<= 5 ms on one
-  core), with the ratio to a baseline measured in the same process: the
-  principal axes alone (:func:`kiosk.sketch.geometry.link_geometries`).
+  core), wall clock and CPU, with the ratio to a baseline measured in the same
+  process: the principal axes alone (:func:`kiosk.sketch.geometry.link_geometries`);
+- the time of :func:`kiosk.sketch.progress.describe_progress` at a pen-up.
 
 Run: ``.venv/bin/python benchmarks/sketch_recognize.py [--drawings N]``. The
 figures are printed as measured, below target or not. Timings depend on the
@@ -30,6 +31,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from kiosk.errors import NotInterpretable
 from kiosk.sketch.geometry import link_geometries, resample
+from kiosk.sketch.progress import describe_progress
 from kiosk.sketch.recognize import recognize
 from kiosk.strokes import Stroke
 from tests.sketch.synthetic import (
@@ -178,6 +180,13 @@ def main() -> None:
             f"  median recognition, 12 x 300 samples, {label:<10} {1000 * value:6.2f} ms"
             f"   target <= 5 ms  {'ok' if value <= 0.005 else 'BELOW TARGET'}"
             f"   (principal axes alone {1000 * base:.2f} ms, ratio {value / base:.1f})"
+        )
+    for count in (6, 11, 12):
+        part = strokes[:count]
+        wall, cpu = median_time(lambda part=part: describe_progress(part), args.repeats)
+        print(
+            f"  describe_progress at {count:2d} strokes of 300            "
+            f"{1000 * wall:6.2f} ms wall, {1000 * cpu:.2f} ms CPU"
         )
 
 

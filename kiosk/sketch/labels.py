@@ -486,7 +486,14 @@ def partial_labels(
     body = links[torso]
     tolerance = settings.gap_tolerance * body.length
     gap = contacts.gap
-    downward = body.normal if body.normal[1] >= 0 else -body.normal
+    if body.roundness >= settings.round_ratio:
+        # A round body has no axis of its own: in a side view it runs left to right.
+        body = levelled(body)
+        along = (contacts.meeting[torso][:, 0] - body.centre[0]) / body.half_length
+        downward = np.array([0.0, 1.0])
+    else:
+        along = contacts.position[torso]
+        downward = body.normal if body.normal[1] >= 0 else -body.normal
     rest = [i for i in candidates if i != torso]
 
     def neighbours(i: int, exclude: set[int]) -> list[int]:
@@ -506,7 +513,7 @@ def partial_labels(
         beyond = [j for j in neighbours(i, {torso, *hanging}) if away[j] > away[i]]
         if beyond:
             neck_head = (i, beyond[0])
-            front = 1.0 if contacts.position[torso, i] >= 0 else -1.0
+            front = 1.0 if along[i] >= 0 else -1.0
             break
     if neck_head is not None:
         labels[neck_head[0]], labels[neck_head[1]] = "neck", "head"
@@ -514,13 +521,13 @@ def partial_labels(
     for i in ends:
         if i in used:
             continue
-        if front * contacts.position[torso, i] < 0 and "tail" not in labels:
+        if front * along[i] < 0 and "tail" not in labels:
             labels[i] = "tail"
             used.add(i)
     for top in sorted(hanging, key=lambda j: gap[torso, j]):
         if top in used:
             continue
-        prefix = "fore" if front * contacts.position[torso, top] >= 0 else "rear"
+        prefix = "fore" if front * along[top] >= 0 else "rear"
         if f"{prefix}_upper" in labels:
             continue
         chain = [top]
