@@ -25,6 +25,7 @@ from dataclasses import dataclass, field, replace
 from typing import Literal
 
 import numpy as np
+from scipy.ndimage import maximum_filter1d, minimum_filter1d
 from scipy.signal import find_peaks
 
 from kiosk.doodle.context import DoodleContext
@@ -133,9 +134,15 @@ def find_holds(path: PenPath, context: DoodleContext) -> list[tuple[int, int]]:
     window = int(np.ceil(context.settings.stand_min_time / step - 1e-6))
     if window < 1 or window >= count:
         return []
-    views = np.lib.stride_tricks.sliding_window_view(path.points, window + 1, axis=0)
-    extent = views.max(axis=2) - views.min(axis=2)
-    still = np.hypot(extent[:, 0], extent[:, 1]) <= context.still_spread
+    # Running max and min over windows of window + 1 samples; the window starting at i is
+    # centred at i + size // 2 for scipy's filters.
+    size = window + 1
+    starts = np.arange(count - window) + size // 2
+    extent = [
+        maximum_filter1d(axis, size)[starts] - minimum_filter1d(axis, size)[starts]
+        for axis in path.points.T
+    ]
+    still = np.hypot(extent[0], extent[1]) <= context.still_spread
     if not still.any():
         return []
     # A sample is held still when some still window covers it.
@@ -289,6 +296,24 @@ def _foothold(contacts: Sequence[Contact], index: int) -> float | None:
     return None
 
 
+def _separated(heights: np.ndarray, valleys: np.ndarray, context: DoodleContext) -> list[int]:
+    """The valleys with no real arc between them reduced to the lowest of each group.
+
+    Two equally low samples at the bottom of one bump both count as
+    prominent; only a rise of ``arc_min_height`` between them makes two.
+    """
+    kept: list[int] = []
+    for valley in (int(v) for v in valleys):
+        if kept:
+            between = heights[kept[-1] : valley + 1].max()
+            if between - max(heights[kept[-1]], heights[valley]) < context.arc_min_height:
+                if heights[valley] < heights[kept[-1]]:
+                    kept[-1] = valley
+                continue
+        kept.append(valley)
+    return kept
+
+
 def _arcs(
     path: PenPath, start: int, end: int, context: DoodleContext, contacts: Sequence[Contact]
 ) -> list[Piece]:
@@ -296,7 +321,7 @@ def _arcs(
         return []
     heights = path.heights[start : end + 1]
     valleys, _ = find_peaks(-heights, prominence=context.arc_min_height)
-    bounds = [start, *(start + int(v) for v in valleys), end]
+    bounds = [start, *(start + int(v) for v in _separated(heights, valleys, context)), end]
     return [_piece("arc", path, a, b, context, contacts) for a, b in itertools.pairwise(bounds)]
 
 
