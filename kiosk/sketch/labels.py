@@ -246,6 +246,9 @@ class _TorsoReading:
                         cost += d.through_cost(heel, lower, toes)
                         cost += d.end_cost(toes, heel) + d.end_cost(upper, torso)
                         cost += self._going_down(chain)
+                        # Toes longer than the rest of the leg are a ground line drawn under it.
+                        rest = d.length[upper] + d.length[lower] + d.length[heel]
+                        cost += 3.0 if d.length[toes] > rest else 0.0
                         cost += sum(self.inside_penalty(i) for i in chain)
                         found.append((cost, chain))
         return self._keep(found, _KEEP_LEGS)
@@ -309,6 +312,9 @@ class _TorsoReading:
             if set(leg_a) & set(leg_b):
                 continue
             ground = max(d.low[leg_a[3]], d.low[leg_b[3]])
+            # Legs that touch below the body are crossed, or one "toe" is a ground line.
+            touching = sum(self.closeness[a][b] <= 0.1 for a in leg_a[1:] for b in leg_b[1:])
+            crossed = 3.0 * touching
             for cost_h, (neck, head) in heads:
                 if neck in leg_a or neck in leg_b or head in leg_a or head in leg_b:
                     continue
@@ -331,7 +337,9 @@ class _TorsoReading:
                         + max(0.0, along_rear - along_fore)
                         + max(0.0, along_fore - side * position[neck] - 0.15)
                     )
-                    total = base + cost_a + cost_b + cost_h + cost_t + head_cost + 3.0 * order
+                    total = (
+                        base + cost_a + cost_b + crossed + cost_h + cost_t + head_cost + 3.0 * order
+                    )
                     progress.complete = True
                     if best is None or total < best[0] - 1e-12:
                         best = (total, fore, rear, (neck, head), tail)

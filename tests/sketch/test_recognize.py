@@ -325,3 +325,31 @@ def test_a_round_body_is_read_level() -> None:
         spine = character.joint("spine_3") - character.joint("root")
         assert abs(spine[1]) < 1e-9 * abs(spine[0]) + 1e-9
     assert right >= 9
+
+
+def test_a_ground_line_under_the_feet_is_an_annotation() -> None:
+    rng = np.random.default_rng(61)
+    for _ in range(10):
+        preset = str(rng.choice(sorted(PRESETS)))
+        drawing = make_drawing(rng, random_proportions(rng, preset), styles=STYLES)
+        points = np.concatenate([s.points for s in drawing.strokes])
+        x = np.linspace(points[:, 0].min() - 50, points[:, 0].max() + 50, 100)
+        ground = Stroke.from_points(np.c_[x, np.full(100, points[:, 1].max() + 1.0)])
+        character = recognize([*drawing.strokes, ground])
+        assert character.parts == drawing.parts
+        assert 12 in character.annotations
+
+
+def test_a_tail_hanging_down_and_stripes_on_the_legs() -> None:
+    rng = np.random.default_rng(62)
+    for _ in range(10):
+        proportions = replace(random_proportions(rng), tail_angle=float(rng.uniform(-70, -45)))
+        drawing = make_drawing(rng, proportions, styles=STYLES)
+        stripes = []
+        for part in ("fore_upper", "rear_lower"):
+            centre = drawing.strokes[drawing.parts[part]].points.mean(axis=0)
+            across = np.c_[np.linspace(-10, 10, 10), np.zeros(10)]
+            stripes.append(Stroke.from_points(centre + across))
+        character = recognize([*drawing.strokes, *stripes])
+        assert character.parts == drawing.parts
+        assert character.annotations == {12: "fore_upper", 13: "rear_lower"}
