@@ -8,7 +8,7 @@ the fore upper leg's does); the hip and shoulder are the top ends of the upper
 legs' links, on their axes. The neck and tail joints are the major-axis
 endpoints of the neck and tail links nearest the torso (the report's step 3).
 A link with no reliable axis (drawn as a circle) joins at the other link's
-endpoint nearest to it.
+endpoint nearest to it; a round torso is given a level axis through its box.
 
 Pure: numpy only; never changes the strokes.
 """
@@ -158,7 +158,7 @@ def build_character(
     torso_top = float(np.min(strokes[parts["torso"]].points[:, 1]))
     facing = labelling.facing
     return Character(
-        strokes=strokes,
+        strokes=list(strokes),  # the caller's list may grow; the character keeps its own
         parts=dict(parts),
         annotations={},
         facing=facing,
