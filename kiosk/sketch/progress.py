@@ -114,13 +114,9 @@ def describe_progress(
             "Draw each part as one line: press, draw, lift.",
             "no_lines",
         )
-    kept = [strokes[i] for i in usable]
-    links = link_geometries(kept)
-    contacts = contact_table(links)
-    candidates, _ = link_candidates(links, contacts)
     hint: str | None = None
     hint_code: str | None = None
-    if len(candidates) >= LINK_COUNT and len(usable) == len(strokes):
+    if len(usable) >= LINK_COUNT and len(usable) == len(strokes):
         try:
             character = recognize(strokes, settings)
         except NotInterpretable as error:
@@ -133,6 +129,12 @@ def describe_progress(
             for index in character.annotations:
                 kinds[index] = ANNOTATION
             return _progress(kinds, LINK_COUNT, (), None, None, character)
+    kept = [strokes[i] for i in usable]
+    links = link_geometries(kept)
+    contacts = contact_table(links)
+    candidates, _ = link_candidates(links, contacts)
+    if hint_code == "too_few_parts":
+        hint = hint_code = None  # counted again below, over the strokes that look like links
     for position, label in enumerate(partial_labels(links, contacts, candidates, settings)):
         kinds[usable[position]] = label
     found = {kind for kind in kinds if kind not in (None, ANNOTATION)}
