@@ -5,6 +5,7 @@ Prints points per second and MB per second for a drawing of 12 strokes of
 the session recording, and ratios against a baseline measured in this
 process: ElementTree parsing the same document plus ``numpy`` turning its
 explicit trace text into floats (the least any InkML reader must do).
+Times are the best CPU time (``time.process_time``) of the repeats.
 
 Run: ``.venv/bin/python benchmarks/files_inkml.py [--repeat N]``.
 """
@@ -39,11 +40,12 @@ def drawing(strokes: int = 12, points: int = 300) -> list[Stroke]:
 
 
 def best_of(repeat: int, action: Callable[[], object]) -> float:
+    """The least CPU time of ``repeat`` runs (CPU, so other busy processes barely matter)."""
     best = float("inf")
     for _ in range(repeat):
-        start = time.perf_counter()
+        start = time.process_time()
         action()
-        best = min(best, time.perf_counter() - start)
+        best = min(best, time.process_time() - start)
     return best
 
 

@@ -98,12 +98,14 @@ _DEFAULT_FORMAT: tuple[Channel, ...] = (Channel("X"), Channel("Y"))
 
 # One token of trace text. Order matters: a number before the booleans, so
 # that the "F" of a boolean is never read inside a number (numbers hold none).
+# Possessive spaces and atomic numbers: a token never backtracks into its
+# neighbours, so decoding stays linear in the length of the text.
 _TOKEN = re.compile(
-    r"""\s*(?:
+    r"""\s*+(?:
       (?P<comma>,)
     | (?P<order>[!'"])
-    | (?P<number>[-+]\s*(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)
-    | (?P<hex>-?\s*\#[0-9A-Fa-f]+)
+    | (?P<number>(?>[-+]?\s*+(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?))
+    | (?P<hex>(?>-?\s*+\#[0-9A-Fa-f]+))
     | (?P<boolean>[TF])
     | (?P<wildcard>\*)
     | (?P<unknown>\?)
@@ -128,10 +130,17 @@ def decode_trace(text: str, channel_count: int, regular_count: int | None = None
     rest are intermittent and may be left off; they are then NaN, as are
     ``?`` values). Raises ``ValueError`` with a short reason on bad syntax.
     """
-    regular = channel_count if regular_count is None else regular_count
     fast = _decode_plain(text, channel_count)
+    if fast is None:
+        fast = _decode_marked(text, channel_count)
     if fast is not None:
         return fast
+    return _decode_tokens(text, channel_count, regular_count)
+
+
+def _decode_tokens(text: str, channel_count: int, regular_count: int | None) -> np.ndarray:
+    """The general decoder: one token at a time, every construct of the grammar."""
+    regular = channel_count if regular_count is None else regular_count
     rows: list[list[float]] = []
     modes = [_EXPLICIT] * channel_count
     previous = [math.nan] * channel_count
@@ -155,9 +164,11 @@ def decode_trace(text: str, channel_count: int, regular_count: int | None = None
         rows.append(row.copy())
         row.clear()
 
-    for match in _TOKEN.finditer(text):
-        if match.start() != position:
-            break  # something no token matches lies between the two
+    length = len(text)
+    while position < length:
+        match = _TOKEN.match(text, position)
+        if match is None:
+            break  # what follows is no token: reported below
         position = match.end()
         kind = match.lastgroup
         token = match.group(kind) if kind else ""
@@ -232,6 +243,79 @@ def _decode_plain(text: str, channel_count: int) -> np.ndarray | None:
     except ValueError:
         return None
     return array.reshape(-1, channel_count)
+
+
+# Numbers with difference marks only (what difference writers emit). Atomic
+# numbers and possessive repeats: the match never backtracks, so hostile text
+# (a long run of digits ending in something else) fails in linear time.
+_MARKED_NUMBER = r"""[!'"]?\s*+[-+]?(?>(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)"""
+_NUMBER_TOKEN, _COMMA_TOKEN = 3, 4
+_TOKEN_KINDS = {"!": _EXPLICIT, "'": _FIRST, '"': _SECOND, ",": _COMMA_TOKEN}
+_marked_traces: dict[int, re.Pattern[str]] = {}
+
+
+def _marked_trace(channel_count: int) -> re.Pattern[str]:
+    """A pattern for a whole trace of such points, ``channel_count`` values each."""
+    pattern = _marked_traces.get(channel_count)
+    if pattern is None:
+        point = _MARKED_NUMBER + (r"\s*+" + _MARKED_NUMBER) * (channel_count - 1)
+        pattern = re.compile(rf"\s*+{point}(?:\s*+,\s*+{point})*+\s*+,?\s*+")
+        _marked_traces[channel_count] = pattern
+    return pattern
+
+
+def _decode_marked(text: str, channel_count: int) -> np.ndarray | None:
+    """Numbers with ``!``/``'``/``"`` marks decoded with numpy, or None for anything else.
+
+    Gives what :func:`_decode_tokens` gives; a trace it cannot take (other
+    tokens, missing values, a bad mark) goes to that decoder, which also
+    words the errors.
+    """
+    if channel_count < 1 or _marked_trace(channel_count).fullmatch(text) is None:
+        return None
+    # The pattern has vouched for the structure: cut the text into tokens with
+    # str methods (marks and commas spaced out, a space before each sign).
+    spaced = text.replace("'", " ' ").replace('"', ' " ').replace("!", " ! ").replace(",", " , ")
+    if "e" in text or "E" in text:
+        spaced = re.sub(r"(?<=[\d.])([-+])", r" \1", spaced)
+    else:
+        spaced = spaced.replace("-", " -").replace("+", " +")
+    tokens = spaced.split()
+    kinds = np.array([_TOKEN_KINDS.get(token, _NUMBER_TOKEN) for token in tokens])
+    where = np.flatnonzero(kinds == _NUMBER_TOKEN)
+    count = len(where) // channel_count
+    if count == 0 or len(where) != count * channel_count:
+        return None
+    numbers = [tokens[i] for i in where.tolist()]
+    values = np.array(list(map(float, numbers))).reshape(count, channel_count)
+    # A mark is the token just before its number; anything else there means none.
+    before = kinds[np.maximum(where - 1, 0)]
+    before[where == 0] = _NUMBER_TOKEN
+    codes = np.where(before <= _SECOND, before, -1).reshape(count, channel_count)
+    decoded = np.empty_like(values)
+    decoded[0] = values[0]  # the first point: explicit, or a difference from zero
+    index = np.arange(count)
+    for channel in range(channel_count):
+        code = codes[:, channel].copy()
+        code[0] = max(code[0], _EXPLICIT)
+        # Each mark stays in force until the channel's next one.
+        mode = code[np.maximum.accumulate(np.where(code >= 0, index, 0))]
+        starts = [1, *(np.flatnonzero(np.diff(mode[1:])) + 2).tolist()]
+        ends = [*starts[1:], count]
+        column, out = values[:, channel], decoded[:, channel]
+        for start, end in zip(starts, ends, strict=True):
+            if start >= end:
+                continue
+            kind = mode[start]
+            if kind == _EXPLICIT:
+                out[start:end] = column[start:end]
+            elif kind == _FIRST:
+                out[start:end] = out[start - 1] + np.cumsum(column[start:end])
+            else:
+                velocity = out[start - 1] - out[start - 2] if start >= 2 else 0.0
+                velocities = velocity + np.cumsum(column[start:end])
+                out[start:end] = out[start - 1] + np.cumsum(velocities)
+    return decoded
 
 
 def _local(tag: object) -> str:

@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 from drivers.raw import AxisRanges, RawPenFrame, Recording
 from kiosk.errors import UnusableInput
 from kiosk.files.inkml import (
+    _decode_tokens,
     decode_trace,
     pen_down_runs,
     read_inkml,
@@ -122,6 +123,25 @@ def encoded_traces(draw: st.DrawFn) -> tuple[str, np.ndarray]:
 def test_any_mix_of_encodings_decodes_to_the_values(trace: tuple[str, np.ndarray]) -> None:
     text, values = trace
     np.testing.assert_array_equal(decode_trace(text, values.shape[1]), values)
+    # The numpy decoder of marked numbers and the general one agree.
+    np.testing.assert_array_equal(_decode_tokens(text, values.shape[1], None), values)
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        " " * 100_000 + "x",
+        "1" * 50_000 + "?x",
+        " -" * 50_000,
+        "1e" * 50_000,
+        "'" * 50_000 + "1",
+        "1 2," * 20_000 + "x",
+    ],
+)
+def test_long_hostile_trace_text_is_refused(text: str) -> None:
+    # Each would take hours with a backtracking tokenizer.
+    with pytest.raises(ValueError):
+        decode_trace(text, 2)
 
 
 # ---------------------------------------------------------------- documents
