@@ -5,8 +5,9 @@ from a ``<traceFormat>`` directly in ``<ink>``, or from a ``<context>`` (in
 ``<definitions>`` or in the stream) through its ``<inkSource>``, its own
 ``<traceFormat>``, a ``traceFormatRef`` / ``inkSourceRef`` / ``contextRef``;
 a ``<trace>`` or ``<traceGroup>`` picks one with ``contextRef``. Channels
-``X`` and ``Y`` are required, ``T`` (``units`` ``s`` or ``ms``, default ms)
-and ``F`` optional; other channels are decoded and ignored.
+``X`` and ``Y`` are required (taken as surface pixels: their ``units`` and
+``orientation`` are not applied), ``T`` and ``F`` optional; other channels
+are decoded and ignored.
 
 Trace text, as the Recommendation's grammar (section 3.2.1) has it::
 
@@ -25,8 +26,8 @@ point), ``"`` a second difference (from the previous first difference); a
 prefix stays in force for its channel until another one is given, and
 values run together wherever a prefix or sign separates them (``'23'43``,
 ``3-5``). ``T``/``F`` are booleans (1/0). ``?`` is a value not known: an
-unknown X or Y drops that point, an unknown T is interpolated, an unknown F
-repeats its neighbour. ``*`` keeps the channel's previous value (this
+unknown X or Y drops that point, an unknown T or F is interpolated from its
+neighbours (F is 1 when none is known). ``*`` keeps the channel's previous value (this
 reader's reading of the wildcard). A leading ``+`` sign is accepted too,
 as older drafts wrote it.
 
@@ -37,7 +38,11 @@ stroke. Pressure: ``F`` scaled to 0..1 by the channel's declared ``min`` /
 ``max``, else by the largest force in the file when any exceeds 1; 1 when
 the file has no ``F``. ``<trace type="penUp">`` (hover) is skipped;
 ``continuation`` fragments are joined to their ``priorRef``;
-``<traceGroup>`` nests in document order.
+``<traceGroup>`` nests in document order; ``<traceView>`` is not followed
+(it shows traces that are drawn elsewhere in the file).
+
+Decoding takes time linear in the text: numpy for all-explicit traces and
+for numbers with difference marks, a tokenizer for everything else.
 
 Writing: :func:`write_inkml` keeps X, Y, T (ms from the first point) and F;
 :func:`write_device_inkml` writes a device recording in raw device units
@@ -66,9 +71,11 @@ from kiosk.strokes import Stroke
 
 __all__ = [
     "INKML_NAMESPACE",
+    "MAX_GROUP_DEPTH",
     "NOMINAL_RATE",
     "Channel",
     "decode_trace",
+    "pen_down_runs",
     "read_inkml",
     "write_device_inkml",
     "write_inkml",
