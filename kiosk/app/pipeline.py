@@ -19,6 +19,7 @@ from __future__ import annotations
 import importlib
 import json
 import logging
+import threading
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -31,7 +32,7 @@ from drivers.sample import PenSample
 from kiosk.animation.model import Animation, Pose
 from kiosk.app.draw import draw_stroke
 from kiosk.doodle.model import DoodleSettings, Segment
-from kiosk.errors import NotInterpretable
+from kiosk.errors import MotionDoodlesError, NotInterpretable
 from kiosk.sketch.model import JOINT_INDEX, LEG_NAMES, PART_NAMES, Character
 from kiosk.strokes import Stroke
 
@@ -58,6 +59,10 @@ class Progress:
     missing: list[str] = field(default_factory=list)
     hint: str | None = None
     hint_code: str | None = None
+    #: One flag per stroke: the recogniser takes it for an annotation (ears, whiskers...).
+    annotations: list[bool] = field(default_factory=list)
+    #: The recognised animal, when the progress reader already recognised it.
+    character: Character | None = None
 
 
 class StrokeFeeder(Protocol):
@@ -69,7 +74,7 @@ class StrokeFeeder(Protocol):
 class SessionRecorder(Protocol):
     def sample(self, sample: PenSample) -> None: ...
 
-    def phase(self, name: str, t: float) -> None: ...
+    def phase(self, name: str) -> None: ...
 
     def close(self) -> None: ...
 
@@ -160,12 +165,34 @@ class _JsonlSession:
         if not sample.tip_down:
             self._file.flush()
 
-    def phase(self, name: str, t: float) -> None:
-        self._write({"phase": name, "t": t})
+    def phase(self, name: str) -> None:
+        self._write({"phase": name})
         self._file.flush()
 
     def close(self) -> None:
         self._file.close()
+
+
+class _SessionAdapter:
+    """``kiosk.files.session.SessionWriter`` behind :class:`SessionRecorder`.
+
+    Its ``phase(name, t)`` wants the sample time; the visit knows only the
+    phase, so the time of the last sample recorded is used.
+    """
+
+    def __init__(self, writer: Any) -> None:
+        self._writer = writer
+        self._last_time = 0.0
+
+    def sample(self, sample: PenSample) -> None:
+        self._last_time = sample.time
+        self._writer.sample(sample)
+
+    def phase(self, name: str) -> None:
+        self._writer.phase(name, self._last_time)
+
+    def close(self) -> None:
+        self._writer.close()
 
 
 def _placeholder_segments(doodle: Sequence[Stroke], character: Character) -> list[Segment]:
@@ -243,6 +270,42 @@ class Pipeline:
                 log.info("%s.%s is not available; using a placeholder", module, name)
         return self._resolved[key]
 
+    #: Every stage, as (key, module, name), in the order :meth:`preload` imports them.
+    STAGES: tuple[tuple[str, str, str], ...] = (
+        ("segmenter", "kiosk.strokes", "StrokeSegmenter"),
+        ("progress", "kiosk.sketch.progress", "describe_progress"),
+        ("recognize", "kiosk.sketch.recognize", "recognize"),
+        ("interpret", "kiosk.doodle.interpret", "interpret"),
+        ("partial", "kiosk.doodle.interpret", "interpret_partial"),
+        ("animate", "kiosk.animation", "animate"),
+        ("skinning", "kiosk.animation", "skinning"),
+        ("render", "kiosk.app.render", "render_frame"),
+        ("session", "kiosk.files.session", "SessionWriter"),
+    )
+
+    def preload(self) -> None:
+        """Import every stage now (seconds for scipy), so no visitor waits for it later.
+
+        Safe on a worker thread: Python's import lock makes a stage the visit
+        asks for meanwhile wait for the same import rather than repeat it.
+        """
+        for key, module, name in self.STAGES:
+            self._stage(key, module, name)
+
+    def start_preload(self) -> threading.Thread:
+        """:meth:`preload` on a daemon thread; the thread."""
+        thread = threading.Thread(
+            target=self._preload_quietly, name="pipeline-preload", daemon=True
+        )
+        thread.start()
+        return thread
+
+    def _preload_quietly(self) -> None:
+        try:
+            self.preload()
+        except Exception:
+            log.exception("preloading the pipeline failed")
+
     # strokes
     def make_segmenter(self) -> StrokeFeeder:
         cls = self._stage("segmenter", "kiosk.strokes", "StrokeSegmenter")
@@ -255,39 +318,52 @@ class Pipeline:
         return _EdgeSegmenter()
 
     # recognition
-    def progress(self, strokes: Sequence[Stroke]) -> Progress:
+    def progress(self, strokes: Sequence[Stroke], settings: Any = None) -> Progress:
+        """Probable part per stroke, the count, what is missing (``settings``: ``[sketch]``)."""
         describe = self._stage("progress", "kiosk.sketch.progress", "describe_progress")
         if describe is not None:
-            return _as_progress(describe(list(strokes)), len(strokes))
+            return _as_progress(describe(list(strokes), settings), len(strokes))
         count = min(len(strokes), TOTAL_PARTS)
         return Progress(parts=[None] * len(strokes), count=count, missing=list(PART_NAMES[count:]))
 
-    def recognize(self, strokes: Sequence[Stroke]) -> Character:
+    def recognize(
+        self, strokes: Sequence[Stroke], settings: Any = None, jump_line_factor: float = 1.0
+    ) -> Character:
+        """The recognised animal; raises NotInterpretable (or UnusableInput) with a sentence."""
         recognize = self._stage("recognize", "kiosk.sketch.recognize", "recognize")
         if recognize is None:
             raise NotInterpretable("Recognition is not available yet.", "recognition_unavailable")
-        character: Character = recognize(list(strokes))
+        character: Character = recognize(list(strokes), settings, jump_line_factor)
         return character
 
     # doodles
     def interpret(
-        self, doodle: Sequence[Stroke], character: Character, settings: DoodleSettings
+        self,
+        doodle: Sequence[Stroke],
+        character: Character,
+        settings: DoodleSettings,
+        surface: tuple[int, int] | None = None,
     ) -> list[Segment]:
+        """The finished doodle's segments; raises NotInterpretable or UnusableInput."""
         interpret = self._stage("interpret", "kiosk.doodle.interpret", "interpret")
         if interpret is None:
             return _placeholder_segments(doodle, character)
-        return list(interpret(list(doodle), character, settings))
+        return list(interpret(list(doodle), character, settings, surface=surface))
 
     def interpret_partial(
-        self, doodle: Sequence[Stroke], character: Character, settings: DoodleSettings
+        self,
+        doodle: Sequence[Stroke],
+        character: Character,
+        settings: DoodleSettings,
+        surface: tuple[int, int] | None = None,
     ) -> list[Segment]:
-        """Segments of an unfinished doodle, for colouring it while it is drawn."""
+        """Segments of an unfinished doodle, for colouring it while it is drawn; never raises."""
         partial = self._stage("partial", "kiosk.doodle.interpret", "interpret_partial")
         if partial is not None:
-            return list(partial(list(doodle), character, settings))
+            return list(partial(list(doodle), character, settings, surface=surface))
         try:
-            return self.interpret(doodle, character, settings)
-        except NotInterpretable:
+            return self.interpret(doodle, character, settings, surface)
+        except MotionDoodlesError:
             return []
 
     # animation
@@ -331,25 +407,28 @@ class Pipeline:
     def open_session(self, path: Path, device: str, surface: tuple[int, int]) -> SessionRecorder:
         writer = self._stage("session", "kiosk.files.session", "SessionWriter")
         if writer is not None:
-            recorder: SessionRecorder = writer(path, device, surface)
-            return recorder
+            return _SessionAdapter(writer(path, {"name": device}, surface))
         return _JsonlSession(path, device, surface)
 
 
 def _as_progress(value: Any, stroke_count: int) -> Progress:
+    """``kiosk.sketch.progress.SketchProgress`` (labels, links, missing, hint) as a Progress."""
     if isinstance(value, Progress):
         return value
-    # kiosk.sketch.progress.SketchProgress names these labels and links.
-    parts = list(getattr(value, "labels", getattr(value, "parts", [None] * stroke_count)))
+    labels = list(getattr(value, "labels", getattr(value, "parts", [None] * stroke_count)))
+    parts: list[str | None] = [label if label in PART_NAMES else None for label in labels]
+    annotations = [label is not None and label not in PART_NAMES for label in labels]
     count = int(getattr(value, "links", getattr(value, "count", sum(p is not None for p in parts))))
-    missing = list(getattr(value, "missing", ()))
-    hint = getattr(value, "hint", None)
+    character = getattr(value, "character", None)
     return Progress(
         parts=parts,
-        count=count,
-        missing=missing,
-        hint=hint,
+        count=min(count, TOTAL_PARTS),
+        total=int(getattr(value, "total", TOTAL_PARTS)),
+        missing=list(getattr(value, "missing", ())),
+        hint=getattr(value, "hint", None),
         hint_code=getattr(value, "hint_code", None),
+        annotations=annotations,
+        character=character if isinstance(character, Character) else None,
     )
 
 

@@ -1,0 +1,111 @@
+"""open_input: the --input forms, and the mouse fallback when a driver or device is missing."""
+
+from __future__ import annotations
+
+import pytest
+
+from drivers.queue import SampleQueue
+from drivers.sample import PenSample
+from drivers.source import DeviceCandidate
+from kiosk.app import inputs
+from kiosk.app.inputs import open_input, parse_source
+from kiosk.config import KioskConfig
+from kiosk.errors import UnusableInput
+
+SIZE = (640, 480)
+
+
+@pytest.mark.parametrize(
+    ("spec", "expected"),
+    [
+        ("auto", ("auto", "")),
+        ("MOUSE", ("mouse", "")),
+        ("evdev:/dev/input/event5", ("evdev", "/dev/input/event5")),
+        ("serial:/dev/ttyS0", ("serial", "/dev/ttyS0")),
+        ("replay:C:/drawings/cat.inkml", ("replay", "C:/drawings/cat.inkml")),
+    ],
+)
+def test_parse_source(spec: str, expected: tuple[str, str]) -> None:
+    assert parse_source(spec) == expected
+
+
+@pytest.mark.parametrize("spec", ["tablet", "evdev", "serial:", "mouse:1", "replay"])
+def test_bad_source_is_unusable_input(spec: str) -> None:
+    with pytest.raises(UnusableInput, match="--input"):
+        parse_source(spec)
+
+
+def test_mouse_is_pointer_only() -> None:
+    plan = open_input("mouse", KioskConfig(), SIZE)
+    assert plan.pointer and plan.pointer_enabled() and plan.sources == []
+
+
+def test_missing_drivers_fall_back_to_the_mouse(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(inputs, "_optional", lambda module: None)
+    for spec in ("auto", "hid", "evdev:/dev/input/event9", "serial:/dev/ttyUSB0"):
+        plan = open_input(spec, KioskConfig(), SIZE)
+        assert plan.description == "mouse" and plan.pointer
+
+
+class FakeSource:
+    name = "fake"
+
+    def __init__(self) -> None:
+        self.put: object = None
+
+    def start(self, put: object) -> None:
+        self.put = put
+
+    def stop(self) -> None:
+        self.put = None
+
+    @property
+    def alive(self) -> bool:
+        return True
+
+
+def test_evdev_path_runs_that_device_under_hot_plug(monkeypatch: pytest.MonkeyPatch) -> None:
+    import drivers.selection
+
+    wanted, other = FakeSource(), FakeSource()
+    asked: list[tuple[object, ...]] = []
+
+    def discover(preference: object, ports: object, **options: object) -> list[DeviceCandidate]:
+        asked.append((preference, ports))
+        return [
+            DeviceCandidate("evdev", "Other Pen", "/dev/input/event4", open=lambda: other),
+            DeviceCandidate("evdev", "Wacom Pen", "/dev/input/event5", open=lambda: wanted),
+        ]
+
+    monkeypatch.setattr(drivers.selection, "discover", discover)
+    plan = open_input("evdev:/dev/input/event5", KioskConfig(), SIZE)
+    queue = SampleQueue(16)
+    plan.start(queue)
+    try:
+        assert asked[0][0] == ("evdev",)
+        assert wanted.put is not None and other.put is None
+        assert not plan.pointer_enabled()  # the tablet is in use: the mouse is not pen input
+    finally:
+        plan.stop()
+    assert wanted.put is None
+
+
+def test_no_device_means_the_mouse_feeds_the_queue(monkeypatch: pytest.MonkeyPatch) -> None:
+    import drivers.selection
+
+    monkeypatch.setattr(drivers.selection, "discover", lambda *a, **k: [])
+    plan = open_input("serial:/dev/ttyUSB7", KioskConfig(), SIZE)
+    queue = SampleQueue(16)
+    plan.start(queue)
+    try:
+        assert plan.pointer and plan.pointer_enabled()
+        assert plan.pointer_sink is not None
+        plan.pointer_sink(PenSample(time=1.0, x=5, y=6, tip_down=True, pressure=1.0))
+        assert [(s.x, s.y) for s in queue.drain()] == [(5, 6)]
+    finally:
+        plan.stop()
+
+
+def test_replay_source_needs_an_existing_file(tmp_path: object) -> None:
+    with pytest.raises(UnusableInput, match="no such file"):
+        open_input("replay:/no/such/drawing.inkml", KioskConfig(), SIZE)
