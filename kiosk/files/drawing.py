@@ -1,8 +1,8 @@
 """Read any drawing file the contract lists into strokes, choosing the reader by its name.
 
 ``.inkml`` -> :mod:`kiosk.files.inkml`; ``.jsonl`` -> :mod:`kiosk.files.session`
-(a session in device units, as ``convert`` makes from a device recording, is
-mapped onto the surface like the recording itself);
+(InkML or a session in device units, as ``convert`` makes from a device
+recording, is mapped onto the surface like the recording itself);
 ``.hid`` (hid-recorder) and ``.events`` / ``.ev`` / ``.evemu`` (evemu) ->
 decoded through the driver code (``drivers.hidrecorder`` and
 ``drivers.evemu``, imported only when such a file is read), device units
@@ -146,7 +146,7 @@ def read_drawing(path: str | Path, phase: str | None = None) -> list[Stroke]:
         )
     _check_readable(path)
     if suffix == ".inkml":
-        strokes = read_inkml(path)
+        strokes = read_inkml(path, surface=SURFACE)
     elif suffix == ".jsonl":
         strokes = _session_strokes(read_session(path), phase)
     else:

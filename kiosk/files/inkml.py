@@ -59,7 +59,7 @@ import math
 import re
 import xml.etree.ElementTree as ElementTree
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import IO, Literal, cast
 
@@ -99,6 +99,8 @@ class Channel:
     minimum: float | None = None
     maximum: float | None = None
     intermittent: bool = False
+    #: Units per millimetre, from the ink source's ``channelProperties``.
+    resolution: float | None = None
 
 
 _DEFAULT_FORMAT: tuple[Channel, ...] = (Channel("X"), Channel("Y"))
@@ -398,7 +400,7 @@ class _Document:
             return self.trace_format(element, depth)
         for child in element:
             if _local(child.tag) == "traceFormat":
-                return self.trace_format(child, depth)
+                return _with_properties(self.trace_format(child, depth), element)
         if kind == "context":
             for child in element:
                 if _local(child.tag) == "inkSource":
@@ -423,6 +425,27 @@ class _Document:
         if target is None:
             return _DEFAULT_FORMAT
         return self.format_of(target, inherited)
+
+
+_PER_MILLIMETRE = {"1/mm": 1.0, "1/cm": 0.1, "1/m": 0.001, "1/in": 1 / 25.4}
+
+
+def _with_properties(
+    channels: tuple[Channel, ...], holder: ElementTree.Element
+) -> tuple[Channel, ...]:
+    """Channels with the ``resolution`` their ink source's ``channelProperties`` declare."""
+    resolutions: dict[str, float] = {}
+    for properties in holder:
+        if _local(properties.tag) != "channelProperties":
+            continue
+        for item in properties:
+            value = _float_attribute(item, "value")
+            factor = _PER_MILLIMETRE.get(item.get("units", "1/mm"))
+            if item.get("name") == "resolution" and value and value > 0 and factor:
+                resolutions[item.get("channel", "")] = value * factor
+    if not resolutions:
+        return channels
+    return tuple(replace(c, resolution=resolutions.get(c.name, c.resolution)) for c in channels)
 
 
 def _channel(element: ElementTree.Element, intermittent: bool) -> Channel:
@@ -462,11 +485,17 @@ def _load(source: str | Path | bytes) -> tuple[bytes, str]:
         raise UnusableInput(f"{path}: cannot read it ({error.strerror or error})") from None
 
 
-def read_inkml(source: str | Path | bytes) -> list[Stroke]:
+def read_inkml(
+    source: str | Path | bytes, *, surface: tuple[int, int] | None = None
+) -> list[Stroke]:
     """The pen-down traces of an InkML document, in document order, as strokes.
 
     ``source`` is a path, or the document itself as bytes (or as a str
     beginning with ``<``). At least one stroke, or ``UnusableInput``.
+    With ``surface``, traces in device units (X and Y declared
+    ``units="dev"`` with ``min``/``max``, as :func:`write_device_inkml`
+    writes them) are mapped onto a surface of that size; without it every
+    coordinate is returned as written.
     """
     data, name = _load(source)
     try:
@@ -485,7 +514,7 @@ def read_inkml(source: str | Path | bytes) -> list[Stroke]:
     raw: list[_RawTrace] = []
     trace_index: dict[str, int] = {}
     for trace, channels in _traces(document, root, _DEFAULT_FORMAT):
-        decoded = _decode_element(document, trace, channels, len(raw) + 1)
+        decoded = _decode_element(document, trace, channels, len(raw) + 1, surface)
         if decoded is None:
             continue
         continuation = trace.get("continuation", "")
@@ -532,11 +561,40 @@ def _traces(
             current = document.trace_format(child)
 
 
+def _device_to_surface(
+    points: np.ndarray, x: Channel, y: Channel, surface: tuple[int, int]
+) -> np.ndarray:
+    """Points ``(N, 2)`` in device units (X and Y ``units="dev"`` with ranges) on ``surface``.
+
+    The declared area is fitted in keeping its physical aspect (from the
+    resolutions, else the ranges), letterboxed and centred, as a live tablet
+    is; other points are returned as they are.
+    """
+    declared = (x.minimum, x.maximum, y.minimum, y.maximum)
+    if x.units != "dev" or y.units != "dev" or any(v is None for v in declared):
+        return points
+    x_min, x_max, y_min, y_max = (float(v) for v in declared)  # type: ignore[arg-type]
+    if x_max <= x_min or y_max <= y_min:
+        return points
+    width = (x_max - x_min) / (x.resolution or 1.0)
+    height = (y_max - y_min) / (y.resolution or 1.0)
+    if not (x.resolution and y.resolution):
+        width, height = x_max - x_min, y_max - y_min
+    scale = min(surface[0] / width, surface[1] / height)  # pixels per physical unit
+    left = (surface[0] - width * scale) / 2
+    top = (surface[1] - height * scale) / 2
+    mapped = np.empty_like(points)
+    mapped[:, 0] = left + (points[:, 0] - x_min) / (x_max - x_min) * width * scale
+    mapped[:, 1] = top + (points[:, 1] - y_min) / (y_max - y_min) * height * scale
+    return mapped
+
+
 def _decode_element(
     document: _Document,
     trace: ElementTree.Element,
     channels: tuple[Channel, ...],
     number: int,
+    surface: tuple[int, int] | None = None,
 ) -> _RawTrace | None:
     if trace.get("type", "penDown") == "penUp":
         return None
@@ -554,6 +612,8 @@ def _decode_element(
     points = values[:, [x, y]]
     if np.isinf(points).any():
         raise UnusableInput(f"{document.name}: trace {number} has a non-finite coordinate")
+    if surface is not None:
+        points = _device_to_surface(points, channels[x], channels[y], surface)
     keep = ~np.isnan(points).any(axis=1)  # '?' coordinates: the point is not known
     if not keep.any():
         return None
@@ -818,8 +878,8 @@ def write_device_inkml(
         ]
         traces.append(_trace_text(columns, encoding))
     channels = [
-        f'<channel name="X" type="integer" min="{ranges.x_min}" max="{ranges.x_max}"/>',
-        f'<channel name="Y" type="integer" min="{ranges.y_min}" max="{ranges.y_max}"/>',
+        f'<channel name="X" type="integer" units="dev" min="{ranges.x_min}" max="{ranges.x_max}"/>',
+        f'<channel name="Y" type="integer" units="dev" min="{ranges.y_min}" max="{ranges.y_max}"/>',
         '<channel name="T" type="decimal" units="ms"/>',
         '<channel name="F" type="decimal" min="0" max="1"/>',
     ]

@@ -86,7 +86,7 @@ def test_device_recording_to_inkml_keeps_device_units(shared_data: Path, tmp_pat
     recording = read_device_recording(source)
     text = out.read_text()
     ranges = recording.ranges
-    assert f'name="X" type="integer" min="{ranges.x_min}" max="{ranges.x_max}"' in text
+    assert f'name="X" type="integer" units="dev" min="{ranges.x_min}" max="{ranges.x_max}"' in text
     strokes = read_inkml(out)
     runs = pen_down_runs(recording)
     assert len(strokes) == len(runs)

@@ -392,8 +392,8 @@ def test_device_recording_is_written_in_device_units_with_ranges(encoding: str) 
     buffer = io.BytesIO()
     write_device_inkml(recording, buffer, encoding=encoding)  # type: ignore[arg-type]
     text = buffer.getvalue().decode()
-    assert 'name="X" type="integer" min="0" max="15200"' in text
-    assert 'name="Y" type="integer" min="0" max="9500"' in text
+    assert 'name="X" type="integer" units="dev" min="0" max="15200"' in text
+    assert 'name="Y" type="integer" units="dev" min="0" max="9500"' in text
     assert "Test Tablet &lt;pen&gt;" in text and "056a:0314" in text
     strokes = read_inkml(buffer.getvalue())
     runs = pen_down_runs(recording)
@@ -489,3 +489,18 @@ def test_a_document_in_the_style_microsoft_office_writes() -> None:
     np.testing.assert_array_equal(stroke.points, [[1000, 2000], [1010, 1995], [1020, 1990]])
     np.testing.assert_allclose(stroke.times, [0.02, 0.028, 0.036])
     np.testing.assert_allclose(stroke.pressure, [0.5, 0.5, 0.5], atol=1e-4)
+
+
+def test_device_units_are_mapped_onto_a_surface_when_asked() -> None:
+    buffer = io.BytesIO()
+    write_device_inkml(make_recording(), buffer)
+    raw = read_inkml(buffer.getvalue())
+    mapped = read_inkml(buffer.getvalue(), surface=(1920, 1080))
+    # 152 x 95 mm on 1920 x 1080: height-bound, 1728 px wide, 96 px margins.
+    for before, after in zip(raw, mapped, strict=True):
+        np.testing.assert_allclose(after.points[:, 0], 96 + before.points[:, 0] / 15200 * 1728)
+        np.testing.assert_allclose(after.points[:, 1], before.points[:, 1] / 9500 * 1080)
+        np.testing.assert_array_equal(after.times, before.times)
+    # Coordinates not in device units stay as written.
+    (plain,) = read_inkml(ink("<trace>5000 7000</trace>"), surface=(1920, 1080))
+    np.testing.assert_array_equal(plain.points, [[5000, 7000]])
