@@ -6,8 +6,9 @@ from a ``<traceFormat>`` directly in ``<ink>``, or from a ``<context>`` (in
 ``<traceFormat>``, a ``traceFormatRef`` / ``inkSourceRef`` / ``contextRef``;
 a ``<trace>`` or ``<traceGroup>`` picks one with ``contextRef``. Channels
 ``X`` and ``Y`` are required (taken as surface pixels: their ``units`` and
-``orientation`` are not applied), ``T`` and ``F`` optional; other channels
-are decoded and ignored.
+``orientation`` are not applied, except that ``read_inkml(..., surface=)``
+maps ``units="dev"`` coordinates with declared ranges onto the surface),
+``T`` and ``F`` optional; other channels are decoded and ignored.
 
 Trace text, as the Recommendation's grammar (section 3.2.1) has it::
 
@@ -46,7 +47,8 @@ for numbers with difference marks, a tokenizer for everything else.
 
 Writing: :func:`write_inkml` keeps X, Y, T (ms from the first point) and F;
 :func:`write_device_inkml` writes a device recording in raw device units
-with the channel ranges declared, as ``convert`` does.
+(X and Y ``units="dev"``) with the channel ranges and, when known, the
+resolutions declared, as ``convert`` does.
 
 Every problem is one :class:`~kiosk.errors.UnusableInput` naming the file.
 This module must not import pygame.
