@@ -5,8 +5,10 @@ from a ``<traceFormat>`` directly in ``<ink>``, or from a ``<context>`` (in
 ``<definitions>`` or in the stream) through its ``<inkSource>``, its own
 ``<traceFormat>``, a ``traceFormatRef`` / ``inkSourceRef`` / ``contextRef``;
 a ``<trace>`` or ``<traceGroup>`` picks one with ``contextRef``. Channels
-``X`` and ``Y`` are required, ``T`` (``units`` ``s`` or ``ms``, default ms)
-and ``F`` optional; other channels are decoded and ignored.
+``X`` and ``Y`` are required (taken as surface pixels: their ``units`` and
+``orientation`` are not applied, except that ``read_inkml(..., surface=)``
+maps ``units="dev"`` coordinates with declared ranges onto the surface),
+``T`` and ``F`` optional; other channels are decoded and ignored.
 
 Trace text, as the Recommendation's grammar (section 3.2.1) has it::
 
@@ -25,8 +27,8 @@ point), ``"`` a second difference (from the previous first difference); a
 prefix stays in force for its channel until another one is given, and
 values run together wherever a prefix or sign separates them (``'23'43``,
 ``3-5``). ``T``/``F`` are booleans (1/0). ``?`` is a value not known: an
-unknown X or Y drops that point, an unknown T is interpolated, an unknown F
-repeats its neighbour. ``*`` keeps the channel's previous value (this
+unknown X or Y drops that point, an unknown T or F is interpolated from its
+neighbours (F is 1 when none is known). ``*`` keeps the channel's previous value (this
 reader's reading of the wildcard). A leading ``+`` sign is accepted too,
 as older drafts wrote it.
 
@@ -37,11 +39,16 @@ stroke. Pressure: ``F`` scaled to 0..1 by the channel's declared ``min`` /
 ``max``, else by the largest force in the file when any exceeds 1; 1 when
 the file has no ``F``. ``<trace type="penUp">`` (hover) is skipped;
 ``continuation`` fragments are joined to their ``priorRef``;
-``<traceGroup>`` nests in document order.
+``<traceGroup>`` nests in document order; ``<traceView>`` is not followed
+(it shows traces that are drawn elsewhere in the file).
+
+Decoding takes time linear in the text: numpy for all-explicit traces and
+for numbers with difference marks, a tokenizer for everything else.
 
 Writing: :func:`write_inkml` keeps X, Y, T (ms from the first point) and F;
 :func:`write_device_inkml` writes a device recording in raw device units
-with the channel ranges declared, as ``convert`` does.
+(X and Y ``units="dev"``) with the channel ranges and, when known, the
+resolutions declared, as ``convert`` does.
 
 Every problem is one :class:`~kiosk.errors.UnusableInput` naming the file.
 This module must not import pygame.
@@ -54,7 +61,7 @@ import math
 import re
 import xml.etree.ElementTree as ElementTree
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import IO, Literal, cast
 
@@ -66,9 +73,11 @@ from kiosk.strokes import Stroke
 
 __all__ = [
     "INKML_NAMESPACE",
+    "MAX_GROUP_DEPTH",
     "NOMINAL_RATE",
     "Channel",
     "decode_trace",
+    "pen_down_runs",
     "read_inkml",
     "write_device_inkml",
     "write_inkml",
@@ -92,18 +101,22 @@ class Channel:
     minimum: float | None = None
     maximum: float | None = None
     intermittent: bool = False
+    #: Units per millimetre, from the ink source's ``channelProperties``.
+    resolution: float | None = None
 
 
 _DEFAULT_FORMAT: tuple[Channel, ...] = (Channel("X"), Channel("Y"))
 
 # One token of trace text. Order matters: a number before the booleans, so
 # that the "F" of a boolean is never read inside a number (numbers hold none).
+# Possessive spaces and atomic numbers: a token never backtracks into its
+# neighbours, so decoding stays linear in the length of the text.
 _TOKEN = re.compile(
-    r"""\s*(?:
+    r"""\s*+(?:
       (?P<comma>,)
     | (?P<order>[!'"])
-    | (?P<number>[-+]\s*(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)
-    | (?P<hex>-?\s*\#[0-9A-Fa-f]+)
+    | (?P<number>(?>[-+]?\s*+(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?))
+    | (?P<hex>(?>-?\s*+\#[0-9A-Fa-f]+))
     | (?P<boolean>[TF])
     | (?P<wildcard>\*)
     | (?P<unknown>\?)
@@ -128,10 +141,17 @@ def decode_trace(text: str, channel_count: int, regular_count: int | None = None
     rest are intermittent and may be left off; they are then NaN, as are
     ``?`` values). Raises ``ValueError`` with a short reason on bad syntax.
     """
-    regular = channel_count if regular_count is None else regular_count
     fast = _decode_plain(text, channel_count)
+    if fast is None:
+        fast = _decode_marked(text, channel_count)
     if fast is not None:
         return fast
+    return _decode_tokens(text, channel_count, regular_count)
+
+
+def _decode_tokens(text: str, channel_count: int, regular_count: int | None) -> np.ndarray:
+    """The general decoder: one token at a time, every construct of the grammar."""
+    regular = channel_count if regular_count is None else regular_count
     rows: list[list[float]] = []
     modes = [_EXPLICIT] * channel_count
     previous = [math.nan] * channel_count
@@ -155,9 +175,11 @@ def decode_trace(text: str, channel_count: int, regular_count: int | None = None
         rows.append(row.copy())
         row.clear()
 
-    for match in _TOKEN.finditer(text):
-        if match.start() != position:
-            break  # something no token matches lies between the two
+    length = len(text)
+    while position < length:
+        match = _TOKEN.match(text, position)
+        if match is None:
+            break  # what follows is no token: reported below
         position = match.end()
         kind = match.lastgroup
         token = match.group(kind) if kind else ""
@@ -234,6 +256,79 @@ def _decode_plain(text: str, channel_count: int) -> np.ndarray | None:
     return array.reshape(-1, channel_count)
 
 
+# Numbers with difference marks only (what difference writers emit). Atomic
+# numbers and possessive repeats: the match never backtracks, so hostile text
+# (a long run of digits ending in something else) fails in linear time.
+_MARKED_NUMBER = r"""[!'"]?\s*+[-+]?(?>(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)"""
+_NUMBER_TOKEN, _COMMA_TOKEN = 3, 4
+_TOKEN_KINDS = {"!": _EXPLICIT, "'": _FIRST, '"': _SECOND, ",": _COMMA_TOKEN}
+_marked_traces: dict[int, re.Pattern[str]] = {}
+
+
+def _marked_trace(channel_count: int) -> re.Pattern[str]:
+    """A pattern for a whole trace of such points, ``channel_count`` values each."""
+    pattern = _marked_traces.get(channel_count)
+    if pattern is None:
+        point = _MARKED_NUMBER + (r"\s*+" + _MARKED_NUMBER) * (channel_count - 1)
+        pattern = re.compile(rf"\s*+{point}(?:\s*+,\s*+{point})*+\s*+,?\s*+")
+        _marked_traces[channel_count] = pattern
+    return pattern
+
+
+def _decode_marked(text: str, channel_count: int) -> np.ndarray | None:
+    """Numbers with ``!``/``'``/``"`` marks decoded with numpy, or None for anything else.
+
+    Gives what :func:`_decode_tokens` gives; a trace it cannot take (other
+    tokens, missing values, a bad mark) goes to that decoder, which also
+    words the errors.
+    """
+    if channel_count < 1 or _marked_trace(channel_count).fullmatch(text) is None:
+        return None
+    # The pattern has vouched for the structure: cut the text into tokens with
+    # str methods (marks and commas spaced out, a space before each sign).
+    spaced = text.replace("'", " ' ").replace('"', ' " ').replace("!", " ! ").replace(",", " , ")
+    if "e" in text or "E" in text:
+        spaced = re.sub(r"(?<=[\d.])([-+])", r" \1", spaced)
+    else:
+        spaced = spaced.replace("-", " -").replace("+", " +")
+    tokens = spaced.split()
+    kinds = np.array([_TOKEN_KINDS.get(token, _NUMBER_TOKEN) for token in tokens])
+    where = np.flatnonzero(kinds == _NUMBER_TOKEN)
+    count = len(where) // channel_count
+    if count == 0 or len(where) != count * channel_count:
+        return None
+    numbers = [tokens[i] for i in where.tolist()]
+    values = np.array(list(map(float, numbers))).reshape(count, channel_count)
+    # A mark is the token just before its number; anything else there means none.
+    before = kinds[np.maximum(where - 1, 0)]
+    before[where == 0] = _NUMBER_TOKEN
+    codes = np.where(before <= _SECOND, before, -1).reshape(count, channel_count)
+    decoded = np.empty_like(values)
+    decoded[0] = values[0]  # the first point: explicit, or a difference from zero
+    index = np.arange(count)
+    for channel in range(channel_count):
+        code = codes[:, channel].copy()
+        code[0] = max(code[0], _EXPLICIT)
+        # Each mark stays in force until the channel's next one.
+        mode = code[np.maximum.accumulate(np.where(code >= 0, index, 0))]
+        starts = [1, *(np.flatnonzero(np.diff(mode[1:])) + 2).tolist()]
+        ends = [*starts[1:], count]
+        column, out = values[:, channel], decoded[:, channel]
+        for start, end in zip(starts, ends, strict=True):
+            if start >= end:
+                continue
+            kind = mode[start]
+            if kind == _EXPLICIT:
+                out[start:end] = column[start:end]
+            elif kind == _FIRST:
+                out[start:end] = out[start - 1] + np.cumsum(column[start:end])
+            else:
+                velocity = out[start - 1] - out[start - 2] if start >= 2 else 0.0
+                velocities = velocity + np.cumsum(column[start:end])
+                out[start:end] = out[start - 1] + np.cumsum(velocities)
+    return decoded
+
+
 def _local(tag: object) -> str:
     """The element name without the InkML namespace (``None`` for foreign elements)."""
     if not isinstance(tag, str):
@@ -307,7 +402,7 @@ class _Document:
             return self.trace_format(element, depth)
         for child in element:
             if _local(child.tag) == "traceFormat":
-                return self.trace_format(child, depth)
+                return _with_properties(self.trace_format(child, depth), element)
         if kind == "context":
             for child in element:
                 if _local(child.tag) == "inkSource":
@@ -332,6 +427,27 @@ class _Document:
         if target is None:
             return _DEFAULT_FORMAT
         return self.format_of(target, inherited)
+
+
+_PER_MILLIMETRE = {"1/mm": 1.0, "1/cm": 0.1, "1/m": 0.001, "1/in": 1 / 25.4}
+
+
+def _with_properties(
+    channels: tuple[Channel, ...], holder: ElementTree.Element
+) -> tuple[Channel, ...]:
+    """Channels with the ``resolution`` their ink source's ``channelProperties`` declare."""
+    resolutions: dict[str, float] = {}
+    for properties in holder:
+        if _local(properties.tag) != "channelProperties":
+            continue
+        for item in properties:
+            value = _float_attribute(item, "value")
+            factor = _PER_MILLIMETRE.get(item.get("units", "1/mm"))
+            if item.get("name") == "resolution" and value and value > 0 and factor:
+                resolutions[item.get("channel", "")] = value * factor
+    if not resolutions:
+        return channels
+    return tuple(replace(c, resolution=resolutions.get(c.name, c.resolution)) for c in channels)
 
 
 def _channel(element: ElementTree.Element, intermittent: bool) -> Channel:
@@ -371,11 +487,17 @@ def _load(source: str | Path | bytes) -> tuple[bytes, str]:
         raise UnusableInput(f"{path}: cannot read it ({error.strerror or error})") from None
 
 
-def read_inkml(source: str | Path | bytes) -> list[Stroke]:
+def read_inkml(
+    source: str | Path | bytes, *, surface: tuple[int, int] | None = None
+) -> list[Stroke]:
     """The pen-down traces of an InkML document, in document order, as strokes.
 
     ``source`` is a path, or the document itself as bytes (or as a str
     beginning with ``<``). At least one stroke, or ``UnusableInput``.
+    With ``surface``, traces in device units (X and Y declared
+    ``units="dev"`` with ``min``/``max``, as :func:`write_device_inkml`
+    writes them) are mapped onto a surface of that size; without it every
+    coordinate is returned as written.
     """
     data, name = _load(source)
     try:
@@ -394,7 +516,7 @@ def read_inkml(source: str | Path | bytes) -> list[Stroke]:
     raw: list[_RawTrace] = []
     trace_index: dict[str, int] = {}
     for trace, channels in _traces(document, root, _DEFAULT_FORMAT):
-        decoded = _decode_element(document, trace, channels, len(raw) + 1)
+        decoded = _decode_element(document, trace, channels, len(raw) + 1, surface)
         if decoded is None:
             continue
         continuation = trace.get("continuation", "")
@@ -441,11 +563,40 @@ def _traces(
             current = document.trace_format(child)
 
 
+def _device_to_surface(
+    points: np.ndarray, x: Channel, y: Channel, surface: tuple[int, int]
+) -> np.ndarray:
+    """Points ``(N, 2)`` in device units (X and Y ``units="dev"`` with ranges) on ``surface``.
+
+    The declared area is fitted in keeping its physical aspect (from the
+    resolutions, else the ranges), letterboxed and centred, as a live tablet
+    is; other points are returned as they are.
+    """
+    declared = (x.minimum, x.maximum, y.minimum, y.maximum)
+    if x.units != "dev" or y.units != "dev" or any(v is None for v in declared):
+        return points
+    x_min, x_max, y_min, y_max = (float(v) for v in declared)  # type: ignore[arg-type]
+    if x_max <= x_min or y_max <= y_min:
+        return points
+    width = (x_max - x_min) / (x.resolution or 1.0)
+    height = (y_max - y_min) / (y.resolution or 1.0)
+    if not (x.resolution and y.resolution):
+        width, height = x_max - x_min, y_max - y_min
+    scale = min(surface[0] / width, surface[1] / height)  # pixels per physical unit
+    left = (surface[0] - width * scale) / 2
+    top = (surface[1] - height * scale) / 2
+    mapped = np.empty_like(points)
+    mapped[:, 0] = left + (points[:, 0] - x_min) / (x_max - x_min) * width * scale
+    mapped[:, 1] = top + (points[:, 1] - y_min) / (y_max - y_min) * height * scale
+    return mapped
+
+
 def _decode_element(
     document: _Document,
     trace: ElementTree.Element,
     channels: tuple[Channel, ...],
     number: int,
+    surface: tuple[int, int] | None = None,
 ) -> _RawTrace | None:
     if trace.get("type", "penDown") == "penUp":
         return None
@@ -463,6 +614,8 @@ def _decode_element(
     points = values[:, [x, y]]
     if np.isinf(points).any():
         raise UnusableInput(f"{document.name}: trace {number} has a non-finite coordinate")
+    if surface is not None:
+        points = _device_to_surface(points, channels[x], channels[y], surface)
     keep = ~np.isnan(points).any(axis=1)  # '?' coordinates: the point is not known
     if not keep.any():
         return None
@@ -727,8 +880,8 @@ def write_device_inkml(
         ]
         traces.append(_trace_text(columns, encoding))
     channels = [
-        f'<channel name="X" type="integer" min="{ranges.x_min}" max="{ranges.x_max}"/>',
-        f'<channel name="Y" type="integer" min="{ranges.y_min}" max="{ranges.y_max}"/>',
+        f'<channel name="X" type="integer" units="dev" min="{ranges.x_min}" max="{ranges.x_max}"/>',
+        f'<channel name="Y" type="integer" units="dev" min="{ranges.y_min}" max="{ranges.y_max}"/>',
         '<channel name="T" type="decimal" units="ms"/>',
         '<channel name="F" type="decimal" min="0" max="1"/>',
     ]
