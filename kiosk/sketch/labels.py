@@ -467,29 +467,61 @@ def _explain_failure(progress: _Progress) -> NotInterpretable:
     )
 
 
+#: An unfinished drawing's body is named only when it is this much longer than any other stroke...
+_TORSO_LENGTH_LEAD = 1.5
+#: ...and this much larger in area (length times width, width at least a tenth of the length).
+_TORSO_AREA_LEAD = 2.0
+
+
+def _evident_torso(links: Sequence[LinkGeometry], candidates: Sequence[int]) -> int | None:
+    """The stroke that is clearly the body of an unfinished drawing, or None.
+
+    The body is by far the largest link of a quadruped; until one stroke
+    clearly dominates the others in both length and area (a head drawn first,
+    a head with its neck, a tail beside a head), no stroke is called the body.
+    A single stroke is never named: its shape alone cannot tell a body from a
+    head or a tail.
+    """
+    if len(candidates) < 2:
+        return None
+
+    def area(i: int) -> float:
+        return links[i].length * max(links[i].half_width, 0.1 * links[i].length)
+
+    by_area = sorted(candidates, key=lambda i: (-area(i), i))
+    torso = by_area[0]
+    others = [i for i in candidates if i != torso]
+    longest_other = max(links[i].length for i in others)
+    if links[torso].length < _TORSO_LENGTH_LEAD * longest_other:
+        return None
+    if area(torso) < _TORSO_AREA_LEAD * area(by_area[1]):
+        return None
+    return torso
+
+
 def partial_labels(
     links: Sequence[LinkGeometry],
     contacts: Contacts,
     candidates: Sequence[int],
     settings: RecognitionSettings,
 ) -> list[str | None]:
-    """A greedy, forgiving reading of an unfinished drawing: a label per link or None.
+    """A cautious reading of an unfinished drawing: a label per link or None.
 
-    The largest stroke is the body; strokes touching it below its axis start
-    legs (chains give upper, lower, heel, toes), a stroke at one end with
-    another beyond it is the neck (and that one the head), a lone one at the
-    other end the tail; small strokes inside the head or body are
+    Nothing is named until one stroke is clearly the body (:func:`_evident_torso`:
+    much longer and larger than any other). Then strokes touching it below its
+    axis start legs (chains give upper, lower, heel, toes), a stroke at one end
+    with another beyond it is the neck (and that one the head), a lone one at
+    the other end the tail; small strokes inside the head or body are
     :data:`ANNOTATION`. Indices are those of ``links``.
     """
     labels: list[str | None] = [None] * len(links)
     for i in range(len(links)):
         if i not in candidates:
             labels[i] = ANNOTATION
-    if not candidates:
+    torso = _evident_torso(links, candidates)
+    if torso is None:
+        # No stroke is clearly the body yet: naming one would only mislead.
         return labels
-    torso = max(
-        candidates, key=lambda i: links[i].length * max(links[i].half_width, 0.1 * links[i].length)
-    )
     labels[torso] = "torso"
     body = links[torso]
     tolerance = settings.gap_tolerance * body.length

@@ -1,8 +1,9 @@
 """Live feedback while the visitor draws: which part each stroke probably is, and what is missing.
 
 :func:`describe_progress` is called at every pen-up with all strokes so far.
-Until there are twelve links it reads the drawing the way the recogniser does,
-but greedily and forgivingly: the largest stroke is the body; strokes
+Until there are twelve links it reads the drawing cautiously: nothing is
+named until one stroke is clearly the body (much longer and larger than any
+other stroke); then strokes
 touching it below its axis start legs, whose chains give upper, lower, heel
 and toes; a stroke at one end of the body with another beyond it is the neck
 (and that one the head), a lone one at the other end the tail. Small strokes
@@ -23,9 +24,9 @@ import numpy as np
 
 from kiosk.errors import NotInterpretable, UnusableInput
 from kiosk.sketch.geometry import contact_table, link_geometries
-from kiosk.sketch.labels import ANNOTATION, LINK_COUNT, partial_labels, parts_so_far
+from kiosk.sketch.labels import ANNOTATION, LINK_COUNT, partial_labels
 from kiosk.sketch.model import PART_NAMES, Character, RecognitionSettings
-from kiosk.sketch.recognize import link_candidates, recognize
+from kiosk.sketch.recognize import duplicate_message, link_candidates, recognize
 from kiosk.strokes import Stroke
 
 __all__ = ["SketchProgress", "describe_progress"]
@@ -43,7 +44,9 @@ class SketchProgress:
     at most twelve; ``missing`` lists the parts not yet found, in contract
     order; ``hint`` is one sentence for the visitor or None, and
     ``hint_code`` its stable name (a :class:`~kiosk.errors.NotInterpretable`
-    code, ``too_few_parts`` while counting). ``character`` is the recognised
+    code). While fewer than twelve links are drawn the hint is None (the
+    counter and the checklist say what is left) unless something is really
+    wrong, such as two strokes drawn over each other. ``character`` is the recognised
     skeleton once the drawing is complete and consistent.
     """
 
@@ -132,7 +135,7 @@ def describe_progress(
     kept = [strokes[i] for i in usable]
     links = link_geometries(kept)
     contacts = contact_table(links)
-    candidates, _ = link_candidates(links, contacts)
+    candidates, duplicates = link_candidates(links, contacts)
     if hint_code == "too_few_parts":
         hint = hint_code = None  # counted again below, over the strokes that look like links
     for position, label in enumerate(partial_labels(links, contacts, candidates, settings)):
@@ -140,9 +143,13 @@ def describe_progress(
     found = {kind for kind in kinds if kind not in (None, ANNOTATION)}
     missing = tuple(part for part in PART_NAMES if part not in found)
     count = min(LINK_COUNT, sum(1 for kind in kinds if kind != ANNOTATION))
-    if hint is None:
-        if count < LINK_COUNT:
-            hint, hint_code = parts_so_far(count), "too_few_parts"
-        elif None in kinds:
-            hint, hint_code = "Make each part touch the one it joins.", "disconnected"
+    if count < LINK_COUNT:
+        # The visitor cannot be finished yet: the counter and checklist say enough, and a
+        # hint now would only discourage. Only a real mistake is worth a sentence.
+        hint = hint_code = None
+        if duplicates:
+            problem = duplicate_message(links, duplicates[0])
+            hint, hint_code = problem.message, problem.code
+    elif hint is None and None in kinds:
+        hint, hint_code = "Make each part touch the one it joins.", "disconnected"
     return _progress(kinds, count, missing, hint, hint_code)

@@ -33,7 +33,7 @@ from kiosk.sketch.model import Character, RecognitionSettings
 from kiosk.sketch.skeleton import build_character
 from kiosk.strokes import Stroke
 
-__all__ = ["check_strokes", "link_candidates", "recognize"]
+__all__ = ["check_strokes", "duplicate_message", "link_candidates", "recognize"]
 
 
 def check_strokes(strokes: Sequence[Stroke]) -> None:
@@ -65,7 +65,8 @@ def link_candidates(
     return candidates, duplicates
 
 
-def _duplicate_message(links: Sequence[LinkGeometry], pair: tuple[int, int]) -> NotInterpretable:
+def duplicate_message(links: Sequence[LinkGeometry], pair: tuple[int, int]) -> NotInterpretable:
+    """The visitor's sentence for two strokes drawn over each other."""
     middle = np.mean([link.centre[1] for link in links])
     if all(links[i].centre[1] > middle for i in pair):
         return NotInterpretable("These two strokes look like the same leg.", "same_leg")
@@ -160,13 +161,13 @@ def recognize(
     candidates, duplicates = link_candidates(links, contacts)
     if len(candidates) < LINK_COUNT:
         if duplicates and len(candidates) + len(duplicates) >= LINK_COUNT:
-            raise _duplicate_message(links, duplicates[0])
+            raise duplicate_message(links, duplicates[0])
         raise NotInterpretable(parts_so_far(len(candidates)), "too_few_parts")
     try:
         labelling = label_links(links, contacts, candidates, settings)
     except NotInterpretable as failure:
         if duplicates:
-            raise _duplicate_message(links, duplicates[0]) from None
+            raise duplicate_message(links, duplicates[0]) from None
         if _reads_turned(strokes, candidates, settings):
             raise NotInterpretable(
                 "Draw the legs standing on the ground.", "not_standing"

@@ -203,4 +203,6 @@ def test_real_strokes_give_progress_without_failing(real_reader: None, shared_da
     )
     progress = describe_progress(strokes)
     assert len(progress.labels) == len(strokes)
-    assert progress.hint is not None and not progress.complete
+    assert not progress.complete
+    # Fewer than twelve links: no hint yet; twelve or more that do not read: a sentence.
+    assert (progress.hint is None) == (progress.links < 12)

@@ -30,15 +30,36 @@ def test_the_counter_follows_the_links_drawn() -> None:
         progress = describe_progress(drawing.strokes[:count])
         assert progress.counter == f"{count} of 12"
         assert len(progress.labels) == count
-        if count == 1:
-            expected = "1 part so far, 11 more."
-        elif count == 11:
-            expected = "11 parts so far, one more."
-        else:
-            expected = f"{count} parts so far, {12 - count} more."
-        assert progress.hint == expected
-        assert progress.hint_code == "too_few_parts"
+        # The visitor cannot be finished yet: no discouraging hint, the counter says enough.
+        assert progress.hint is None and progress.hint_code is None
         assert not progress.complete
+
+
+def test_a_head_drawn_first_is_not_called_the_body() -> None:
+    for seed in range(56, 62):
+        drawing = make_drawing(np.random.default_rng(seed))
+        head, neck, tail = (drawing.strokes[drawing.parts[p]] for p in ("head", "neck", "tail"))
+        assert describe_progress([head]).labels == (None,)
+        assert "torso" not in describe_progress([head, neck]).labels
+        assert "torso" not in describe_progress([head, neck, tail]).labels
+        assert "torso" not in describe_progress([tail, head]).labels
+
+
+def test_a_single_stroke_is_not_named() -> None:
+    drawing = make_drawing(np.random.default_rng(62))
+    for part in ("torso", "head", "fore_upper", "tail"):
+        progress = describe_progress([drawing.strokes[drawing.parts[part]]])
+        assert progress.labels == (None,) and progress.hint is None
+        assert progress.counter == "1 of 12"
+
+
+def test_a_leg_stroke_drawn_twice_is_said_before_the_end() -> None:
+    drawing = make_drawing(np.random.default_rng(63))
+    order = [drawing.parts[p] for p in ("torso", "rear_upper", "rear_lower")]
+    strokes = [drawing.strokes[i] for i in order]
+    strokes.append(strokes[-1].translated(2.0, 1.0))
+    progress = describe_progress(strokes)
+    assert progress.hint_code == "same_leg"
 
 
 def test_a_body_drawn_first_then_legs_are_named_as_they_come() -> None:
