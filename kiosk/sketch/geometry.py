@@ -28,6 +28,7 @@ __all__ = [
     "SAMPLES_PER_LINK",
     "Contacts",
     "LinkGeometry",
+    "aligned",
     "contact_table",
     "levelled",
     "link_geometries",
@@ -123,6 +124,36 @@ def levelled(link: LinkGeometry) -> LinkGeometry:
         # Narrower than round, so that joints trust the level axis; still as wide as
         # a fat body, so that legs meeting its outline are near it.
         half_width=min(link.half_width, 0.25 * (high - low)),
+    )
+
+
+def aligned(link: LinkGeometry, axis: np.ndarray) -> LinkGeometry:
+    """``link`` with its box taken along the unit ``(2,)`` ``axis``: the axis of a round torso.
+
+    A body drawn as a circle has no principal axis of its own; the legs under
+    it tell which way it runs (the line through the tops of the upper legs),
+    which follows a drawing tilted a few degrees where a level axis would not.
+    Width is capped as in :func:`levelled`.
+    """
+    direction = np.asarray(axis, dtype=np.float64)
+    direction = direction / max(float(np.linalg.norm(direction)), 1e-12)
+    if direction[0] < 0 or (direction[0] == 0 and direction[1] < 0):
+        direction = -direction
+    normal = np.array([-direction[1], direction[0]])
+    offset = link.samples - link.centre
+    along, across = offset @ direction, offset @ normal
+    low, high = float(along.min()), float(along.max())
+    low_across, high_across = float(across.min()), float(across.max())
+    centre = (
+        link.centre + (low + high) / 2.0 * direction + (low_across + high_across) / 2.0 * normal
+    )
+    return replace(
+        link,
+        centre=centre,
+        axis=direction,
+        normal=normal,
+        half_length=(high - low) / 2.0,
+        half_width=min((high_across - low_across) / 2.0, 0.25 * (high - low)),
     )
 
 

@@ -292,6 +292,34 @@ class _TorsoReading:
             found.append((cost, (tail,)))
         return self._keep(found, _KEEP_TAILS)
 
+    def _rearmost_tail(
+        self, tails: list[tuple[float, Chain]], chosen: int, used: set[int], neck_along: float
+    ) -> int:
+        """Of the plausible tails, the one joined nearest the rear end of the torso.
+
+        With two tails drawn, their costs are often within noise of each other,
+        so the cheaper one would be an arbitrary choice; the rear-most is the
+        tail (the other is left as an annotation). Plausible: joined to the
+        torso at its own end, on the rear half, not lying inside the body, and
+        not much worse a fit than the cheapest.
+        """
+        d, torso = self.drawing, self.torso
+        side = 1.0 if neck_along >= 0 else -1.0
+        fit = {chain[0]: cost + self.leftover[chain[0]] for cost, chain in tails}
+        limit = fit.get(chosen, 0.0) + 1.5
+        plausible = [
+            tail
+            for tail in fit
+            if tail not in used
+            and side * self.along_torso[tail] < 0
+            and fit[tail] <= limit
+            and self.inside_penalty(tail) == 0.0
+            and d.end_cost(tail, torso) <= 0.5
+        ]
+        if chosen not in plausible:
+            plausible.append(chosen)
+        return min(plausible, key=lambda tail: (side * self.along_torso[tail], tail))
+
     def _keep(self, found: list[tuple[float, Chain]], count: int) -> list[tuple[float, Chain]]:
         """The ``count`` best chains by their own fit, then charged with what they leave out."""
         found.sort()
@@ -346,6 +374,7 @@ class _TorsoReading:
         if best is None:
             return None
         total, fore, rear, (neck, head), tail = best
+        tail = self._rearmost_tail(tails, tail, {*fore, *rear, neck, head}, position[neck])
         parts = {"torso": torso, "neck": neck, "head": head, "tail": tail}
         for prefix, chain in (("fore", fore), ("rear", rear)):
             for segment, stroke in zip(_LEG_SEGMENTS, chain, strict=True):

@@ -177,19 +177,58 @@ def recognize(
         raise (missing or failure) from None
     character = build_character(strokes, links, contacts, labelling, settings, jump_line_factor)
     _check_standing(character, links, contacts, labelling, settings)
-    character.annotations = bind_annotations(labelling, contacts)
+    character.annotations = bind_annotations(labelling, contacts, links)
     character.extra["duplicates"] = duplicates
     return character
 
 
-def bind_annotations(labelling: Labelling, contacts: Contacts) -> dict[int, str]:
-    """Each annotation stroke -> the part it is closest to."""
+#: An annotation point this close to a part (torso lengths) touches it.
+_TOUCH = 0.04
+
+
+def bind_annotations(
+    labelling: Labelling,
+    contacts: Contacts,
+    links: Sequence[LinkGeometry] | None = None,
+) -> dict[int, str]:
+    """Each annotation stroke -> the part it belongs to.
+
+    An annotation goes with the part it touches along most of itself (points
+    within a small distance of the part, inside it for a closed shape), so an
+    ear at the base of the head that also grazes the neck goes with the head,
+    and a stripe reaching out of the body with the torso. One that touches
+    nothing goes with the part nearest to most of it (median distance), not
+    on average, so one far end cannot pull it elsewhere. A line lying under
+    the feet (a ground line) goes with the toes nearest to it, never with the
+    body above it.
+    """
     part_names = list(labelling.parts)
     part_strokes = np.array([labelling.parts[p] for p in part_names])
+    reference = 1.0
+    ground: float | None = None
+    if links is not None:
+        reference = links[labelling.parts["torso"]].length
+        ground = max(
+            float(links[labelling.parts[toes]].samples[:, 1].max())
+            for toes in ("fore_toes", "rear_toes")
+        )
     bound: dict[int, str] = {}
     for stroke in labelling.annotations:
-        # Closest on average over the stroke, so an ear at the base of the head,
-        # touching the neck too, still goes with the head.
-        mean = contacts.point_distance[stroke][:, part_strokes].mean(axis=0)
-        bound[int(stroke)] = part_names[int(np.argmin(mean))]
+        distance = contacts.point_distance[stroke][:, part_strokes]  # (M, P)
+        nearest = np.median(distance, axis=0)
+        if links is not None and ground is not None:
+            samples = links[stroke].samples
+            if float(np.median(samples[:, 1])) >= ground - _TOUCH * reference:
+                # Under the feet: only the toes can own it.
+                toes = [part_names.index(t) for t in ("fore_toes", "rear_toes")]
+                pick = min(toes, key=lambda k: (float(nearest[k]), k))
+                bound[int(stroke)] = part_names[pick]
+                continue
+        touching = (distance <= _TOUCH * reference).mean(axis=0) if links is not None else None
+        if touching is not None and float(touching.max()) > 0.0:
+            # Most touched first; between equally touched parts, the nearer.
+            pick = min(range(len(part_names)), key=lambda k: (-touching[k], nearest[k], k))
+        else:
+            pick = int(np.argmin(nearest))
+        bound[int(stroke)] = part_names[pick]
     return bound

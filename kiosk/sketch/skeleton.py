@@ -8,7 +8,8 @@ the fore upper leg's does); the hip and shoulder are the top ends of the upper
 legs' links, on their axes. The neck and tail joints are the major-axis
 endpoints of the neck and tail links nearest the torso (the report's step 3).
 A link with no reliable axis (drawn as a circle) joins at the other link's
-endpoint nearest to it; a round torso is given a level axis through its box.
+endpoint nearest to it; a round torso is given the axis through the tops of
+its upper legs (level when that is steep).
 
 Pure: numpy only; never changes the strokes.
 """
@@ -20,7 +21,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from kiosk.errors import NotInterpretable
-from kiosk.sketch.geometry import Contacts, LinkGeometry, levelled
+from kiosk.sketch.geometry import Contacts, LinkGeometry, aligned, levelled
 from kiosk.sketch.labels import Labelling
 from kiosk.sketch.model import (
     BONES,
@@ -88,6 +89,30 @@ def _top_joint(axis_point: np.ndarray, upper: LinkGeometry) -> np.ndarray:
     return axis_point + max(0.0, along) * downward
 
 
+#: A round torso's axis follows its legs' tops up to this slope (degrees); beyond, it is level.
+_ROUND_TORSO_MAX_SLOPE = 30.0
+
+
+def _round_torso_axis(
+    torso: LinkGeometry, rear_upper: LinkGeometry, fore_upper: LinkGeometry
+) -> LinkGeometry:
+    """A round torso with its axis along the line through the tops of its upper legs.
+
+    A circle's principal axis is noise; the line from hip to shoulder is the
+    body's direction, tilted with the drawing. When that line is steep (legs
+    drawn oddly), a level axis is the safer guess.
+    """
+    rear_top = rear_upper.nearest_end(torso.centre)
+    fore_top = fore_upper.nearest_end(torso.centre)
+    direction = fore_top - rear_top
+    if float(np.linalg.norm(direction)) <= 1e-9 * max(torso.length, 1.0):
+        return levelled(torso)
+    direction = _unit(direction) * (1.0 if direction[0] >= 0 else -1.0)
+    if abs(float(direction[1])) > np.sin(np.radians(_ROUND_TORSO_MAX_SLOPE)):
+        return levelled(torso)
+    return aligned(torso, direction)
+
+
 def build_character(
     strokes: Sequence[Stroke],
     links: Sequence[LinkGeometry],
@@ -101,7 +126,7 @@ def build_character(
 
     torso = links[parts["torso"]]
     if torso.roundness >= settings.round_ratio:
-        torso = levelled(torso)
+        torso = _round_torso_axis(torso, links[parts["rear_upper"]], links[parts["fore_upper"]])
 
     def link(part: str) -> LinkGeometry:
         return torso if part == "torso" else links[parts[part]]

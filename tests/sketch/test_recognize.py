@@ -313,18 +313,24 @@ def test_a_dot_among_eleven_links_is_not_the_twelfth() -> None:
         recognize(strokes)
 
 
-def test_a_round_body_is_read_level() -> None:
-    """A body drawn as a circle has no principal axis; the torso bone is then level."""
+def _angle(vector: np.ndarray) -> float:
+    return float(np.degrees(np.arctan2(vector[1], vector[0])))
+
+
+def test_a_round_body_follows_the_tilt_of_its_legs() -> None:
+    """A body drawn as a circle has no principal axis; its bone runs from hip to shoulder."""
     rng = np.random.default_rng(60)
     right = 0
-    for _ in range(10):
+    for _ in range(12):
         proportions = replace(random_proportions(rng, "kitten"), torso_thickness=0.65)
-        drawing = make_drawing(rng, proportions, styles=STYLES, head_style=None)
+        tilt = float(rng.uniform(-5, 5))
+        drawing = make_drawing(rng, proportions, styles=STYLES, head_style=None, tilt=tilt)
         character = recognize(drawing.strokes)
         right += character.parts == drawing.parts
         spine = character.joint("spine_3") - character.joint("root")
-        assert abs(spine[1]) < 1e-9 * abs(spine[0]) + 1e-9
-    assert right >= 9
+        truth = drawing.joints[JOINT_NAMES.index("spine_3")] - drawing.joints[0]
+        assert abs(_angle(spine) - _angle(truth)) < 1.5
+    assert right >= 11
 
 
 def test_a_ground_line_under_the_feet_is_an_annotation() -> None:
@@ -337,7 +343,56 @@ def test_a_ground_line_under_the_feet_is_an_annotation() -> None:
         ground = Stroke.from_points(np.c_[x, np.full(100, points[:, 1].max() + 1.0)])
         character = recognize([*drawing.strokes, ground])
         assert character.parts == drawing.parts
-        assert 12 in character.annotations
+        assert character.annotations[12] in ("fore_toes", "rear_toes")
+
+
+@pytest.mark.parametrize("preset", ["dachshund", "kitten", "cat"])
+def test_a_ground_line_a_little_below_the_feet_goes_with_the_toes(preset: str) -> None:
+    """Not with the body, even when the body is nearer to it on average (short legs)."""
+    rng = np.random.default_rng(sum(map(ord, preset)))
+    for _ in range(6):
+        drawing = make_drawing(rng, random_proportions(rng, preset))
+        points = np.concatenate([s.points for s in drawing.strokes])
+        low = points[:, 1].max() + float(rng.uniform(0.0, 0.1)) * drawing.torso_length
+        x = np.linspace(points[:, 0].min(), points[:, 0].max(), 100)
+        ground = Stroke.from_points(np.c_[x, np.full(100, low)])
+        character = recognize([*drawing.strokes, ground])
+        assert character.parts == drawing.parts
+        assert character.annotations[12] in ("fore_toes", "rear_toes")
+
+
+def _second_tail(drawing: SyntheticDrawing, where: float, rng: np.random.Generator) -> Stroke:
+    """A tail-like line rising back from the top of the body, ``where`` of the way along it."""
+    torso = drawing.strokes[drawing.parts["torso"]].points
+    low, high = torso[:, 0].min(), torso[:, 0].max()
+    x = low + where * (high - low)
+    near = torso[np.abs(torso[:, 0] - x) < 0.03 * (high - low)]
+    top = near[np.argmin(near[:, 1])]
+    angle = np.radians(rng.uniform(40, 70))
+    reach = 0.4 * drawing.torso_length * np.array([-np.cos(angle), -np.sin(angle)])
+    return Stroke.from_points(top + np.outer(np.linspace(0.0, 1.0, 40), reach))
+
+
+def test_of_two_tails_the_one_nearest_the_rear_end_is_the_tail() -> None:
+    rng = np.random.default_rng(64)
+    for _ in range(12):
+        drawing = make_drawing(rng, random_proportions(rng))
+        strokes = list(drawing.strokes)
+        # The real tail left a little short of the body: a worse fit than the second one.
+        tail = strokes[drawing.parts["tail"]].points
+        base = drawing.joints[JOINT_NAMES.index("tail_1")]
+        tip = tail[np.argmax(np.linalg.norm(tail - base, axis=1))]
+        away = (tip - base) / np.linalg.norm(tip - base)
+        strokes[drawing.parts["tail"]] = Stroke.from_points(
+            tail + away * 0.1 * drawing.torso_length
+        )
+        other = _second_tail(drawing, 0.25, rng)
+        for order in ([*strokes, other], [other, *strokes]):
+            character = recognize(order)
+            tail_index = order.index(strokes[drawing.parts["tail"]])
+            other_index = order.index(other)
+            assert character.parts["tail"] == tail_index
+            assert other_index in character.annotations
 
 
 def test_a_tail_hanging_down_and_stripes_on_the_legs() -> None:
