@@ -63,6 +63,12 @@ _KEEP_TAILS = 6
 #: Cost of leaving out a link-sized stroke as an annotation.
 _LEFTOVER_WEIGHT = 1.2
 
+#: Two links may be this many times the longer one's length times ``gap_tolerance`` apart...
+_GAP_LINK_MULTIPLE = 4.5
+#: ...but never less than this fraction of the torso times ``gap_tolerance``: at the scale of
+#: the drawing a gap this small is a pen lifted early, whatever the size of the links.
+_GAP_FLOOR = 0.25
+
 
 @dataclass(frozen=True)
 class Labelling:
@@ -182,9 +188,11 @@ class _TorsoReading:
         is_candidate = np.zeros(len(drawing.links), dtype=bool)
         is_candidate[candidates] = True
         lengths = drawing.lengths
-        # Small links (a dachshund's toes) need a tolerance of their own size.
-        tolerance = settings.gap_tolerance * np.minimum(
-            self.reference, 2.5 * np.maximum(lengths[:, None], lengths[None, :])
+        # Small links (a dachshund's toes) need a tolerance of their own size, which may
+        # still be larger than the links (tiny legs drawn with gaps between the strokes).
+        local = _GAP_LINK_MULTIPLE * np.maximum(lengths[:, None], lengths[None, :])
+        tolerance = settings.gap_tolerance * np.clip(
+            local, _GAP_FLOOR * self.reference, self.reference
         )
         gap = drawing.contacts.gap
         adjacent = (gap <= tolerance) & is_candidate[:, None] & is_candidate[None, :]

@@ -430,8 +430,13 @@ def make_drawing(
         for part, a, b in zip(("upper", "lower", "heel", "toes"), chain, chain[1:], strict=False):
             if part != "upper" and joint_slack:
                 # Gaps or overlaps between leg links, along the link.
-                d = (b - a) / np.linalg.norm(b - a)
-                a = a + d * rng.uniform(-abs(joint_slack), abs(joint_slack)) * unit * 0.3
+                length = float(np.linalg.norm(b - a))
+                d = (b - a) / length
+                shift = rng.uniform(-abs(joint_slack), abs(joint_slack)) * unit * 0.3
+                # An overlap longer than a good part of the link itself is a stroke
+                # drawn over its neighbour (a duplicate), not a sloppy joint; a gap longer
+                # than most of the link would leave no link.
+                a = a + d * float(np.clip(shift, -0.4 * length, 0.6 * length))
             links[f"{prefix}_{part}"] = (a, b, 0.03 * unit)
 
     strokes_by_part: dict[str, np.ndarray] = {}

@@ -408,3 +408,20 @@ def test_a_tail_hanging_down_and_stripes_on_the_legs() -> None:
         character = recognize([*drawing.strokes, *stripes])
         assert character.parts == drawing.parts
         assert character.annotations == {12: "fore_upper", 13: "rear_lower"}
+
+
+@pytest.mark.parametrize("preset", ["dachshund", "kitten"])
+def test_tiny_legs_with_gaps_wider_than_their_links_are_read(preset: str) -> None:
+    """Gaps between links are judged against the links' own size and the drawing's scale."""
+    rng = np.random.default_rng(sum(map(ord, preset)) + 7)
+    right = 0
+    for _ in range(20):
+        drawing = make_drawing(
+            rng, random_proportions(rng, preset), styles=("line", "ellipse"), joint_slack=0.2
+        )
+        try:
+            character = recognize(drawing.strokes)
+        except NotInterpretable:
+            continue
+        right += character.parts == drawing.parts
+    assert right >= 17
