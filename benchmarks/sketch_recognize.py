@@ -6,6 +6,9 @@ Prints, against the targets of issue 3:
   synthetic cats (target >= 99%), over every proportion and drawing style
   (>= 97%) and on the structure cases (>= 90%);
 - the median joint error as a percentage of the torso length (<= 5%);
+- the same two figures on a second, independent batch: animals whose joints
+  were placed by hand (:mod:`tests.sketch.hand_drawn`), since the synthetic
+  generator's truth is built with the recogniser's own rules and so flatters it;
 - the median time to recognise twelve strokes of 300 samples (<= 5 ms on one
   core), wall clock and CPU, with the ratio to a baseline measured in the same
   process: the principal axes alone (:func:`kiosk.sketch.geometry.link_geometries`);
@@ -34,6 +37,7 @@ from kiosk.sketch.geometry import link_geometries, resample
 from kiosk.sketch.progress import describe_progress
 from kiosk.sketch.recognize import recognize
 from kiosk.strokes import Stroke
+from tests.sketch.hand_drawn import make_hand_drawn
 from tests.sketch.synthetic import (
     PRESETS,
     STYLES,
@@ -123,6 +127,28 @@ def score(maker: Maker, count: int, seed: int) -> tuple[float, list[float], dict
     return right / count, errors, failures
 
 
+def score_hand_drawn(count: int, seed: int) -> tuple[float, list[float], dict[str, int]]:
+    """Like :func:`score`, against the hand-placed joints of :mod:`tests.sketch.hand_drawn`."""
+    rng = np.random.default_rng(seed)
+    right = 0
+    errors: list[float] = []
+    failures: dict[str, int] = {}
+    for _ in range(count):
+        drawing = make_hand_drawn(rng)
+        try:
+            character = recognize(drawing.strokes)
+        except NotInterpretable as error:
+            failures[error.code] = failures.get(error.code, 0) + 1
+            continue
+        if character.parts == drawing.parts and character.facing == drawing.facing:
+            right += 1
+            distance = np.linalg.norm(character.joints - drawing.joints, axis=1)
+            errors.extend(distance / drawing.torso_length)
+        else:
+            failures["wrong labels"] = failures.get("wrong labels", 0) + 1
+    return right / count, errors, failures
+
+
 def median_time(function: Callable[[], object], repeats: int) -> tuple[float, float]:
     """Median wall-clock and CPU seconds of one call (CPU time ignores a busy machine's waits)."""
     for _ in range(5):
@@ -164,6 +190,21 @@ def main() -> None:
     )
     p90 = 100 * float(np.percentile(all_errors, 90))
     print(f"  90th percentile joint error            {p90:6.2f} % of torso length")
+
+    accuracy, errors, failures = score_hand_drawn(args.drawings, 5)
+    extra = f"  ({', '.join(f'{k}: {v}' for k, v in sorted(failures.items()))})"
+    print(
+        f"  labels all right, hand-placed animals  {100 * accuracy:6.2f} %"
+        f"   (independent truth){extra if failures else ''}"
+    )
+    if errors:
+        hand_error = 100 * float(np.median(errors))
+        hand_p90 = 100 * float(np.percentile(errors, 90))
+        print(
+            f"  median joint error, hand-placed        {hand_error:6.2f} % of torso length"
+            f"   target <= 5 %  {'ok' if hand_error <= 5 else 'BELOW TARGET'}"
+            f"   (90th percentile {hand_p90:.2f} %)"
+        )
 
     rng = np.random.default_rng(4)
     drawing = make_drawing(rng, styles=("line", "ellipse"))
