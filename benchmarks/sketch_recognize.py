@@ -16,12 +16,13 @@ Prints, against the targets of issue 3:
 
 Run: ``.venv/bin/python benchmarks/sketch_recognize.py [--drawings N]``. The
 figures are printed as measured, below target or not. Timings depend on the
-machine's load; run it on a quiet machine (``taskset -c 0`` pins one core).
+machine's load; run it on a quiet machine (``--core 0`` pins one core).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 from collections.abc import Callable
@@ -166,7 +167,13 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--drawings", type=int, default=300, help="drawings per batch")
     parser.add_argument("--repeats", type=int, default=300, help="timed recognitions")
+    parser.add_argument(
+        "--core", type=int, default=None, help="pin the process to this CPU core (Linux)"
+    )
     args = parser.parse_args()
+    if args.core is not None and hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {args.core})
+        print(f"pinned to core {args.core}")
 
     print(f"sketch recognition, {args.drawings} synthetic drawings per batch")
     all_errors: list[float] = []

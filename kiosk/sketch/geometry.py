@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 from scipy.spatial.distance import cdist
@@ -69,11 +70,13 @@ class LinkGeometry:
         """Length of the box along the major axis."""
         return 2.0 * self.half_length
 
-    @property
+    @cached_property
     def ends(self) -> np.ndarray:
-        """``(2, 2) float``: the two major-axis endpoints of the box."""
+        """``(2, 2) float``: the two major-axis endpoints of the box (read-only, computed once)."""
         step = self.axis * self.half_length
-        return np.stack([self.centre - step, self.centre + step])
+        ends = np.array([self.centre - step, self.centre + step])
+        ends.setflags(write=False)
+        return ends
 
     @property
     def roundness(self) -> float:

@@ -196,7 +196,8 @@ class _TorsoReading:
         )
         gap = drawing.contacts.gap
         adjacent = (gap <= tolerance) & is_candidate[:, None] & is_candidate[None, :]
-        self.neighbours = {i: np.flatnonzero(adjacent[i]).tolist() for i in candidates}
+        rows = adjacent.tolist()
+        self.neighbours = {i: [j for j, near in enumerate(rows[i]) if near] for i in candidates}
         self.closeness = (gap / np.maximum(tolerance, 1e-9)).tolist()
         costs = _leftover_costs(
             torso,
