@@ -150,17 +150,30 @@ def score_hand_drawn(count: int, seed: int) -> tuple[float, list[float], dict[st
     return right / count, errors, failures
 
 
-def median_time(function: Callable[[], object], repeats: int) -> tuple[float, float]:
-    """Median wall-clock and CPU seconds of one call (CPU time ignores a busy machine's waits)."""
-    for _ in range(5):
+def median_time(
+    function: Callable[[], object], repeats: int, rounds: int = 3
+) -> tuple[float, float]:
+    """Median wall-clock and CPU seconds of one call, from the quietest of ``rounds`` rounds.
+
+    On a shared machine other processes take the core now and then; the round
+    with the lowest median wall clock is the one least disturbed (CPU time
+    ignores a busy machine's waits, and is the median of that same round).
+    """
+    for _ in range(max(5, repeats // 10)):
         function()
-    walls, cpus = [], []
-    for _ in range(repeats):
-        start, start_cpu = time.perf_counter(), time.process_time()
-        function()
-        cpus.append(time.process_time() - start_cpu)
-        walls.append(time.perf_counter() - start)
-    return float(np.median(walls)), float(np.median(cpus))
+    best: tuple[float, float] | None = None
+    for _ in range(rounds):
+        walls, cpus = [], []
+        for _ in range(repeats):
+            start, start_cpu = time.perf_counter(), time.process_time()
+            function()
+            cpus.append(time.process_time() - start_cpu)
+            walls.append(time.perf_counter() - start)
+        found = (float(np.median(walls)), float(np.median(cpus)))
+        if best is None or found[0] < best[0]:
+            best = found
+    assert best is not None
+    return best
 
 
 def main() -> None:
