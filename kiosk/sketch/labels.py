@@ -511,12 +511,25 @@ _TORSO_LENGTH_LEAD = 1.5
 _TORSO_AREA_LEAD = 2.0
 
 
-def _evident_torso(links: Sequence[LinkGeometry], candidates: Sequence[int]) -> int | None:
+#: Live labels join two links only within ``gap_tolerance`` times this many of the longer
+#: one's lengths (the recogniser allows more): a missing link must not be bridged.
+_LIVE_LINK_MULTIPLE = 1.5
+#: A stroke reaching this far along the body's axis (half lengths from its centre) is past its end.
+_LIVE_BEYOND_END = 1.15
+
+
+def _evident_torso(
+    links: Sequence[LinkGeometry],
+    contacts: Contacts,
+    candidates: Sequence[int],
+    tolerance: float,
+) -> int | None:
     """The stroke that is clearly the body of an unfinished drawing, or None.
 
     The body is by far the largest link of a quadruped; until one stroke
     clearly dominates the others in both length and area (a head drawn first,
-    a head with its neck, a tail beside a head), no stroke is called the body.
+    a head with its neck, a tail beside a head) and another stroke is joined
+    to it (within ``tolerance`` of its length), no stroke is called the body.
     A single stroke is never named: its shape alone cannot tell a body from a
     head or a tail.
     """
@@ -533,6 +546,11 @@ def _evident_torso(links: Sequence[LinkGeometry], candidates: Sequence[int]) -> 
     if links[torso].length < _TORSO_LENGTH_LEAD * longest_other:
         return None
     if area(torso) < _TORSO_AREA_LEAD * area(by_area[1]):
+        return None
+    # Size alone is not enough (a tail drawn among a few toes dominates them): something
+    # must be joined to the body, as legs, neck and tail are.
+    reach = tolerance * links[torso].length
+    if not any(contacts.gap[torso, i] <= reach for i in others):
         return None
     return torso
 
@@ -556,7 +574,7 @@ def partial_labels(
     for i in range(len(links)):
         if i not in candidates:
             labels[i] = ANNOTATION
-    torso = _evident_torso(links, candidates)
+    torso = _evident_torso(links, contacts, candidates, settings.gap_tolerance)
     if torso is None:
         # No stroke is clearly the body yet: naming one would only mislead.
         return labels
@@ -578,17 +596,39 @@ def partial_labels(
         near = [j for j in rest if j not in exclude and gap[i, j] <= tolerance]
         return sorted(near, key=lambda j: gap[i, j])
 
+    def joined(i: int, j: int) -> bool:
+        """Cautious: within a gap the size of the smaller side's links, not of the body."""
+        size = min(body.length, _LIVE_LINK_MULTIPLE * max(links[i].length, links[j].length))
+        if i == torso or j == torso:
+            size = min(body.length, _LIVE_LINK_MULTIPLE * links[j if i == torso else i].length)
+        return bool(gap[i, j] <= settings.gap_tolerance * size)
+
+    def leg_neighbours(i: int, exclude: set[int]) -> list[int]:
+        near = [j for j in rest if j not in exclude and joined(i, j)]
+        return sorted(near, key=lambda j: gap[i, j])
+
     attached = neighbours(torso, set())
-    hanging = [i for i in attached if float((links[i].centre - body.centre) @ downward) > 0]
-    ends = [i for i in attached if i not in hanging]
+    centres = np.stack([link.centre for link in links])
+    below_body = ((centres - body.centre) @ downward > 0).tolist()
+    # A stroke reaching out past the end of the body is a tail (or neck), even hanging down.
+    reach = [float(np.abs(body.local(link.samples)[:, 0]).max()) for link in links]
+    beyond_end = [r > _LIVE_BEYOND_END * body.half_length for r in reach]
+    hanging = [i for i in attached if below_body[i] and not beyond_end[i] and joined(torso, i)]
+    ends = [i for i in attached if not below_body[i] or beyond_end[i]]
     # Which end is the front: the one with a neck carrying a head, else facing right.
     front = 1.0 if body.axis[0] >= 0 else -1.0
     used = {torso}
     neck_head: tuple[int, int] | None = None
     away = body.area_distance(np.stack([link.centre for link in links]))
     for i in sorted(ends, key=lambda j: gap[torso, j]):
-        # The head touches the neck further from the body than the neck does.
-        beyond = [j for j in neighbours(i, {torso, *hanging}) if away[j] > away[i]]
+        if below_body[i]:
+            continue  # a neck rises from the body; a stroke hanging down is no neck
+        # The head touches the neck further from the body than the neck does, above the body.
+        beyond = [
+            j
+            for j in leg_neighbours(i, {torso, *hanging})
+            if away[j] > away[i] and not below_body[j]
+        ]
         if beyond:
             neck_head = (i, beyond[0])
             front = 1.0 if along[i] >= 0 else -1.0
@@ -599,7 +639,7 @@ def partial_labels(
     for i in ends:
         if i in used:
             continue
-        if front * along[i] < 0 and "tail" not in labels:
+        if front * along[i] < 0 and "tail" not in labels and joined(torso, i):
             labels[i] = "tail"
             used.add(i)
     for top in sorted(hanging, key=lambda j: gap[torso, j]):
@@ -613,8 +653,9 @@ def partial_labels(
         while len(chain) < len(_LEG_SEGMENTS):
             below = [
                 j
-                for j in neighbours(chain[-1], used)
+                for j in leg_neighbours(chain[-1], used)
                 if links[j].centre[1] >= links[chain[-1]].centre[1] - 0.1 * body.length
+                and not beyond_end[j]
             ]
             if not below:
                 break

@@ -1,15 +1,17 @@
 """Live feedback while the visitor draws: which part each stroke probably is, and what is missing.
 
 :func:`describe_progress` is called at every pen-up with all strokes so far.
-Until there are twelve links it reads the drawing cautiously: nothing is
-named until one stroke is clearly the body (much longer and larger than any
-other stroke); then strokes
-touching it below its axis start legs, whose chains give upper, lower, heel
-and toes; a stroke at one end of the body with another beyond it is the neck
-(and that one the head), a lone one at the other end the tail. Small strokes
-inside the head or body are annotations. Once there are twelve candidate
-links it runs the full :func:`~kiosk.sketch.recognize.recognize` and reports
-its reading, or its sentence when the drawing has no consistent reading.
+Until there are twelve links it reads the drawing cautiously, since a wrong
+name misleads the visitor more than no name: nothing is named until one
+stroke is clearly the body (much longer and larger than any other stroke, and
+something joined to it); then strokes joined closely to it below its axis
+start legs, whose chains give upper, lower, heel and toes (a link is never
+bridged over a missing one); a stroke rising from one end of the body with
+another beyond it is the neck (and that one the head), one joined at the
+other end the tail. Small strokes inside the head or body are annotations.
+Once there are twelve candidate links it runs the full
+:func:`~kiosk.sketch.recognize.recognize` and reports its reading, or its
+sentence when the drawing has no consistent reading.
 
 Cheap enough for every pen-up (a few milliseconds for a full drawing). Pure:
 numpy and scipy only; never changes the strokes.

@@ -7,7 +7,13 @@ import numpy as np
 from kiosk.sketch.model import PART_NAMES
 from kiosk.sketch.progress import describe_progress
 from kiosk.strokes import Stroke
-from tests.sketch.synthetic import SyntheticDrawing, make_drawing
+from tests.sketch.synthetic import (
+    PRESETS,
+    STYLES,
+    SyntheticDrawing,
+    make_drawing,
+    random_proportions,
+)
 
 
 def _truth(drawing: SyntheticDrawing) -> list[str | None]:
@@ -114,3 +120,33 @@ def test_dots_and_nan_strokes_do_not_break_it() -> None:
     assert progress.labels[5] is None and progress.annotations == (5,)
     assert progress.labels[6] is None
     assert describe_progress([dot]).links == 0
+
+
+def _live_labels(rng: np.random.Generator, drawings: int) -> tuple[int, int, int]:
+    """Strokes shown, named and named wrong over every unfinished prefix of shuffled drawings."""
+    shown = named = wrong = 0
+    for _ in range(drawings):
+        preset = str(rng.choice(sorted(PRESETS)))
+        drawing = make_drawing(
+            rng,
+            random_proportions(rng, preset),
+            styles=STYLES,
+            torso_style=None,
+            head_style=None,
+            shuffle=True,
+        )
+        truth = _truth(drawing)
+        for count in range(1, 12):
+            for index, label in enumerate(describe_progress(drawing.strokes[:count]).labels):
+                shown += 1
+                if label is not None:
+                    named += 1
+                    wrong += label != truth[index]
+    return shown, named, wrong
+
+
+def test_a_part_named_while_drawing_is_almost_always_right() -> None:
+    """Any order, any proportions: a wrong name misleads more than no name."""
+    shown, named, wrong = _live_labels(np.random.default_rng(64), 15)
+    assert wrong <= 0.03 * named
+    assert named >= 0.3 * shown
