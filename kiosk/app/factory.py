@@ -18,9 +18,29 @@ from kiosk.app.application import Application
 from kiosk.app.drawing_app import DrawingApp
 from kiosk.config import KioskConfig
 
-__all__ = ["make_application"]
+__all__ = ["CORE_MODULES", "make_application", "preload_core"]
 
 log = logging.getLogger(__name__)
+
+
+#: The pure core the kiosk's screens call into. Importing them (and scipy with them)
+#: takes seconds on a slow machine; done lazily it would stall the first doodle.
+CORE_MODULES = ("kiosk.sketch.recognize", "kiosk.doodle.interpret", "kiosk.animation")
+
+
+def preload_core() -> list[str]:
+    """Import :data:`CORE_MODULES` now, before the loop runs; the names that imported."""
+    loaded = []
+    for name in CORE_MODULES:
+        try:
+            importlib.import_module(name)
+        except ImportError as error:
+            log.info("%s is not available: %s", name, error)
+        except Exception:  # a half-built module must not stop the kiosk starting
+            log.warning("importing %s failed", name, exc_info=True)
+        else:
+            loaded.append(name)
+    return loaded
 
 
 def make_application(
@@ -40,6 +60,8 @@ def make_application(
     ``finish_after_play`` makes the application report ``finished`` once an
     animation has played through (replays); ``source`` names the pen device;
     ``prefer_simple`` forces the :class:`DrawingApp` (tests, benchmarks).
+    The kiosk's pure core is imported first (:func:`preload_core`), so no
+    first-use import stalls the loop later.
     """
     if not prefer_simple:
         try:
@@ -49,6 +71,7 @@ def make_application(
                 raise
             log.info("the kiosk screens are not part of this build; running the drawing canvas")
         else:
+            preload_core()
             options: dict[str, Any] = {
                 "now": now,
                 "notifier": notifier,
