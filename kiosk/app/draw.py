@@ -55,7 +55,7 @@ def draw_stroke(
         _dot(surface, color, points[0], float(radii.max()))
         return
     if float(radii.max()) < _HAIRLINE_RADIUS:
-        pygame.draw.aalines(surface, color, False, points.tolist())
+        _aa_polyline(surface, color, points.tolist())
         return
 
     steps = np.diff(points, axis=0)
@@ -97,10 +97,28 @@ def draw_stroke(
     # Anti-aliased edges along both outlines.
     vertex_normals = _vertex_normals(segment_normals)
     offsets = vertex_normals * radii[:, None]
-    pygame.draw.aalines(surface, color, False, (points + offsets).tolist())
-    pygame.draw.aalines(surface, color, False, (points - offsets).tolist())
+    _aa_polyline(surface, color, (points + offsets).tolist())
+    _aa_polyline(surface, color, (points - offsets).tolist())
     _dot(surface, color, points[0], float(radii[0]))
     _dot(surface, color, points[-1], float(radii[-1]))
+
+
+def _aa_polyline(
+    surface: pygame.Surface,
+    color: tuple[int, int, int] | tuple[int, int, int, int],
+    points: list[list[float]],
+) -> None:
+    """An open anti-aliased polyline through ``points`` (at least 2).
+
+    pygame-ce's ``aalines`` reads one value past its buffer when given exactly
+    two points (it looks at a third point to decide an extra joint pixel), so
+    its output then depends on stray memory and the same stroke can differ
+    from one run to the next; two points go to ``aaline``, which has no joints.
+    """
+    if len(points) == 2:
+        pygame.draw.aaline(surface, color, points[0], points[1])
+    else:
+        pygame.draw.aalines(surface, color, False, points)
 
 
 def _vertex_normals(segment_normals: np.ndarray) -> np.ndarray:

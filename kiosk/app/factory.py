@@ -53,12 +53,15 @@ def make_application(
     session_dir: Path | None = None,
     finish_after_play: bool = False,
     source: str = "",
+    use_gallery: bool = True,
     prefer_simple: bool = False,
 ) -> Application:
     """The kiosk application for ``config`` on a ``surface_size`` surface, at simulated ``now``.
 
     ``finish_after_play`` makes the application report ``finished`` once an
     animation has played through (replays); ``source`` names the pen device;
+    ``use_gallery`` False keeps nothing and shows no earlier visitors' work
+    (replays: their frames must not depend on what earlier runs left behind);
     ``prefer_simple`` forces the :class:`DrawingApp` (tests, benchmarks).
     The kiosk's pure core is imported first (:func:`preload_core`), so no
     first-use import stalls the loop later.
@@ -79,6 +82,7 @@ def make_application(
                 "session_dir": session_dir,
                 "finish_after_play": finish_after_play,
                 "source": source,
+                "use_gallery": use_gallery,
             }
             accepted = inspect.signature(visit.KioskApp).parameters
             kiosk_app: Application = visit.KioskApp(

@@ -40,6 +40,7 @@ from __future__ import annotations
 import contextlib
 import logging
 import math
+import shutil
 import signal
 import threading
 import time
@@ -56,6 +57,7 @@ from drivers.queue import SampleQueue
 from drivers.sample import PenSample
 from kiosk.app.application import Application
 from kiosk.app.stats import LoopStats
+from kiosk.errors import UnusableInput
 
 __all__ = [
     "Display",
@@ -204,24 +206,39 @@ class FrameWriter:
 
     Encoding a 1920x1080 PNG costs tens of milliseconds, so the pixels are
     copied out at once and encoded by worker threads (zlib releases the GIL);
-    at most a few frames wait, so memory stays bounded. The bytes depend only
-    on the pixels, so identical frames give identical files.
+    at most a few frames wait, so memory stays bounded. A frame identical to
+    the one before it (a screen waiting for the pen) is not encoded again: its
+    file is copied from the previous one when the writer closes. The bytes
+    depend only on the pixels, so identical frames give identical files.
     """
 
     def __init__(self, directory: Path, *, workers: int = 2, compress_level: int = 1) -> None:
-        directory.mkdir(parents=True, exist_ok=True)
+        try:
+            directory.mkdir(parents=True, exist_ok=True)
+        except OSError as error:
+            raise UnusableInput(f"--frames-out {directory}: {error.strerror}") from error
         self.directory = directory
         self.count = 0
+        self.encoded = 0
         self._compress_level = compress_level
         self._pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="frames-out")
         self._pending: list[Future[None]] = []
         self._limit = workers * 2
+        self._previous: tuple[bytes, tuple[int, int], Path] | None = None
+        self._copies: list[tuple[Path, Path]] = []
 
     def write(self, surface: pygame.Surface) -> Path:
         self.count += 1
         path = self.directory / f"frame_{self.count:06d}.png"
         pixels = pygame.image.tobytes(surface, "RGB")
-        self._pending.append(self._pool.submit(self._encode, path, surface.get_size(), pixels))
+        size = surface.get_size()
+        previous = self._previous
+        if previous is not None and previous[1] == size and previous[0] == pixels:
+            self._copies.append((previous[2], path))
+            return path
+        self._previous = (pixels, size, path)
+        self.encoded += 1
+        self._pending.append(self._pool.submit(self._encode, path, size, pixels))
         while len(self._pending) > self._limit:
             self._pending.pop(0).result()
         return path
@@ -232,12 +249,15 @@ class FrameWriter:
         Image.frombytes("RGB", size, pixels).save(path, compress_level=self._compress_level)
 
     def close(self) -> None:
-        """Wait for every frame to be written (re-raises a write error)."""
+        """Wait for every frame to be written (re-raises a write error). Idempotent."""
         try:
             for future in self._pending:
                 future.result()
+            for source, destination in self._copies:
+                shutil.copyfile(source, destination)
         finally:
             self._pending.clear()
+            self._copies.clear()
             self._pool.shutdown(wait=True)
 
 

@@ -42,7 +42,11 @@ def _speed(text: str) -> float:
 def _replayed_application(
     config: KioskConfig, surface_size: tuple[int, int], now: float
 ) -> Application:
-    return make_application(config, surface_size, now, finish_after_play=True, source="replay")
+    # No gallery: a replay must neither add to the kiosk's gallery nor show what earlier
+    # runs left there, or the same input would not give the same frames.
+    return make_application(
+        config, surface_size, now, finish_after_play=True, source="replay", use_gallery=False
+    )
 
 
 def register(sub: Any) -> None:

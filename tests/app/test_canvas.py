@@ -163,3 +163,27 @@ def test_drawing_app_draws_strokes_and_switches_ink_for_the_doodle() -> None:
     assert not app.finished
     app.update(1.6, 1 / 120)
     assert app.finished
+
+
+def test_aalines_is_never_given_two_points(monkeypatch: pytest.MonkeyPatch) -> None:
+    # pygame-ce's aalines reads one value past its buffer for exactly two points, so
+    # its pixels then depend on stray memory and replays stop being byte-identical
+    # (seen: one frame in three runs differed). draw_stroke must route around it.
+    real = pygame.draw.aalines
+    sizes: list[int] = []
+
+    def checked(surface: pygame.Surface, color: object, closed: bool, points: list) -> object:
+        sizes.append(len(points))
+        return real(surface, color, closed, points)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(pygame.draw, "aalines", checked)
+    surface = pygame.Surface((320, 240))
+    for points in (
+        [[232.23764683, 97.8], [232.12845628, 98.86629564]],
+        [[10.0, 10.0], [200.0, 120.0]],
+        [[10.0, 10.0], [10.4, 10.2], [30.0, 40.0]],
+        [[50.0, 50.0]],
+    ):
+        for width in (0.8, 1.2, 6.0):
+            draw_stroke(surface, np.array(points), None, (25, 25, 35), width)
+    assert sizes and min(sizes) >= 3

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterator
+from pathlib import Path
 
 import pygame
 import pytest
@@ -10,7 +11,14 @@ import pytest
 from drivers.mouse import PointerInput
 from drivers.queue import SampleQueue
 from drivers.sample import PenSample
-from kiosk.app.loop import Display, FixedRateLoop, LoopHooks, SimulatedClock, stop_on_signals
+from kiosk.app.loop import (
+    Display,
+    FixedRateLoop,
+    FrameWriter,
+    LoopHooks,
+    SimulatedClock,
+    stop_on_signals,
+)
 
 
 class Recorder:
@@ -225,3 +233,19 @@ def test_real_clock_runs_about_in_time() -> None:
     result = loop.run(exit_after=0.2)
     # Not a timing assertion: only that ticks follow the clock at all (0.2 s at 120 Hz).
     assert 10 <= result.ticks <= 30
+
+
+def test_frame_writer_numbers_frames_and_copies_repeats(tmp_path: Path) -> None:
+    writer = FrameWriter(tmp_path / "frames")
+    surface = pygame.Surface((16, 8))
+    surface.fill((10, 20, 30))
+    writer.write(surface)
+    writer.write(surface)  # unchanged: copied, not encoded
+    surface.fill((200, 0, 0))
+    writer.write(surface)
+    writer.close()
+    files = sorted((tmp_path / "frames").iterdir())
+    assert [f.name for f in files] == ["frame_000001.png", "frame_000002.png", "frame_000003.png"]
+    assert writer.encoded == 2
+    assert files[0].read_bytes() == files[1].read_bytes() != files[2].read_bytes()
+    assert tuple(pygame.image.load(str(files[2])).get_at((3, 3)))[:3] == (200, 0, 0)
