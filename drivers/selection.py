@@ -10,7 +10,9 @@ preference puts it earlier) so the kiosk always has an input. Within a kind
 the discoverer's order is kept. A discoverer that fails is logged and
 skipped: discovery never stops the kiosk.
 
-:func:`choose` picks the first candidate that opens. The mouse candidate's
+:func:`choose` names the best candidate; :func:`open_first` opens the first
+that opens; :func:`open_named` opens an explicit ``evdev:PATH`` or
+``serial:PORT``. The mouse candidate's
 source is the loop's pointer input; here it is whatever the caller's
 ``mouse`` factory makes, :class:`PointerSource` by default.
 
@@ -34,6 +36,8 @@ __all__ = [
     "choose",
     "default_discoverers",
     "discover",
+    "open_first",
+    "open_named",
     "order_candidates",
 ]
 
@@ -163,6 +167,17 @@ def discover(
 
 
 def choose(
+    candidates: Sequence[DeviceCandidate], preference: Sequence[str] = DEFAULT_PREFERENCE
+) -> DeviceCandidate | None:
+    """The best candidate by ``preference`` (the mouse last), or None for none at all.
+
+    Nothing is opened; :func:`open_first` opens, skipping those that fail.
+    """
+    ordered = order_candidates(candidates, preference)
+    return ordered[0] if ordered else None
+
+
+def open_first(
     candidates: Sequence[DeviceCandidate],
 ) -> tuple[DeviceCandidate, PenSource] | None:
     """Open the first candidate that opens; None when none does.
@@ -177,3 +192,35 @@ def choose(
         except Exception as error:
             log.warning("cannot open %s (%s): %s", candidate.name, candidate.path, error)
     return None
+
+
+def open_named(
+    source: str,
+    mapping: MappingFactory,
+    *,
+    serial_silence_timeout: float = 0.5,
+) -> PenSource:
+    """The source an explicit ``input.source`` names: ``evdev:PATH`` or ``serial:PORT``.
+
+    A serial port is probed first (ISDV4, then Protocol IV). Raises
+    :class:`ValueError` with a one-line message when the device is not
+    there or does not answer; other kinds (``auto``, ``mouse``, ``hid``,
+    ``replay:``) are the caller's.
+    """
+    kind, separator, target = source.partition(":")
+    if not separator or not target:
+        raise ValueError(f"{source!r} is not evdev:PATH or serial:PORT")
+    if kind == "evdev":
+        from drivers.evdev_source import EvdevPenSource
+
+        return EvdevPenSource(target, mapping)
+    if kind == "serial":
+        from drivers.serial.device import SerialPenSource, probe_port
+
+        tablet = probe_port(target)
+        if tablet is None:
+            raise ValueError(f"no ISDV4 or Protocol IV tablet answers on {target}")
+        return SerialPenSource(
+            tablet, mapping(tablet.ranges), silence_timeout=serial_silence_timeout
+        )
+    raise ValueError(f"{source!r} is not evdev:PATH or serial:PORT")

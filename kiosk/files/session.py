@@ -2,8 +2,9 @@
 
 A session file lets a visit be replayed through the same loop, converted to
 InkML, or read as a drawing. It is written append-only and flushed at every
-pen-up and phase change, so a crash loses at most the samples since the last
-pen-up; the reader accepts a file whose last line was cut off.
+pen-up, every phase change and every second of a long stroke, so a crash
+loses at most the samples since then; the reader accepts a file whose last
+line was cut off.
 
 Format (UTF-8, one JSON object per line, ``\\n`` line ends)::
 
@@ -105,23 +106,28 @@ def _header(device: dict[str, Any], surface: tuple[int, int], extra: dict[str, A
 class SessionWriter:
     """Appends a visit's samples and phase marks to a session file as they happen.
 
+    ``device`` describes the pen device (a dict, or just its name).
     Every line is written when its sample arrives; the file is flushed (and
     with ``fsync=True`` also synced to the disk) at every pen-up (a sample
-    with the tip up after one with it down), at every phase change and on
-    :meth:`close`. Use as a context manager or call :meth:`close`.
+    with the tip up after one with it down), at every phase change, on
+    :meth:`close`, and during a long stroke every ``flush_interval`` seconds
+    of sample time. Use as a context manager or call :meth:`close`.
     """
 
     def __init__(
         self,
         path: str | Path,
-        device: dict[str, Any],
+        device: dict[str, Any] | str,
         surface: tuple[int, int],
         *,
         fsync: bool = False,
         header: dict[str, Any] | None = None,
+        flush_interval: float = 1.0,
     ) -> None:
         self.path = Path(path)
         self.fsync = fsync
+        self.flush_interval = flush_interval
+        self._flushed_at: float | None = None
         try:
             self._file: IO[str] | None = open(  # noqa: SIM115 - closed in close()
                 self.path, "w", encoding="utf-8", newline="\n"
@@ -131,7 +137,9 @@ class SessionWriter:
                 f"{self.path}: cannot write the session ({error.strerror or error})"
             ) from None
         self._tip_down = False
-        self._file.write(_header(device, surface, header))
+        self._last_time: float | None = None
+        described = {"name": device} if isinstance(device, str) else device
+        self._file.write(_header(described, surface, header))
         self._flush()
 
     def _flush(self) -> None:
@@ -149,15 +157,24 @@ class SessionWriter:
         if line is None:
             return
         self._file.write(line)
+        self._last_time = sample.time
         lifted = self._tip_down and not sample.tip_down
         self._tip_down = sample.tip_down
-        if lifted:
+        if self._flushed_at is None:
+            self._flushed_at = sample.time
+        if lifted or sample.time - self._flushed_at >= self.flush_interval:
             self._flush()
+            self._flushed_at = sample.time
 
-    def phase(self, name: str, t: float) -> None:
-        """Mark the start of phase ``name`` at sample time ``t``; flushes."""
+    def phase(self, name: str, t: float | None = None) -> None:
+        """Mark the start of phase ``name`` at sample time ``t``; flushes.
+
+        Without ``t``: the time of the last sample written (0 before any).
+        """
         if self._file is None:
             raise ValueError("the session is closed")
+        if t is None:
+            t = self._last_time if self._last_time is not None else 0.0
         self._file.write(json.dumps({"phase": name, "t": round(float(t), 6)}) + "\n")
         self._flush()
 
@@ -195,8 +212,13 @@ class Session:
 
     @property
     def surface(self) -> tuple[int, int]:
-        surface = self.header.get("surface", {})
-        return int(surface.get("width", 1920)), int(surface.get("height", 1080))
+        surface = self.header.get("surface")
+        try:
+            if isinstance(surface, dict):
+                return int(surface["width"]), int(surface["height"])
+        except (KeyError, TypeError, ValueError):
+            pass
+        raise UnusableInput(f"{self.name}: the session header has no valid surface")
 
     def samples_in(self, phase: str | None = None) -> list[PenSample]:
         """The samples of every span marked ``phase`` (all samples for None)."""
@@ -299,12 +321,24 @@ def read_session(path: str | Path) -> Session:
     samples: list[PenSample] = []
     phases: list[tuple[float, str]] = []
     truncated = False
-    last = len(lines) - 1
-    for number, raw in enumerate(lines[1:], start=2):
-        if not raw.strip():
-            continue
+    numbered = [(n, raw) for n, raw in enumerate(lines[1:], start=2) if raw.strip()]
+    items: list[object] | None = None
+    try:
+        # Whole-file parse first (one call, several times faster); on any fault
+        # fall back to line by line to find the line and to allow a cut-off last line.
+        items = json.loads(
+            b"[" + b",".join(raw for _, raw in numbered) + b"]", parse_constant=_reject_constant
+        )
+    except (ValueError, UnicodeDecodeError):
+        items = None
+    last = len(lines)
+    for index, (number, raw) in enumerate(numbered):
         try:
-            item = json.loads(raw, parse_constant=_reject_constant)
+            item = (
+                items[index]
+                if items is not None
+                else json.loads(raw, parse_constant=_reject_constant)
+            )
             if not isinstance(item, dict):
                 raise ValueError("not an object")
             if "s" in item:
@@ -315,7 +349,7 @@ def read_session(path: str | Path) -> Session:
                     raise ValueError("non-finite time")
                 phases.append((t, str(item["phase"])))
         except (ValueError, TypeError, KeyError, UnicodeDecodeError) as error:
-            if number - 1 == last and not complete_end:
+            if items is None and number == last and not complete_end:
                 truncated = True  # cut off by a crash: everything before it stands
                 break
             raise UnusableInput(f"{path}: line {number}: {error}") from None
