@@ -7,8 +7,9 @@ Set-up: SDL's dummy video driver, the real :class:`~kiosk.app.loop.FixedRateLoop
 on the real clock at 120 ticks/s, the :class:`~kiosk.app.drawing_app.DrawingApp`
 at 1920x1080. Eight strokes of 300 samples are on the canvas before the run;
 a reader thread then draws four more, 300 samples each at 233 Hz with
-jitter (a tablet's report rate), putting them into the :class:`~drivers.queue.SampleQueue` like a
-device driver. Run twice: frames paced at 60 Hz (like a 60 Hz display
+jitter (a tablet's report rate) and 20 hover samples between strokes,
+putting them into the :class:`~drivers.queue.SampleQueue` like a device
+driver. Run twice: frames paced at 60 Hz (like a 60 Hz display
 without vsync) and unpaced (a frame after every iteration that ticked).
 
 Baseline, same process and same loop: an application that does nothing
@@ -38,6 +39,7 @@ from kiosk.app.stats import LoopStats
 
 SIZE = (1920, 1080)
 SAMPLES_PER_STROKE = 300
+HOVER_SAMPLES = 20
 PREFILLED = 8
 LIVE = 4
 #: Not a multiple of the frame or tick rate, and jittered, so arrivals fall at every phase
@@ -47,7 +49,11 @@ JITTER = 0.0015
 
 
 def stroke_samples(index: int, start_time: float = 0.0) -> list[PenSample]:
-    """300 samples of a wavy stroke across the surface, pen-down to pen-up."""
+    """A wavy stroke across the surface: 300 samples pen-down to pen-up, then 20 hovering.
+
+    The hover samples keep the pen up long enough (86 ms) for the stroke
+    segmenter to settle the pen-up, as between a visitor's strokes.
+    """
     t = np.linspace(0.0, 1.0, SAMPLES_PER_STROKE)
     x = 100 + 1700 * t
     y = 80 + 80 * index + 40 * np.sin(t * 9 + index)
@@ -63,7 +69,20 @@ def stroke_samples(index: int, start_time: float = 0.0) -> list[PenSample]:
         )
         for k in range(SAMPLES_PER_STROKE)
     ]
+    for k in range(HOVER_SAMPLES):
+        samples.append(
+            PenSample(
+                time=start_time + (SAMPLES_PER_STROKE + k) / RATE,
+                x=float(x[-1]) - 80.0 * k,
+                y=float(y[-1]) + 4.0 * k,
+                source="bench",
+            )
+        )
     return samples
+
+
+def stroke_start(index: int) -> float:
+    return index * (SAMPLES_PER_STROKE + HOVER_SAMPLES) / RATE
 
 
 class NullApp:
@@ -98,7 +117,7 @@ def feeder(queue: SampleQueue, stop: threading.Event) -> threading.Thread:
         sent = 0
         rng = np.random.default_rng(7)
         for index in range(PREFILLED, PREFILLED + LIVE):
-            for sample in stroke_samples(index):
+            for sample in stroke_samples(index, stroke_start(index)):
                 due = start + sent / RATE + float(rng.uniform(0.0, JITTER))
                 delay = due - time.perf_counter()
                 if delay > 0:
@@ -118,7 +137,7 @@ def measure(app: object, display: WindowDisplay, frame_rate: float | None) -> Lo
     stop = threading.Event()
     loop = FixedRateLoop(app, queue, display, frame_rate=frame_rate)  # type: ignore[arg-type]
     thread = feeder(queue, stop)
-    duration = LIVE * SAMPLES_PER_STROKE / RATE + 0.3
+    duration = LIVE * (SAMPLES_PER_STROKE + HOVER_SAMPLES) / RATE + 0.3
     result = loop.run(exit_after=duration)
     stop.set()
     thread.join()
@@ -128,7 +147,7 @@ def measure(app: object, display: WindowDisplay, frame_rate: float | None) -> Lo
 def drawing_app() -> DrawingApp:
     app = DrawingApp(surface_size=SIZE)
     for index in range(PREFILLED):
-        for sample in stroke_samples(index):
+        for sample in stroke_samples(index, stroke_start(index) - 100.0):
             app.handle_sample(sample)
     app.canvas.flush()
     return app
