@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from kiosk.errors import NotInterpretable
-from kiosk.sketch.geometry import Contacts, LinkGeometry
+from kiosk.sketch.geometry import Contacts, LinkGeometry, levelled
 from kiosk.sketch.model import Facing, RecognitionSettings
 
 __all__ = [
@@ -171,6 +171,14 @@ class _TorsoReading:
         self.candidates = candidates
         settings = drawing.settings
         self.reference = drawing.length[torso]
+        body = drawing.links[torso]
+        if drawing.round[torso]:
+            # A round body has no axis of its own: in a side view it runs left to right.
+            level = levelled(body)
+            meeting = drawing.contacts.meeting[torso]
+            self.along_torso = ((meeting[:, 0] - level.centre[0]) / level.half_length).tolist()
+        else:
+            self.along_torso = drawing.position[torso]
         is_candidate = np.zeros(len(drawing.links), dtype=bool)
         is_candidate[candidates] = True
         lengths = drawing.lengths
@@ -194,8 +202,10 @@ class _TorsoReading:
         )
         self.leftover = {i: float(costs[i]) for i in candidates}
         self.torso_inside = drawing.contacts.inside[:, torso].tolist()
-        body = drawing.links[torso]
-        self.downward = body.normal if body.normal[1] >= 0 else -body.normal
+        if drawing.round[torso]:
+            self.downward = np.array([0.0, 1.0])
+        else:
+            self.downward = body.normal if body.normal[1] >= 0 else -body.normal
         centres = np.stack([link.centre for link in drawing.links])
         self.hangs_below = ((centres - body.centre) @ self.downward > 0.0).tolist()
         self.away = body.area_distance(centres).tolist()
@@ -236,6 +246,9 @@ class _TorsoReading:
                         cost += d.through_cost(heel, lower, toes)
                         cost += d.end_cost(toes, heel) + d.end_cost(upper, torso)
                         cost += self._going_down(chain)
+                        # Toes longer than the rest of the leg are a ground line drawn under it.
+                        rest = d.length[upper] + d.length[lower] + d.length[heel]
+                        cost += 3.0 if d.length[toes] > rest else 0.0
                         cost += sum(self.inside_penalty(i) for i in chain)
                         found.append((cost, chain))
         return self._keep(found, _KEEP_LEGS)
@@ -289,7 +302,7 @@ class _TorsoReading:
     def best(self, progress: _Progress) -> Labelling | None:
         """The cheapest complete skeleton around this torso, or None; fills ``progress``."""
         d, torso = self.drawing, self.torso
-        position = d.position[torso]
+        position = self.along_torso
         legs, heads, tails = self.legs(), self.heads(), self.tails()
         progress.legs = _disjoint_leg_count(legs)
         progress.heads, progress.tails = len(heads), len(tails)
@@ -299,6 +312,9 @@ class _TorsoReading:
             if set(leg_a) & set(leg_b):
                 continue
             ground = max(d.low[leg_a[3]], d.low[leg_b[3]])
+            # Legs that touch below the body are crossed, or one "toe" is a ground line.
+            touching = sum(self.closeness[a][b] <= 0.1 for a in leg_a[1:] for b in leg_b[1:])
+            crossed = 3.0 * touching
             for cost_h, (neck, head) in heads:
                 if neck in leg_a or neck in leg_b or head in leg_a or head in leg_b:
                     continue
@@ -321,7 +337,9 @@ class _TorsoReading:
                         + max(0.0, along_rear - along_fore)
                         + max(0.0, along_fore - side * position[neck] - 0.15)
                     )
-                    total = base + cost_a + cost_b + cost_h + cost_t + head_cost + 3.0 * order
+                    total = (
+                        base + cost_a + cost_b + crossed + cost_h + cost_t + head_cost + 3.0 * order
+                    )
                     progress.complete = True
                     if best is None or total < best[0] - 1e-12:
                         best = (total, fore, rear, (neck, head), tail)
@@ -476,7 +494,14 @@ def partial_labels(
     body = links[torso]
     tolerance = settings.gap_tolerance * body.length
     gap = contacts.gap
-    downward = body.normal if body.normal[1] >= 0 else -body.normal
+    if body.roundness >= settings.round_ratio:
+        # A round body has no axis of its own: in a side view it runs left to right.
+        body = levelled(body)
+        along = (contacts.meeting[torso][:, 0] - body.centre[0]) / body.half_length
+        downward = np.array([0.0, 1.0])
+    else:
+        along = contacts.position[torso]
+        downward = body.normal if body.normal[1] >= 0 else -body.normal
     rest = [i for i in candidates if i != torso]
 
     def neighbours(i: int, exclude: set[int]) -> list[int]:
@@ -496,7 +521,7 @@ def partial_labels(
         beyond = [j for j in neighbours(i, {torso, *hanging}) if away[j] > away[i]]
         if beyond:
             neck_head = (i, beyond[0])
-            front = 1.0 if contacts.position[torso, i] >= 0 else -1.0
+            front = 1.0 if along[i] >= 0 else -1.0
             break
     if neck_head is not None:
         labels[neck_head[0]], labels[neck_head[1]] = "neck", "head"
@@ -504,13 +529,13 @@ def partial_labels(
     for i in ends:
         if i in used:
             continue
-        if front * contacts.position[torso, i] < 0 and "tail" not in labels:
+        if front * along[i] < 0 and "tail" not in labels:
             labels[i] = "tail"
             used.add(i)
     for top in sorted(hanging, key=lambda j: gap[torso, j]):
         if top in used:
             continue
-        prefix = "fore" if front * contacts.position[torso, top] >= 0 else "rear"
+        prefix = "fore" if front * along[top] >= 0 else "rear"
         if f"{prefix}_upper" in labels:
             continue
         chain = [top]
