@@ -164,6 +164,11 @@ class DoodleSettings:
         # (exit 2, naming the key) instead of when the first visitor doodles.
         from kiosk.doodle.registry import CONTROLLER_MODULES
 
+        if self.ground_tolerance >= self.jump_line_factor:
+            raise ConfigError(
+                "config: doodle.ground_tolerance must be below doodle.jump_line_factor "
+                "(the ground band would reach over the jump line)"
+            )
         unknown = [name for name in self.controllers if name not in CONTROLLER_MODULES]
         if unknown:
             known = " ".join(CONTROLLER_MODULES)

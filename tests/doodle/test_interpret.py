@@ -362,3 +362,24 @@ def test_doodle_interpreter_collects_points_as_they_come() -> None:
     assert len(interpreter.strokes()) == 2
     interpreter.clear()
     assert interpreter.reading().problem is not None
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(0, 10_000), st.floats(0.1, 0.9))
+def test_what_partial_reading_settles_is_what_the_finished_doodle_reads(
+    seed: int, drawn: float
+) -> None:
+    doodle = random_doodle(seed)
+    final = [s.type for s in interpret(doodle.strokes, CAT)]
+    cut = doodle.strokes[0].times[0] + drawn * (
+        doodle.strokes[-1].times[-1] - doodle.strokes[0].times[0]
+    )
+    so_far = [
+        Stroke(s.points[s.times <= cut], s.times[s.times <= cut], s.pressure[s.times <= cut])
+        for s in doodle.strokes
+        if (s.times <= cut).any()
+    ]
+    reading = interpret_partial(so_far, CAT)
+    types = [s.type for s in reading]
+    settled = types[:-1] if reading.last_may_grow else types
+    assert settled == final[: len(settled)]

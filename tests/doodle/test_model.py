@@ -39,3 +39,10 @@ def test_settings_round_trip_through_a_table() -> None:
 def test_a_value_out_of_range_names_the_key() -> None:
     with pytest.raises(ConfigError, match=r"doodle\.loop_min_area"):
         section_from_table(DoodleSettings, {"loop_min_area": -1.0}, "doodle")
+
+
+def test_a_ground_band_over_the_jump_line_is_refused() -> None:
+    with pytest.raises(ConfigError, match=r"doodle\.ground_tolerance"):
+        section_from_table(
+            DoodleSettings, {"ground_tolerance": 0.6, "jump_line_factor": 0.5}, "doodle"
+        )
