@@ -158,13 +158,17 @@ def find_loops(path: PenPath, context: DoodleContext) -> list[tuple[int, int, fl
 
     A crossing of steps k and m encloses the polygon from the crossing point
     through the path between them; it is a loop when that polygon is large
-    and round enough. Crossings are taken greedily in path order.
+    and round enough and the path goes on the way it came in (a path that
+    turns round and crosses itself coming back is no loop). Crossings are
+    taken greedily in path order.
     """
     settings = context.settings
     height = context.standing_height
     chosen = resample_by_distance(path.points, settings.loop_resolution * height)
     coarse = path.points[chosen]
     first, second, where = self_crossings(coarse)
+    # How far along the path to look for the way it goes before and after a crossing.
+    reach = max(1, round(0.3 / settings.loop_resolution))
     loops: list[tuple[int, int, float, np.ndarray]] = []
     last_end = -1
     for k, m, point in zip(first, second, where, strict=True):
@@ -177,9 +181,22 @@ def find_loops(path: PenPath, context: DoodleContext) -> list[tuple[int, int, fl
         perimeter = polyline_length(np.vstack([polygon, point]))
         if 4 * np.pi * area < settings.loop_min_roundness * perimeter * perimeter:
             continue
+        if _turns_back(coarse, int(k), int(m), reach):
+            continue
         loops.append((int(chosen[k]), int(chosen[m + 1]), area, polygon.mean(axis=0)))
         last_end = int(m)
     return loops
+
+
+def _turns_back(coarse: np.ndarray, first: int, second: int, reach: int) -> bool:
+    """Whether the path leaves the crossing going back the way it came (turning round).
+
+    A sit's loop curls and goes on the same way; a path that turns round and
+    comes back over itself also crosses itself, but is not a loop.
+    """
+    before = coarse[first + 1, 0] - coarse[max(first + 1 - reach, 0), 0]
+    after = coarse[min(second + reach, len(coarse) - 1), 0] - coarse[second, 0]
+    return bool(before * after < 0)
 
 
 def find_contacts(path: PenPath, context: DoodleContext) -> tuple[Contact, ...]:

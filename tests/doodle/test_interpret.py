@@ -183,10 +183,12 @@ def test_several_strokes_read_as_one_doodle() -> None:
     assert len(found[0].footholds) == 5
 
 
-def test_turning_round_splits_the_gait() -> None:
-    builder = DoodleBuilder(x=600.0).trot(steps=3)
+@pytest.mark.parametrize("seed", range(8))
+def test_turning_round_splits_the_gait_and_crossing_back_is_no_loop(seed: int) -> None:
+    # Coming back over its own bumps, the path crosses itself around real areas.
+    builder = DoodleBuilder(x=600.0, irregular=0.15, seed=seed, jitter=1.5).trot(steps=3)
     builder.heading = -1.0
-    builder.trot(steps=3)
+    builder.trot(steps=3, stride=180)
     found = interpret(builder.build().strokes, CAT)
     assert [(s.type, s.direction) for s in found] == [("trot", 1.0), ("trot", -1.0)]
 
