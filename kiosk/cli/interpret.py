@@ -3,7 +3,8 @@
 Reads both drawings (any format the contract lists), recognises the
 character in CAT, and prints the queue of segments (contract:
 ``{"segments": [...]}`` with ``--json``; one line per segment otherwise).
-``--config FILE`` lays that file's ``[doodle]`` table over the defaults.
+``--config FILE`` lays that file's ``[doodle]`` table over the defaults;
+``--surface WxH`` refuses a doodle drawn entirely off a surface that size.
 Exit codes as the contract says: 2 for unusable files or arguments, 3 when
 the cat or the doodle cannot be interpreted.
 """
@@ -32,7 +33,23 @@ def register(sub: Any) -> None:
     parser.add_argument(
         "--config", metavar="FILE", help="a TOML configuration whose [doodle] table is used"
     )
+    parser.add_argument(
+        "--surface",
+        metavar="WxH",
+        type=_surface,
+        help="drawing surface size in pixels; a doodle entirely off it is refused",
+    )
     parser.set_defaults(handler=run)
+
+
+def _surface(text: str) -> tuple[float, float]:
+    try:
+        width, height = (float(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not WIDTHxHEIGHT: {text!r}") from None
+    if not (width > 0 and height > 0):
+        raise argparse.ArgumentTypeError(f"not a positive size: {text!r}")
+    return width, height
 
 
 def doodle_settings(config: str | None) -> DoodleSettings:
@@ -76,7 +93,7 @@ def run(args: argparse.Namespace) -> int:
 
     settings = doodle_settings(args.config)
     character = recognize(read_drawing(args.cat), jump_line_factor=settings.jump_line_factor)
-    segments = interpret(read_drawing(args.doodle), character, settings)
+    segments = interpret(read_drawing(args.doodle), character, settings, surface=args.surface)
     if args.json:
         print(json.dumps({"segments": [segment_json(s) for s in segments]}))
     else:

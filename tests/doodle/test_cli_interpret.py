@@ -145,3 +145,11 @@ def test_the_example_files_read_as_their_segments(name: str) -> None:
 
     segments = interpret(read_inkml(EXAMPLES / name), make_cat(), surface=(1920, 1080))
     assert tuple(s.type for s in segments) == DOODLES[name][2]
+
+
+def test_a_doodle_off_the_given_surface_exits_2(fake_readers, capsys) -> None:
+    fake_readers["far.inkml"] = DoodleBuilder(x=3000).trot().build().strokes
+    assert main(["interpret", "cat.inkml", "far.inkml", "--surface", "1920x1080"]) == 2
+    assert "off the drawing surface" in capsys.readouterr().err
+    assert main(["interpret", "cat.inkml", "far.inkml"]) == 0
+    assert main(["interpret", "cat.inkml", "far.inkml", "--surface", "big"]) == 2
