@@ -10,6 +10,7 @@ from drivers.selection import (
     PointerSource,
     choose,
     discover,
+    open_first,
     order_candidates,
 )
 from drivers.source import DeviceCandidate, PenSource
@@ -67,10 +68,15 @@ def test_a_failing_discoverer_does_not_hide_the_others() -> None:
     assert [c.name for c in found] == ["wacom-evdev", "Mouse or touch screen"]
 
 
-def test_choose_skips_candidates_that_do_not_open() -> None:
-    result = choose([candidate("evdev", "busy", fails=True), candidate("serial", "ok")])
+def test_choose_names_the_best_and_open_first_skips_failures() -> None:
+    best = choose(FOUND)
+    assert best is not None and best.name == "intuos"
+    best_serial = choose(FOUND, ("serial", "evdev"))
+    assert best_serial is not None and best_serial.name == "isdv4"
+    assert choose([]) is None
+    result = open_first([candidate("evdev", "busy", fails=True), candidate("serial", "ok")])
     assert result is not None and result[0].name == "ok"
-    assert choose([candidate("evdev", "busy", fails=True)]) is None
+    assert open_first([candidate("evdev", "busy", fails=True)]) is None
 
 
 def test_mouse_factory_is_used_and_pointer_source_forwards() -> None:
@@ -97,3 +103,26 @@ def test_builtin_discoverers_run_without_devices() -> None:
     # and nothing raises whether or not hidapi / evdev are installed.
     found = discover(serial_ports=["/dev/does-not-exist-motion-doodles"])
     assert found[-1].kind == "mouse"
+
+
+def test_open_named_sources() -> None:
+    from drivers.evdev_source import EvdevPenSource
+    from drivers.mapping import mapping_factory
+    from drivers.selection import open_named
+    from drivers.serial.device import SerialPenSource
+    from drivers.serial.isdv4 import Isdv4Query
+    from tests.drivers.serial.fake_tablet import FakeIsdv4Tablet
+
+    build = mapping_factory((640, 480))
+    evdev = open_named("evdev:/dev/input/event4", build)
+    assert isinstance(evdev, EvdevPenSource) and evdev.path == "/dev/input/event4"
+    tablet = FakeIsdv4Tablet(Isdv4Query(1000, 800, 255, 0, 0, 1))
+    try:
+        serial_source = open_named(f"serial:{tablet.path}", build)
+        assert isinstance(serial_source, SerialPenSource)
+        assert serial_source.mapping.ranges.x_max == 1000
+    finally:
+        tablet.close()
+    for bad in ("serial:/dev/does-not-exist-motion-doodles", "mouse", "hid:", "replay:x"):
+        with pytest.raises(ValueError):
+            open_named(bad, build)

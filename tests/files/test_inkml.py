@@ -391,3 +391,81 @@ def test_device_recording_without_a_touch_is_refused() -> None:
     )
     with pytest.raises(UnusableInput, match="never touched"):
         write_device_inkml(hovering, io.StringIO())
+
+
+# ---------------------------------------------------------------- robustness
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.data())
+def test_mangled_documents_are_read_or_refused_in_one_line(data: st.DataObject) -> None:
+    original = (EXAMPLES / "scribble.inkml").read_bytes()
+    mangled = bytearray(original)
+    for _ in range(data.draw(st.integers(1, 6))):
+        position = data.draw(st.integers(0, len(mangled) - 1))
+        action = data.draw(st.sampled_from(["replace", "delete", "insert"]))
+        byte = data.draw(st.sampled_from(list(b"0123456789-'\"!,.#?*TF <>/=e x")))
+        if action == "replace":
+            mangled[position] = byte
+        elif action == "delete":
+            del mangled[position]
+        else:
+            mangled.insert(position, byte)
+    try:
+        strokes = read_inkml(bytes(mangled))
+    except UnusableInput as error:
+        assert "\n" not in str(error)
+        return
+    for stroke in strokes:
+        assert stroke.points.shape == (len(stroke), 2) and len(stroke) >= 1
+        assert np.isfinite(stroke.points).all() and np.isfinite(stroke.times).all()
+        assert np.all(np.diff(stroke.times) >= 0)
+        assert np.all((stroke.pressure >= 0) & (stroke.pressure <= 1))
+
+
+def test_absurdly_deep_trace_groups_are_refused() -> None:
+    depth = 500
+    document = ink("<traceGroup>" * depth + "<trace>1 2</trace>" + "</traceGroup>" * depth)
+    with pytest.raises(UnusableInput, match="nest deeper"):
+        read_inkml(document)
+
+
+def test_reference_cycles_are_refused() -> None:
+    document = ink(
+        '<definitions><context xml:id="a" contextRef="#b"/><context xml:id="b" contextRef="#a"/>'
+        '</definitions><trace contextRef="#a">1 2</trace>'
+    )
+    with pytest.raises(UnusableInput, match="cycle"):
+        read_inkml(document)
+
+
+def test_a_document_in_the_style_microsoft_office_writes() -> None:
+    # Prefixed namespace, integer channels with declared maxima, "dev" time units,
+    # differences throughout and a timeOffset per trace.
+    document = b"""<inkml:ink xmlns:inkml="http://www.w3.org/2003/InkML">
+      <inkml:definitions>
+        <inkml:context xml:id="ctx0">
+          <inkml:inkSource xml:id="inkSrc0">
+            <inkml:traceFormat>
+              <inkml:channel name="X" type="integer" max="32767" units="cm"/>
+              <inkml:channel name="Y" type="integer" max="32767" units="cm"/>
+              <inkml:channel name="F" type="integer" max="32767" units="dev"/>
+              <inkml:channel name="T" type="integer" max="2.14748E9" units="dev"/>
+            </inkml:traceFormat>
+            <inkml:channelProperties>
+              <inkml:channelProperty channel="X" name="resolution" value="1000" units="1/cm"/>
+            </inkml:channelProperties>
+          </inkml:inkSource>
+          <inkml:timestamp xml:id="ts0" timeString="2024-01-01T10:00:00Z"/>
+        </inkml:context>
+        <inkml:brush xml:id="br0"/>
+      </inkml:definitions>
+      <inkml:trace contextRef="#ctx0" brushRef="#br0" timeOffset="20"
+        >1000 2000 16384 0,'10'-5'0'8,10-5 0 8</inkml:trace>
+    </inkml:ink>"""
+    (stroke,) = read_inkml(document)
+    np.testing.assert_array_equal(stroke.points, [[1000, 2000], [1010, 1995], [1020, 1990]])
+    np.testing.assert_allclose(stroke.times, [0.02, 0.028, 0.036])
+    np.testing.assert_allclose(stroke.pressure, [0.5, 0.5, 0.5], atol=1e-4)
