@@ -152,4 +152,6 @@ def test_a_doodle_off_the_given_surface_exits_2(fake_readers, capsys) -> None:
     assert main(["interpret", "cat.inkml", "far.inkml", "--surface", "1920x1080"]) == 2
     assert "off the drawing surface" in capsys.readouterr().err
     assert main(["interpret", "cat.inkml", "far.inkml"]) == 0
-    assert main(["interpret", "cat.inkml", "far.inkml", "--surface", "big"]) == 2
+    with pytest.raises(SystemExit) as usage:
+        main(["interpret", "cat.inkml", "far.inkml", "--surface", "big"])
+    assert usage.value.code == 2
