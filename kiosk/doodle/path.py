@@ -49,11 +49,17 @@ class PenPath:
 
 @dataclass(frozen=True)
 class Movement:
-    """A run of the path in one of the eight directions, from index ``start`` to ``end``."""
+    """A run of the path in one of the eight directions, from index ``start`` to ``end``.
+
+    ``start_point`` and ``end_point`` are where it begins and ends, in
+    drawing pixels.
+    """
 
     direction: str
     start: int
     end: int
+    start_point: tuple[float, float]
+    end_point: tuple[float, float]
 
 
 def _checked_strokes(doodle: Sequence[Stroke]) -> list[Stroke]:
@@ -150,7 +156,14 @@ def movements(path: PenPath, spacing: float) -> tuple[Movement, ...]:
     change = np.flatnonzero(np.diff(codes)) + 1
     starts = np.concatenate(([0], change))
     ends = np.concatenate((change, [len(codes)]))
+    points = path.points
     return tuple(
-        Movement(DIRECTION_NAMES[int(codes[a])], int(chosen[a]), int(chosen[b]))
+        Movement(
+            DIRECTION_NAMES[int(codes[a])],
+            int(chosen[a]),
+            int(chosen[b]),
+            (float(points[chosen[a], 0]), float(points[chosen[a], 1])),
+            (float(points[chosen[b], 0]), float(points[chosen[b], 1])),
+        )
         for a, b in zip(starts, ends, strict=True)
     )

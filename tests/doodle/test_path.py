@@ -112,3 +112,5 @@ def test_movements_are_runs_of_eight_directions() -> None:
     assert [m.direction for m in runs] == ["right", "up_right", "up", "down_left"]
     assert all(a.end == b.start for a, b in itertools.pairwise(runs))
     assert runs[0].start == 0 and runs[-1].end == len(path) - 1
+    assert runs[0].start_point == pytest.approx((100, 700))
+    assert runs[2].end_point == pytest.approx((400, 400), abs=12)
