@@ -81,9 +81,17 @@ def five_second_doodle() -> list:
     return doodle.strokes
 
 
-def speed(repeats: int) -> tuple[float, float, float]:
+def long_doodle() -> list:
+    """About 30 s: what the kiosk re-reads while a slow visitor is still drawing."""
+    builder = DoodleBuilder(jitter=1.5, speed=300.0)
+    for _ in range(3):
+        builder.trot(steps=3).jump().walk(steps=2).stand(0.6).sit().gallop(steps=2)
+    return builder.build().strokes
+
+
+def speed(repeats: int, strokes: list | None = None) -> tuple[float, float, float]:
     cat = make_cat()
-    strokes = five_second_doodle()
+    strokes = five_second_doodle() if strokes is None else strokes
     context = DoodleContext.from_character(cat)
     read(strokes, cat)
     timings, baseline = [], []
@@ -130,6 +138,8 @@ def main() -> int:
         f"interpret a {duration:.1f} s doodle: median {median * 1000:.2f} ms (target <= 5 ms); "
         f"{median / baseline:.1f}x the resample-and-smooth baseline ({baseline * 1000:.2f} ms)"
     )
+    duration, median, _ = speed(max(10, args.repeats // 10), long_doodle())
+    print(f"interpret a {duration:.0f} s doodle: median {median * 1000:.2f} ms")
     return 0
 
 

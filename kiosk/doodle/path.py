@@ -128,11 +128,13 @@ def prepare_path(
         raise UnusableInput(
             "the motion doodle is a single tap: draw the path the animal should follow"
         )
+    if duration < 1e-3:
+        raise UnusableInput("the motion doodle has no timing: all its samples have the same time")
     count = max(2, round(duration * settings.sample_rate) + 1)
     times = np.linspace(0.0, duration, count)
     x = np.interp(times, raw_times, raw_points[:, 0])
     y = np.interp(times, raw_times, raw_points[:, 1])
-    sigma = settings.smoothing * (count - 1) / duration if duration > 0 else 0.0
+    sigma = settings.smoothing * (count - 1) / duration
     if sigma > 0.3:
         x = gaussian_filter1d(x, sigma, mode="nearest")
         y = gaussian_filter1d(y, sigma, mode="nearest")

@@ -21,7 +21,8 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
@@ -105,7 +106,13 @@ class AnalysedDoodle:
     path: PenPath
     pieces: tuple[Piece, ...]
     contacts: tuple[Contact, ...]
-    movements: tuple[Movement, ...] = field(default=())
+    #: Step in pixels of the 8-way :attr:`movements`.
+    movement_spacing: float = 10.0
+
+    @cached_property
+    def movements(self) -> tuple[Movement, ...]:
+        """The path as runs of the eight directions (worked out when first asked for)."""
+        return movements(self.path, self.movement_spacing)
 
     def time(self, index: int) -> float:
         return float(self.path.times[index])
@@ -258,50 +265,48 @@ def _piece(
     contacts: Sequence[Contact],
 ) -> Piece:
     heights = path.heights[start : end + 1]
-    apex = start + _top(heights, context.ground_band * 0.2)
-    piece = Piece(
-        kind=kind,
-        start=start,
-        end=end,
-        apex=apex,
-        apex_height=float(heights.max()),
-        start_height=float(path.heights[start]),
-        end_height=float(path.heights[end]),
-        direction=_direction(path, start, end, context),
-    )
+    top = float(heights.max())
+    start_height, end_height = float(heights[0]), float(heights[-1])
+    common = {
+        "kind": kind,
+        "start": start,
+        "end": end,
+        "apex": start + _top(heights, top, context.ground_band * 0.2),
+        "apex_height": top,
+        "start_height": start_height,
+        "end_height": end_height,
+        "direction": _direction(path, start, end, context),
+    }
     if kind != "arc":
-        return piece
+        return Piece(**common)  # type: ignore[arg-type]
     minimum = context.arc_min_height
-    landing_index: int | None
-    if piece.fall_to_end >= minimum:
-        landing_index = end
-    elif piece.rise_from_start >= minimum:
-        landing_index = start
-    else:
-        landing_index = None
+    landing_height: float | None = None
+    if top - end_height >= minimum:
+        landing_height = end_height
+    elif top - start_height >= minimum:
+        landing_height = start_height
     landing: Literal["ground", "air"] | None = None
-    if landing_index is not None:
-        grounded = path.heights[landing_index] <= context.ground_band
-        landing = "ground" if grounded else "air"
-    footholds = [_foothold(contacts, i) for i in (start, end)]
-    stride = (
-        abs(footholds[1] - footholds[0])
-        if footholds[0] is not None and footholds[1] is not None
-        else None
-    )
+    if landing_height is not None:
+        landing = "ground" if landing_height <= context.ground_band else "air"
+    first, last = _foothold(contacts, start), _foothold(contacts, end)
+    stride = abs(last - first) if first is not None and last is not None else None
     span = path.points[start : end + 1]
     extent = span.max(axis=0) - span.min(axis=0)
-    fragment = bool(max(extent) < context.min_travel)
-    return replace(piece, landing=landing, stride=stride, fragment=fragment)
+    return Piece(
+        **common,  # type: ignore[arg-type]
+        landing=landing,
+        stride=stride,
+        fragment=bool(max(extent) < context.min_travel),
+    )
 
 
-def _top(heights: np.ndarray, depth: float) -> int:
-    """Index of the middle of the samples within ``depth`` of the highest one.
+def _top(heights: np.ndarray, top: float, depth: float) -> int:
+    """Index of the middle of the samples within ``depth`` of the highest one (``top``).
 
     A flat or paused top has many samples about as high; its middle is where
     the top is, rather than wherever the jitter put the single highest one.
     """
-    near = np.flatnonzero(heights >= heights.max() - depth)
+    near = np.flatnonzero(heights >= top - depth)
     middle = near[np.argmin(np.abs(near - (near[0] + near[-1]) / 2))]
     return int(middle)
 
@@ -416,7 +421,7 @@ def analyse_path(path: PenPath, context: DoodleContext) -> AnalysedDoodle:
     pieces += _arcs(path, cursor, len(path) - 1, context, contacts)
     pieces = _absorb_into_loops(pieces, path, context)
     spacing = context.settings.loop_resolution * context.standing_height
-    return AnalysedDoodle(path, tuple(pieces), contacts, movements(path, spacing))
+    return AnalysedDoodle(path, tuple(pieces), contacts, spacing)
 
 
 def analyse(

@@ -67,6 +67,8 @@ def test_unusable_doodles_say_what_is_wrong() -> None:
         )
     with pytest.raises(UnusableInput, match="single tap"):
         prepare_path([Stroke.from_points([[10, 10], [11, 10]])], CONTEXT)
+    with pytest.raises(UnusableInput, match="no timing"):
+        prepare_path([Stroke.from_points([[10, 10], [500, 10]], [3.0, 3.0])], CONTEXT)
     with pytest.raises(UnusableInput, match="off the drawing surface"):
         prepare_path([line((-500, 100), (-100, 100), 0, 1)], CONTEXT, surface=(1920, 1080))
 

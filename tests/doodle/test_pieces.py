@@ -110,3 +110,10 @@ def test_holds_are_the_samples_some_still_window_covers(seed: int, wander: float
         else:
             expected.append((int(i), int(i)))
     assert find_holds(path, CONTEXT) == expected
+
+
+def test_the_analysed_doodle_gives_its_movements() -> None:
+    doodle = analyse(DoodleBuilder().trot(steps=2).build().strokes, CONTEXT)
+    directions = [m.direction for m in doodle.movements]
+    assert {"up_right", "down_right"} <= set(directions)
+    assert doodle.movements[0].start == 0 and doodle.movements[-1].end == len(doodle.path) - 1
