@@ -385,3 +385,11 @@ def test_what_partial_reading_settles_is_what_the_finished_doodle_reads(
     types = [s.type for s in reading]
     settled = types[:-1] if reading.last_may_grow else types
     assert settled == final[: len(settled)]
+
+
+def test_a_trot_after_a_stand_on_the_ground_starts_from_where_it_stood() -> None:
+    # The doodle's ground a little above the cat's ground line, still within the band.
+    cat = make_cat(offset=(0.0, 16.0))
+    stand, trot = interpret(DoodleBuilder(jitter=1.0).stand(0.8).trot(steps=2).build().strokes, cat)
+    assert trot.footholds == pytest.approx((300, 500, 700), abs=0.03 * TORSO)
+    assert stand.type == "stand"

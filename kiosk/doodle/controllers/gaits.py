@@ -33,7 +33,11 @@ def gait_segment(
     arcs = [arc_record(doodle, p) for p in pieces]
     footholds: tuple[float, ...] = ()
     if with_footholds:
-        footholds = tuple(c.x for c in doodle.contacts_between(pieces[0].start, pieces[-1].end))
+        # A touch that ends just before the run (the pen stood on the ground, then a hold
+        # ended a little after it rose) is where the feet start from.
+        margin = round(context.settings.contact_merge_time * context.settings.sample_rate)
+        first = max(0, pieces[0].start - margin)
+        footholds = tuple(c.x for c in doodle.contacts_between(first, pieces[-1].end + margin))
     segment = segment_from_pieces(
         kind,
         doodle,
