@@ -183,10 +183,12 @@ def test_several_strokes_read_as_one_doodle() -> None:
     assert len(found[0].footholds) == 5
 
 
-def test_turning_round_splits_the_gait() -> None:
-    builder = DoodleBuilder(x=600.0).trot(steps=3)
+@pytest.mark.parametrize("seed", range(8))
+def test_turning_round_splits_the_gait_and_crossing_back_is_no_loop(seed: int) -> None:
+    # Coming back over its own bumps, the path crosses itself around real areas.
+    builder = DoodleBuilder(x=600.0, irregular=0.15, seed=seed, jitter=1.5).trot(steps=3)
     builder.heading = -1.0
-    builder.trot(steps=3)
+    builder.trot(steps=3, stride=180)
     found = interpret(builder.build().strokes, CAT)
     assert [(s.type, s.direction) for s in found] == [("trot", 1.0), ("trot", -1.0)]
 
@@ -362,3 +364,32 @@ def test_doodle_interpreter_collects_points_as_they_come() -> None:
     assert len(interpreter.strokes()) == 2
     interpreter.clear()
     assert interpreter.reading().problem is not None
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(0, 10_000), st.floats(0.1, 0.9))
+def test_what_partial_reading_settles_is_what_the_finished_doodle_reads(
+    seed: int, drawn: float
+) -> None:
+    doodle = random_doodle(seed)
+    final = [s.type for s in interpret(doodle.strokes, CAT)]
+    cut = doodle.strokes[0].times[0] + drawn * (
+        doodle.strokes[-1].times[-1] - doodle.strokes[0].times[0]
+    )
+    so_far = [
+        Stroke(s.points[s.times <= cut], s.times[s.times <= cut], s.pressure[s.times <= cut])
+        for s in doodle.strokes
+        if (s.times <= cut).any()
+    ]
+    reading = interpret_partial(so_far, CAT)
+    types = [s.type for s in reading]
+    settled = types[:-1] if reading.last_may_grow else types
+    assert settled == final[: len(settled)]
+
+
+def test_a_trot_after_a_stand_on_the_ground_starts_from_where_it_stood() -> None:
+    # The doodle's ground a little above the cat's ground line, still within the band.
+    cat = make_cat(offset=(0.0, 16.0))
+    stand, trot = interpret(DoodleBuilder(jitter=1.0).stand(0.8).trot(steps=2).build().strokes, cat)
+    assert trot.footholds == pytest.approx((300, 500, 700), abs=0.03 * TORSO)
+    assert stand.type == "stand"
