@@ -124,7 +124,7 @@ class Skin:
     ``(N,)`` pressures (thinned like its points).
     """
 
-    def __init__(self, character: Character, spacing: float = 2.5) -> None:
+    def __init__(self, character: Character, spacing: float = 5.0) -> None:
         rest = np.vstack([character.joints, character.ends]).astype(np.float64)
         self.character_direction = character.direction
         self.layers: list[StrokeLayer] = []
@@ -216,7 +216,7 @@ class Skin:
         return 1.0 if (withers[0] - root[0]) * self.character_direction >= 0 else -1.0
 
 
-def bind(character: Character, spacing: float = 2.5) -> Skin:
+def bind(character: Character, spacing: float = 5.0) -> Skin:
     """The :class:`Skin` of ``character``: bind once, deform every frame."""
     return Skin(character, spacing)
 

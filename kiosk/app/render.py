@@ -3,6 +3,12 @@
 :func:`render_frame` draws, in this order, the ground line, the far legs
 (copies of the drawn legs, in a shaded ink, behind everything), the body
 parts and near legs, the annotations, and optionally the skeleton over them.
+Strokes are drawn with :func:`kiosk.app.draw.draw_stroke` (the canvas's own
+look) when ``fast`` is false; by default a cheaper pen of the same shape is
+used (a line per segment at the pressure's width, a disc at every point for
+round joins, anti-aliased outlines), because ``draw_stroke`` costs about
+0.3 ms per stroke whatever its length and a cat with its far legs is twenty
+strokes: too much for a 60 Hz display.
 With ``body_fill`` the torso outline is filled first so the far legs pass
 behind the body. ``scale`` and ``offset`` map drawing coordinates to the
 surface (``screen = drawing * scale + offset``); :func:`fit_view` finds the
@@ -69,6 +75,7 @@ def render_frame(
     width: float = 6.0,
     ground_line: bool = True,
     body_fill: Colour | None = None,
+    fast: bool = True,
 ) -> None:
     """Draw ``character`` on ``pose`` onto ``surface`` (nothing else is cleared or filled)."""
     shift = np.asarray(offset, dtype=np.float64)
@@ -83,17 +90,92 @@ def render_frame(
     order = [i for i, layer in enumerate(skin.layers) if layer.layer == "far"]
     order += [i for i, layer in enumerate(skin.layers) if layer.layer == "body"]
     order += [i for i, layer in enumerate(skin.layers) if layer.layer == "annotation"]
+    queue: list[tuple[np.ndarray, np.ndarray | None, Colour]] = []
     for i in order:
         layer = skin.layers[i]
         points = strokes[i] * scale + shift
-        if layer.layer == "far":
-            draw_stroke(surface, points, skin.pressure[i], far_ink, line_width)
-            continue
+        ink = far_ink if layer.layer == "far" else colour
         if body_fill is not None and layer.part == "torso" and _is_closed(points):
+            # Filled before the body's own strokes, after the far legs: they pass behind.
+            if fast:
+                _fast_strokes(surface, queue, line_width)
+                queue = []
             pygame.draw.polygon(surface, body_fill, [(float(x), float(y)) for x, y in points])
-        draw_stroke(surface, points, skin.pressure[i], colour, line_width)
+        if fast:
+            queue.append((points, skin.pressure[i], ink))
+        else:
+            draw_stroke(surface, points, skin.pressure[i], ink, line_width)
+    _fast_strokes(surface, queue, line_width)
     if show_skeleton:
         _draw_skeleton(surface, character, pose, scale, shift)
+
+
+def _fast_strokes(
+    surface: pygame.Surface,
+    strokes: list[tuple[np.ndarray, np.ndarray | None, Colour]],
+    width: float,
+) -> None:
+    """Strokes shaped like :func:`draw_stroke`'s, geometry for all of them in one numpy pass.
+
+    Each stroke is a thick polyline per run of equal whole-pixel width, a disc
+    at its ends and wherever it turns sharply, and anti-aliased outlines.
+    """
+    strokes = [(p, f, c) for p, f, c in strokes if len(p)]
+    if not strokes:
+        return
+    sizes = np.array([len(p) for p, _, _ in strokes])
+    ends = np.cumsum(sizes)
+    starts = ends - sizes
+    points = np.vstack([p for p, _, _ in strokes])
+    pressure = np.concatenate(
+        [np.ones(len(p)) if f is None else np.asarray(f, dtype=np.float64) for p, f, _ in strokes]
+    )
+    radii = np.maximum(width / 2.0 * np.clip(pressure, 0.15, 1.0), 0.5)
+    steps = np.diff(points, axis=0)
+    inside = np.ones(len(steps), dtype=bool)
+    inside[ends[:-1] - 1] = False  # no segment from one stroke to the next
+    lengths = np.maximum(np.hypot(steps[:, 0], steps[:, 1]), 1e-9)
+    normals = np.c_[-steps[:, 1], steps[:, 0]] / lengths[:, None]
+    normals[~inside] = 0.0
+    vertex = np.zeros_like(points)
+    vertex[:-1] += normals
+    vertex[1:] += normals
+    vertex /= np.maximum(np.hypot(vertex[:, 0], vertex[:, 1]), 1e-9)[:, None]
+    offsets = vertex * (radii[:, None] - 0.5)
+    outer = (points + offsets).tolist()
+    inner = (points - offsets).tolist()
+    listed = points.tolist()
+    widths = np.maximum(1, np.rint(radii[:-1] + radii[1:])).astype(int)
+    # Discs at the ends and where the stroke turns; where it runs nearly straight the
+    # thick segments already overlap.
+    turning = np.ones(len(points), dtype=bool)
+    turning[1:-1] = np.einsum("nd,nd->n", normals[:-1], normals[1:]) < 0.8
+    turning[starts] = True
+    turning[ends - 1] = True
+    round_joins = radii >= 1.5
+    discs = np.flatnonzero(turning & round_joins).tolist()
+    disc_radii = radii.tolist()
+    change = np.flatnonzero(np.diff(widths) != 0) + 1
+    line_breaks = np.unique(np.r_[change, starts[1:], ends[:-1] - 1])
+    lines, aalines, circle = pygame.draw.lines, pygame.draw.aalines, pygame.draw.circle
+    disc = 0
+    for k, (_, _, colour) in enumerate(strokes):
+        first, last = int(starts[k]), int(ends[k])
+        if last - first == 1:
+            circle(surface, colour, listed[first], disc_radii[first])
+            continue
+        # Runs of equal width inside this stroke's segments first .. last - 2.
+        cuts = line_breaks[(line_breaks > first) & (line_breaks < last - 1)].tolist()
+        for a, b in zip([first, *cuts], [*cuts, last - 1], strict=True):
+            lines(surface, colour, False, listed[a : b + 1], int(widths[a]))
+        while disc < len(discs) and discs[disc] < last:
+            circle(surface, colour, listed[discs[disc]], disc_radii[discs[disc]])
+            disc += 1
+        if round_joins[first]:
+            aalines(surface, colour, False, outer[first:last])
+            aalines(surface, colour, False, inner[first:last])
+        else:
+            aalines(surface, colour, False, listed[first:last])
 
 
 def _draw_skeleton(

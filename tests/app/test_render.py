@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pygame
+import pytest
 
 from kiosk.animation import animate
 from kiosk.animation.model import Pose
@@ -30,11 +31,12 @@ def _frame(cat, skin, pose, **options) -> pygame.Surface:  # type: ignore[no-unt
     return surface
 
 
-def test_rest_pose_draws_the_strokes_where_they_were_drawn() -> None:
+@pytest.mark.parametrize("fast", [True, False])
+def test_rest_pose_draws_the_strokes_where_they_were_drawn(fast: bool) -> None:
     cat = make_cat()
     skin = bind(cat)
     pose = Pose(0.0, 0, cat.joints, cat.ends, dict.fromkeys(LEG_NAMES, True), direction=1.0)
-    ink = _pixels(_frame(cat, skin, pose, ground_line=False), INK)
+    ink = _pixels(_frame(cat, skin, pose, ground_line=False, fast=fast), INK)
     drawn = np.vstack([s.points for s in cat.strokes])
     assert len(ink) > 500
     # Every inked pixel is near a drawn point, and the ink spans the drawing.
@@ -74,6 +76,17 @@ def test_the_drawing_moves_with_the_walk_and_fits_the_view() -> None:
     xs = np.array(centres)[:, 0]
     assert xs[-1] - xs[0] > 0.8 * (1250 - 650) * scale
     assert np.all(np.diff(xs) > -3.0)
+
+
+def test_body_fill_hides_the_far_legs_behind_the_torso() -> None:
+    cat = make_cat()
+    skin = bind(cat)
+    animation = animate(cat, [Segment("walk", 0.0, 2.0, 650.0, 1000.0)])
+    pose = animation.frames[len(animation.frames) // 2]
+    far = far_colour(INK)
+    open_body = _pixels(_frame(cat, skin, pose), far)
+    filled = _pixels(_frame(cat, skin, pose, body_fill=PAPER), far)
+    assert 0 < len(filled) < len(open_body)
 
 
 def test_far_colour() -> None:
