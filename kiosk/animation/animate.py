@@ -207,11 +207,13 @@ def _solve(skeleton: Skeleton, plan: MotionPlan, fps: float) -> np.ndarray:
     angles, roots = posed_angles(skeleton, plan)
     plan.angles = angles
     # Tail follow-through from the body's vertical speed, each joint a little later.
+    # Only the past is looked at (backward differences, a trailing mean), so a frame
+    # does not change when more segments are added after it (streaming).
     times = np.arange(len(angles)) / fps
     if len(times) > 1:
-        speed = np.gradient(roots[:, 1], times) / max(skeleton.standing_height, 1e-6)
+        speed = np.r_[0.0, np.diff(roots[:, 1])] * fps / max(skeleton.standing_height, 1e-6)
         kernel = np.ones(5) / 5.0
-        speed = np.convolve(np.pad(speed, 2, mode="edge"), kernel, mode="valid")
+        speed = np.convolve(np.pad(speed, (4, 0), mode="edge"), kernel, mode="valid")
         for i, node in enumerate(_TAIL):
             angles[:, node] += np.clip(
                 TAIL_GAIN * np.interp(times - TAIL_LAG * (i + 1), times, speed), -0.3, 0.3

@@ -7,7 +7,8 @@ would put the effector on the goal, but only by ``stiffness`` of that angle
 (the report's 0.6), so the bend spreads up the chain instead of folding the
 joints next to the foot; then it is held inside its limits. Sweeps repeat
 until every effector is within ``tolerance`` of its goal or ``iterations``
-sweeps have run. Only the position error counts (no orientation goal).
+sweeps have run; a chain on its goal stops turning, so its answer does not
+depend on the other chains in the batch. Only the position error counts (no orientation goal).
 
 Solves ``M`` independent chains of ``J`` joints in one call: every step is a
 numpy operation over the ``M`` rows, so the cost per frame of an animation
@@ -90,7 +91,10 @@ def solve_ccd(
     xs, ys = positions()
     for _ in range(iterations):
         error = np.hypot(xs[:, -1] - goal_x, ys[:, -1] - goal_y)
-        if float(error.max(initial=0.0)) <= tolerance:
+        # A chain stops turning once it is on its goal, so each chain's answer does not
+        # depend on which other chains share the batch.
+        active = error > tolerance
+        if not active.any():
             break
         for j in range(joints - 1, -1, -1):
             if j == 0:
@@ -106,9 +110,10 @@ def solve_ccd(
                 to_effector_x * to_goal_x + to_effector_y * to_goal_y,
             )
             factor = stiffness * (1.0 if weights is None else weights[j])
-            column = angles[:, j] + np.clip(factor * turn, -max_turn, max_turn)
+            step = np.where(active, np.clip(factor * turn, -max_turn, max_turn), 0.0)
+            column = angles[:, j] + step
             np.clip(column, lower[:, j], upper[:, j], out=column)
-            angles[:, j] = column
+            angles[:, j] = np.where(active, column, angles[:, j])
             xs, ys = positions()
     error = np.hypot(xs[:, -1] - goal_x, ys[:, -1] - goal_y)
     return angles, error

@@ -22,7 +22,7 @@ def _rest_pose(cat) -> Pose:  # type: ignore[no-untyped-def]
 
 def _bound_points(cat, skin: Skin) -> list[np.ndarray]:  # type: ignore[no-untyped-def]
     return [
-        _thin(cat.strokes[layer.stroke].points, cat.strokes[layer.stroke].pressure, 2.5)[0]
+        _thin(cat.strokes[layer.stroke].points, cat.strokes[layer.stroke].pressure, 5.0)[0]
         for layer in skin.layers
     ]
 

@@ -1,0 +1,56 @@
+"""Playing while the doodle is drawn: settled frames never change as segments arrive."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from kiosk.animation import animate
+from kiosk.animation.streaming import StreamingAnimator
+from kiosk.doodle.model import Segment
+from tests.animation.conftest import MOTIONS
+from tests.characters import make_cat
+
+
+def test_settled_frames_are_those_of_the_whole_doodle() -> None:
+    cat = make_cat()
+    segments = MOTIONS["sequence"]
+    whole = animate(cat, segments)
+    stream = StreamingAnimator(cat)
+    shown = 0
+    for count in range(1, len(segments) + 1):
+        assert stream.update(segments[:count], finished=count == len(segments))
+        settled = stream.settled_frames
+        assert settled >= shown  # what was shown stays shown
+        for mine, theirs in zip(stream.animation.frames[:settled], whole.frames, strict=False):
+            assert np.array_equal(mine.joints, theirs.joints)
+            assert mine.contacts == theirs.contacts
+        shown = settled
+    assert stream.settled_frames == len(whole.frames)
+    assert not stream.update(segments, finished=True)
+
+
+def test_pose_holds_at_what_is_settled() -> None:
+    cat = make_cat()
+    stream = StreamingAnimator(cat, fps=30.0)
+    first = stream.pose(5.0)
+    assert np.allclose(first.joints[[0, 3, 13, 21]], cat.joints[[0, 3, 13, 21]], atol=1e-6)
+    walk = Segment("walk", 0.0, 1.0, 650.0, 900.0)
+    stand = Segment("stand", 1.0, 1.5, 900.0, 900.0)
+    stream.update([walk])
+    assert stream.settled_frames == 0  # the walk may still grow
+    stream.update([walk, stand])
+    assert stream.settled_duration < 1.0 <= stream.settled_duration + 2 / 30
+    assert stream.pose(10.0) is stream.animation.frames[stream.settled_frames - 1]
+    assert stream.changed_from == 0.0
+
+
+def test_a_last_sit_stands_up_once_more_follows() -> None:
+    cat = make_cat()
+    sit = Segment("sit", 0.0, 1.5, 650.0, 650.0)
+    stream = StreamingAnimator(cat)
+    stream.update([sit])
+    down = stream.animation.frames[-1].joints.copy()
+    stream.update([sit, Segment("stand", 1.5, 2.0, 650.0, 650.0)])
+    assert stream.changed_from == 0.0
+    at_end_of_sit = stream.animation.frames[int(1.5 * 60) - 1].joints
+    assert not np.allclose(at_end_of_sit, down)
