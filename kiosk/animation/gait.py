@@ -138,6 +138,10 @@ def _plan_cycles(context: SegmentContext, gait: Gait, cycles: int) -> MotionPlan
     # progress, place the footholds under it, move the body to their smoothed
     # centroid and place them again. Footholds a doodle names stay where it says.
     body_grid = distance * ease(grid, duration, min(period, duration / 3.0))
+    drawn = _drawn_progress(context, grid)
+    if drawn is not None:
+        # Half the pace of the pen: where the visitor slowed down, so does the animal.
+        body_grid = 0.5 * body_grid + 0.5 * drawn
     footholds = np.empty((legs, cycles + 1))
     for round_ in range(4):
         if round_ == 1:
@@ -237,6 +241,24 @@ def _anchors(
             if abs(gait.footfall[leg] - gait.footfall[LEG_NAMES[lead]]) < 1e-9:
                 out[(k, j)] = float(foothold) + offsets[k]
     return out
+
+
+def _drawn_progress(context: SegmentContext, grid: np.ndarray) -> np.ndarray | None:
+    """How far along the doodle's path the pen was at the ``grid`` times, scaled to the distance.
+
+    ``None`` when the segment carries no usable path.
+    """
+    path, times = context.path, context.path_times
+    if len(path) < 3 or len(times) != len(path) or context.distance <= 0.0:
+        return None
+    span = float(times[-1] - times[0])
+    if span <= 1e-6:
+        return None
+    along = np.maximum.accumulate(np.clip(path[:, 0] - path[0, 0], 0.0, None))
+    if along[-1] <= 1e-6:
+        return None
+    moment = (times - times[0]) / span * context.duration
+    return context.distance * np.interp(grid, moment, along / along[-1])
 
 
 def _foot_x(

@@ -201,16 +201,23 @@ def test_jump_follows_the_arc(apex_height: float, apex_x: float) -> None:
     assert (contacts.sum(axis=1) == 0).any()
 
 
-def test_higher_jump_crouches_deeper() -> None:
+def test_higher_jump_crouches_deeper_and_takes_off_steeper() -> None:
     cat = make_cat()
-    lows = []
-    for height in (80.0, 250.0):
-        animation = animate(
-            cat, [Segment("jump", 0.0, 1.0, 650.0, 1000.0, apex_height=height, apex_x=825.0)]
-        )
+    crouches, climbs, pitches = [], [], []
+    for height in (80.0, 250.0, 400.0):
+        segment = Segment("jump", 0.0, 1.0, 650.0, 1000.0, apex_height=height, apex_x=825.0)
+        animation = animate(cat, [segment], fps=120.0)
         centre = _body_centre(animation)
-        lows.append(centre[: len(centre) // 4, 1].max())
-    assert lows[1] > lows[0] + 5.0
+        crouches.append(centre[: len(centre) // 4, 1].max() - centre[0, 1])
+        airborne = int(np.flatnonzero(_contacts(animation).sum(axis=1) == 0)[0])
+        velocity = centre[airborne + 2] - centre[airborne]
+        climbs.append(np.arctan2(-velocity[1], velocity[0]))
+        joints = np.array([p.joints for p in animation.frames])
+        body = joints[:, JOINT_INDEX["spine_3"]] - joints[:, JOINT_INDEX["root"]]
+        pitches.append(np.arctan2(-body[:, 1], body[:, 0]).max())
+    assert crouches[0] + 5.0 < crouches[1] < crouches[2]
+    assert climbs[0] < climbs[1] < climbs[2]
+    assert pitches[0] < pitches[1] <= pitches[2]
 
 
 def test_sit_lowers_the_pelvis_and_keeps_the_forelegs() -> None:
@@ -271,3 +278,18 @@ def test_bad_arguments_are_unusable_input() -> None:
     empty = animate(cat, [])
     assert len(empty.frames) == 1
     assert np.allclose(empty.frames[0].joints[STILL], cat.joints[STILL], atol=1e-6)
+
+
+def test_walk_keeps_the_pace_of_the_pen() -> None:
+    cat = make_cat()
+    times = np.linspace(0.0, 3.0, 301)
+    slow_then_fast = 650.0 + 600.0 * (times / 3.0) ** 2
+    even = 650.0 + 600.0 * times / 3.0
+    middles = []
+    for xs in (slow_then_fast, even):
+        path = np.c_[xs, 700.0 - 60.0 * np.abs(np.sin(times * np.pi * 4 / 3))]
+        segment = Segment("walk", 0.0, 3.0, 650.0, 1250.0, path=path, path_times=times)
+        animation = animate(cat, [segment])
+        middles.append(_body_centre(animation)[len(animation.frames) // 2, 0])
+        assert _body_centre(animation)[-1, 0] == pytest.approx(1250.0, abs=2.0)
+    assert middles[0] < middles[1] - 40.0
