@@ -31,7 +31,8 @@ reader's reading of the wildcard). A leading ``+`` sign is accepted too,
 as older drafts wrote it.
 
 Times: with a ``T`` channel, seconds from its values (plus the trace's
-``timeOffset``); without one, a nominal 200 Hz, continuing from stroke to
+``timeOffset``; units ``s``, ``ms``, ``us``, ``ns``, anything else read as
+ms); without one, a nominal 200 Hz, continuing from stroke to
 stroke. Pressure: ``F`` scaled to 0..1 by the channel's declared ``min`` /
 ``max``, else by the largest force in the file when any exceeds 1; 1 when
 the file has no ``F``. ``<trace type="penUp">`` (hover) is skipped;
@@ -139,7 +140,6 @@ def decode_trace(text: str, channel_count: int, regular_count: int | None = None
     row: list[float] = []
     pending_order: int | None = None
     position = 0
-    length = len(text)
 
     def close_point() -> None:
         if pending_order is not None:
@@ -155,13 +155,9 @@ def decode_trace(text: str, channel_count: int, regular_count: int | None = None
         rows.append(row.copy())
         row.clear()
 
-    while position < length:
-        match = _TOKEN.match(text, position)
-        if match is None:
-            rest = text[position:].strip()
-            if not rest:
-                break
-            raise _TraceSyntaxError(f"unexpected {rest[:12]!r}")
+    for match in _TOKEN.finditer(text):
+        if match.start() != position:
+            break  # something no token matches lies between the two
         position = match.end()
         kind = match.lastgroup
         token = match.group(kind) if kind else ""
@@ -191,11 +187,11 @@ def decode_trace(text: str, channel_count: int, regular_count: int | None = None
         if kind == "boolean":
             value = 1.0 if token == "T" else 0.0
         elif kind == "hex":
-            compact = token.replace(" ", "")
+            compact = "".join(token.split())
             negative = compact.startswith("-")
             value = float(int(compact.lstrip("-#"), 16)) * (-1.0 if negative else 1.0)
         else:
-            value = float(token.replace(" ", "").replace("\t", "").replace("\n", ""))
+            value = float("".join(token.split()))
         mode = modes[channel]
         if mode == _EXPLICIT or not known[channel]:
             # A difference with nothing before it counts from zero.
@@ -209,6 +205,9 @@ def decode_trace(text: str, channel_count: int, regular_count: int | None = None
         previous[channel] = current
         known[channel] = True
         row.append(current)
+    rest = text[position:].strip()
+    if rest:
+        raise _TraceSyntaxError(f"unexpected {rest[:12]!r}")
     close_point()
     if not rows:
         return np.empty((0, channel_count))
@@ -220,7 +219,10 @@ def _decode_plain(text: str, channel_count: int) -> np.ndarray | None:
     if _PLAIN.fullmatch(text) is None:
         return None
     # A sign glued to the previous value ("3-5") needs a separator first.
-    spaced = re.sub(r"(?<=[\d.])([-+])", r" \1", text)
+    if "e" in text or "E" in text:
+        spaced = re.sub(r"(?<=[\d.])([-+])", r" \1", text)
+    else:  # no exponents: every sign may take a space before it
+        spaced = text.replace("-", " -").replace("+", " +")
     points = [p for p in spaced.split(",") if p.strip()]
     try:
         values = [p.split() for p in points]
@@ -384,6 +386,8 @@ def read_inkml(source: str | Path | bytes) -> list[Stroke]:
         raise UnusableInput(
             f"{name}: broken XML at line {line}, column {column + 1}: {reason}"
         ) from None
+    except (LookupError, ValueError) as error:  # e.g. an unknown declared encoding
+        raise UnusableInput(f"{name}: cannot read the XML ({error})") from None
     if _local(root.tag) != "ink":
         raise UnusableInput(f"{name}: not an InkML document (the root element is not <ink>)")
     document = _Document(root, name)
@@ -409,10 +413,19 @@ def read_inkml(source: str | Path | bytes) -> list[Stroke]:
     return _settle(raw)
 
 
+#: Deepest ``<traceGroup>`` nesting read (far beyond any drawing program's).
+MAX_GROUP_DEPTH = 64
+
+
 def _traces(
-    document: _Document, parent: ElementTree.Element, inherited: tuple[Channel, ...]
+    document: _Document,
+    parent: ElementTree.Element,
+    inherited: tuple[Channel, ...],
+    depth: int = 0,
 ) -> Iterator[tuple[ElementTree.Element, tuple[Channel, ...]]]:
     """Every drawable trace under ``parent`` in document order, with its trace format."""
+    if depth > MAX_GROUP_DEPTH:
+        raise UnusableInput(f"{document.name}: trace groups nest deeper than {MAX_GROUP_DEPTH}")
     current = inherited
     for child in parent:
         kind = _local(child.tag)
@@ -420,7 +433,7 @@ def _traces(
             yield child, document.context_format(child.get("contextRef"), current)
         elif kind == "traceGroup":
             group = document.context_format(child.get("contextRef"), current)
-            yield from _traces(document, child, group)
+            yield from _traces(document, child, group, depth + 1)
         elif kind == "context" and _local(parent.tag) == "ink":
             # A context in the stream becomes the current one for what follows.
             current = document.format_of(child, current)
@@ -456,11 +469,9 @@ def _decode_element(
     times: np.ndarray | None = None
     if "T" in names:
         channel = channels[names.index("T")]
-        scale = _TIME_UNITS.get((channel.units or "ms").strip())
-        if scale is None:
-            raise UnusableInput(
-                f"{document.name}: time channel units {channel.units!r} (not s or ms)"
-            )
+        # Device-specific units ("dev", as Microsoft Office writes) are read as
+        # the default, milliseconds, rather than refusing an otherwise good file.
+        scale = _TIME_UNITS.get((channel.units or "ms").strip(), 1e-3)
         offset = _float_attribute(trace, "timeOffset") or 0.0
         times = (values[:, names.index("T")] + offset) * scale
         if np.isinf(times).any():
@@ -543,21 +554,30 @@ def _number(value: int, decimals: int) -> str:
     return f"{sign}{whole}.{digits}" if digits else f"{sign}{whole}"
 
 
+def _numbers(values: np.ndarray, decimals: int) -> list[str]:
+    """:func:`_number` over an integer array (the same text, a little faster)."""
+    if decimals == 0:
+        return [str(v) for v in values.tolist()]
+    pattern = f"%.{decimals}f"
+    # Exact to the digit: |value| stays far below 2**53 / 10**decimals here.
+    return [(pattern % v).rstrip("0").rstrip(".") for v in (values / 10**decimals).tolist()]
+
+
 def _trace_text(columns: Sequence[tuple[np.ndarray, int]], encoding: str) -> str:
     """Trace text for channels given as (integer values ``(N,)``, decimals) pairs."""
     count = len(columns[0][0])
-    rendered = [[_number(int(v), d) for v in values] for values, d in columns]
+    rendered = [_numbers(values, d) for values, d in columns]
     if encoding == "explicit" or count < 2:
-        return ", ".join(" ".join(col[i] for col in rendered) for i in range(count))
-    differences = [[_number(int(v), d) for v in np.diff(values)] for values, d in columns]
+        return ", ".join(map(" ".join, zip(*rendered, strict=True)))
+    differences = [_numbers(np.diff(values), d) for values, d in columns]
     points = [" ".join(col[0] for col in rendered)]
     # The first differenced point carries the "'" marks; they stay in force after it.
     points.append("".join("'" + col[0] for col in differences))
-    for i in range(1, count - 1):
-        text = ""
-        for col in differences:
-            value = col[i]
-            text += value if not text or value.startswith("-") else " " + value
+    for values in zip(*(col[1:] for col in differences), strict=True):
+        # A minus sign separates values by itself: "3-5" rather than "3 -5".
+        text = values[0]
+        for value in values[1:]:
+            text += value if value[0] == "-" else " " + value
         points.append(text)
     return ",".join(points)
 

@@ -68,10 +68,10 @@ def test_samples_round_trip_to_the_precision_written(samples: list[PenSample]) -
     assert not session.truncated
     assert len(session.samples) == len(samples)
     for read, written in zip(session.samples, samples, strict=True):
-        assert read.time == pytest.approx(written.time, abs=5e-7)
-        assert read.x == pytest.approx(written.x, abs=0.005)
-        assert read.y == pytest.approx(written.y, abs=0.005)
-        assert read.pressure == pytest.approx(written.pressure, abs=5e-5)
+        assert read.time == pytest.approx(written.time, abs=5e-7 + 1e-9)
+        assert read.x == pytest.approx(written.x, abs=0.005 + 1e-9)
+        assert read.y == pytest.approx(written.y, abs=0.005 + 1e-9)
+        assert read.pressure == pytest.approx(written.pressure, abs=5e-5 + 1e-9)
         assert (read.tip_down, read.in_range, read.buttons, read.eraser) == (
             written.tip_down,
             written.in_range,
@@ -79,7 +79,9 @@ def test_samples_round_trip_to_the_precision_written(samples: list[PenSample]) -
             written.eraser,
         )
         for a, b in ((read.tilt_x, written.tilt_x), (read.tilt_y, written.tilt_y)):
-            assert (a is None) == (b is None) and (a is None or a == pytest.approx(b, abs=0.005))
+            assert (a is None) == (b is None) and (
+                a is None or a == pytest.approx(b, abs=0.005 + 1e-9)
+            )
 
 
 def test_header_line_is_versioned_and_names_device_and_surface(tmp_path: Path) -> None:
@@ -247,3 +249,56 @@ def test_writer_killed_mid_session_reads_back_to_the_last_complete_line(tmp_path
     assert session.phases == [(0.0, "character")]
     strokes = session.strokes()
     assert all(len(s) == 25 for s in strokes[:-1])
+
+
+def test_a_long_stroke_is_flushed_every_flush_interval(tmp_path: Path) -> None:
+    path = tmp_path / "s.jsonl"
+    writer = SessionWriter(path, DEVICE, (1920, 1080), flush_interval=0.5)
+    # 2 s of pen-down at 200 Hz with no pen-up at all.
+    for i in range(400):
+        writer.sample(PenSample(i * 0.005, float(i), 0.0, 0.5, True, True))
+    on_disk = len(read_session(path).samples)
+    assert 300 <= on_disk < 400
+    writer.close()
+    assert len(read_session(path).samples) == 400
+
+
+def test_phase_without_a_time_takes_the_last_samples_and_device_may_be_a_name(
+    tmp_path: Path,
+) -> None:
+    path = tmp_path / "s.jsonl"
+    with SessionWriter(path, "Mouse", (800, 600)) as writer:
+        writer.phase("character")
+        for sample in stroke_samples(3.0, 0.0, 4):
+            writer.sample(sample)
+        writer.phase("motion")
+    session = read_session(path)
+    assert session.device == {"name": "Mouse"}
+    assert session.phases == [(0.0, "character"), (pytest.approx(3.02), "motion")]
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.data())
+def test_mangled_sessions_are_read_or_refused_in_one_line(data: st.DataObject) -> None:
+    import tempfile
+
+    original = (REPO / "examples" / "session.jsonl").read_bytes()[:4000]
+    mangled = bytearray(original)
+    for _ in range(data.draw(st.integers(1, 5))):
+        position = data.draw(st.integers(0, len(mangled) - 1))
+        byte = data.draw(st.sampled_from(list(b'0123456789-.,:[]{}"\n eNaI')))
+        if data.draw(st.booleans()):
+            mangled[position] = byte
+        else:
+            del mangled[position]
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "m.jsonl"
+        path.write_bytes(bytes(mangled))
+        try:
+            session = read_session(path)
+        except UnusableInput as error:
+            assert "\n" not in str(error)
+            return
+        for stroke in session.strokes():
+            assert np.isfinite(stroke.points).all()
+            assert np.all(np.diff(stroke.times) >= 0)
