@@ -323,16 +323,35 @@ def _crouch_needed(
     return worst
 
 
-def _lower_to_reach(context: SegmentContext, plan: MotionPlan) -> None:
-    """Lower the body in any frame where a foot goal would be out of its leg's reach."""
+#: Nearest a foot goal may come to its shoulder or hip, in leg lengths (how far a leg
+#: folds within its joint limits).
+FOLD = 0.6
+
+
+def _lower_to_reach(
+    context: SegmentContext, plan: MotionPlan, only: np.ndarray | None = None
+) -> None:
+    """Move the body up or down in any frame where a foot goal would be out of its leg's range.
+
+    Lowered where a goal is too far for the leg, raised where it is too close for
+    the leg to fold; when both cannot hold (a very long stride for short legs),
+    reaching wins. ``only`` ``(F, 4) bool`` limits this to some feet (planted ones).
+    """
     skeleton = context.skeleton
     angles, roots = posed_angles(skeleton, plan)
     nodes = skeleton.forward(roots, angles)
     lowest = np.full(len(plan.body), -math.inf)
+    highest = np.full(len(plan.body), math.inf)
     for k, leg in enumerate(LEG_NAMES):
         base = nodes[:, NODE_INDEX[LEG_CHAINS[leg][0]]]
-        reach = REACH * skeleton.leg_length(leg)
+        length = skeleton.leg_length(leg)
         horizontal = np.abs(plan.goals[:, k, 0] - base[:, 0])
-        vertical = np.sqrt(np.maximum(reach**2 - horizontal**2, 0.0))
-        lowest = np.maximum(lowest, plan.goals[:, k, 1] - vertical - (base[:, 1] - plan.body[:, 1]))
-    plan.body[:, 1] = np.maximum(plan.body[:, 1], lowest)
+        vertical = np.sqrt(np.maximum((REACH * length) ** 2 - horizontal**2, 0.0))
+        folded = np.sqrt(np.maximum((FOLD * length) ** 2 - horizontal**2, 0.0))
+        drop = base[:, 1] - plan.body[:, 1]
+        counts = np.ones(len(drop), dtype=bool) if only is None else only[:, k]
+        lowest = np.where(counts, np.maximum(lowest, plan.goals[:, k, 1] - vertical - drop), lowest)
+        highest = np.where(
+            counts, np.minimum(highest, plan.goals[:, k, 1] - folded - drop), highest
+        )
+    plan.body[:, 1] = np.maximum(np.minimum(plan.body[:, 1], highest), lowest)

@@ -215,7 +215,7 @@ def test_higher_jump_crouches_deeper_and_takes_off_steeper() -> None:
         joints = np.array([p.joints for p in animation.frames])
         body = joints[:, JOINT_INDEX["spine_3"]] - joints[:, JOINT_INDEX["root"]]
         pitches.append(np.arctan2(-body[:, 1], body[:, 0]).max())
-    assert crouches[0] + 5.0 < crouches[1] < crouches[2]
+    assert crouches[0] + 5.0 < crouches[1] <= crouches[2]  # as deep as the legs allow
     assert climbs[0] < climbs[1] < climbs[2]
     assert pitches[0] < pitches[1] <= pitches[2]
 

@@ -23,8 +23,12 @@ from kiosk.animation.keyframes import KeyFrames
 from kiosk.animation.plan import MotionPlan, SegmentContext, controller, smoothstep
 from kiosk.sketch.model import LEG_NAMES
 
-#: Fraction of the fore-to-hind foot distance by which the hind feet land closer to the front.
-GATHER = 0.6
+#: Fraction of the fore-to-hind foot distance by which the hind feet land closer to the
+#: front feet than they stand (at most ``GATHER_REACH`` leg lengths: short legs gather less).
+GATHER = 0.4
+GATHER_REACH = 0.7
+#: Deepest crouch and landing dip, in leg heights.
+DEEPEST = 0.3
 
 
 @controller("jump")
@@ -43,15 +47,18 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
     body_length = skeleton.body_length
 
     t_crouch = 0.2 * duration
-    t_fore_off = 0.26 * duration
+    t_fore_off = 0.23 * duration
     t_takeoff = 0.3 * duration
     t_fore_land = 0.62 * duration
     t_rear_land = 0.7 * duration
     t_step = 0.78 * duration
     t_stepped = 0.93 * duration
 
-    crouch = float(np.clip(0.06 * height + 0.22 * apex_height, 0.06 * height, 0.3 * height))
-    absorb = float(np.clip(0.06 * height + 0.1 * apex_height, 0.06 * height, 0.22 * height))
+    legs = min(skeleton.leg_height(leg) for leg in LEG_NAMES)
+    reach = min(skeleton.leg_length(leg) for leg in LEG_NAMES)
+    deepest = DEEPEST * legs
+    crouch = float(np.clip(0.06 * height + 0.22 * apex_height, 0.2 * deepest, deepest))
+    absorb = float(np.clip(0.06 * height + 0.1 * apex_height, 0.2 * deepest, 0.75 * deepest))
     takeoff_x = 0.04 * body_length
     landing_x = max(distance, takeoff_x)
     if context.apex is not None and landing_x - takeoff_x > 1e-6:
@@ -64,8 +71,9 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
         )
     else:
         apex_x = (takeoff_x + landing_x) / 2.0
-    gathered_x = landing_x + (1.0 - GATHER) * body_length / 2.0
-    final_x = landing_x + (1.0 - GATHER) * body_length
+    gather = min(GATHER * body_length, GATHER_REACH * reach)
+    gathered_x = landing_x + gather / 2.0
+    final_x = landing_x + gather
 
     # Flight: constant horizontal speed, two half-parabolas in time meeting at the apex.
     rise_fraction = (apex_x - takeoff_x) / max(landing_x - takeoff_x, 1e-6)
@@ -84,6 +92,8 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
         [
             (0.0, [0.0, rest_y, 0.0, 0.0]),
             (t_crouch, [0.0, rest_y + crouch, 0.0, 0.06]),
+            # The body tilts up only once the forelegs are off the ground.
+            (t_fore_off + 0.01 * duration, [0.0, rest_y + crouch, 0.0, 0.06]),
             (t_takeoff, [takeoff_x, takeoff_y, takeoff_pitch, -0.08]),
         ]
     )
@@ -126,7 +136,8 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
         "fore_near": landing_x + context.foot_offset("fore_near"),
         "fore_far": landing_x + context.foot_offset("fore_far") - 0.04 * body_length,
     }
-    # Both hind feet land where they will stand when the animal has finished the jump.
+    # Both hind feet land where they will stand when the animal has finished the jump:
+    # ``gather`` closer to the front feet than standing.
     rear_land = {leg: final_x + context.foot_offset(leg) for leg in ("rear_near", "rear_far")}
     # The far feet leave a moment before the near ones (so no planted foot is dragged into
     # the flight) and land a moment after.
@@ -196,7 +207,7 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
 
     grounded = ~flying
     lowered = plan.body[:, 1].copy()
-    _lower_to_reach(context, plan)
+    _lower_to_reach(context, plan, only=plan.contacts)
     plan.body[flying, 1] = lowered[flying]
     plan.body[grounded, 1] = plan.body[grounded, 1]
 
