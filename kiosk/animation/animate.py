@@ -267,7 +267,11 @@ def _solve_legs(
             rest_reach[1], rest_reach[0]
         )
         fold = 0.8 if base_name.startswith("fore") else 0.0
-        heel = rest_absolute[chain_i[2]] + 0.5 * wrap_angle(tilt) + fold * plan.toes_flex[rows, k]
+        heel = (
+            rest_absolute[chain_i[2]]
+            + np.clip(0.5 * wrap_angle(tilt), -0.5, 0.5)
+            + fold * plan.toes_flex[rows, k]
+        )
         wrist = goal - heel_len * np.c_[np.cos(heel), np.sin(heel)]
         to_wrist = wrist - base
         reach = np.clip(

@@ -316,10 +316,16 @@ def _crouch_needed(
     for k, leg in enumerate(LEG_NAMES):
         base = context.base_offset(leg)
         reach = REACH * skeleton.leg_length(leg) * 0.97
-        horizontal = np.abs(plan.goals[:, k, 0] - (body_x + base[0]))
+        # Only planted feet ask the body down: a swinging foot may stretch toward its goal.
+        planted = plan.contacts[:, k]
+        horizontal = np.abs(plan.goals[planted, k, 0] - (body_x[planted] + base[0]))
         vertical = np.sqrt(np.maximum(reach**2 - horizontal**2, 0.0))
         rest_vertical = context.toe_y(leg) - (skeleton.body_centre[1] + base[1])
         worst = max(worst, float(np.max(rest_vertical - vertical, initial=0.0)))
+    # Never so low that a leg cannot fold under the body.
+    for leg in LEG_NAMES:
+        rest_vertical = context.toe_y(leg) - (skeleton.body_centre[1] + context.base_offset(leg)[1])
+        worst = min(worst, max(0.0, rest_vertical - FOLD * skeleton.leg_length(leg)))
     return worst
 
 
@@ -333,9 +339,11 @@ def _lower_to_reach(
 ) -> None:
     """Move the body up or down in any frame where a foot goal would be out of its leg's range.
 
-    Lowered where a goal is too far for the leg, raised where it is too close for
-    the leg to fold; when both cannot hold (a very long stride for short legs),
-    reaching wins. ``only`` ``(F, 4) bool`` limits this to some feet (planted ones).
+    Lowered where a planted foot is too far for its leg (a swinging foot that
+    cannot quite reach its goal just stretches toward it), raised where any
+    foot is too close for its leg to fold; when both cannot hold (a very long
+    stride for short legs), reaching wins. ``only`` ``(F, 4) bool`` are the feet
+    that count (default: the planted ones for reaching, all for folding).
     """
     skeleton = context.skeleton
     angles, roots = posed_angles(skeleton, plan)
@@ -349,9 +357,12 @@ def _lower_to_reach(
         vertical = np.sqrt(np.maximum((REACH * length) ** 2 - horizontal**2, 0.0))
         folded = np.sqrt(np.maximum((FOLD * length) ** 2 - horizontal**2, 0.0))
         drop = base[:, 1] - plan.body[:, 1]
-        counts = np.ones(len(drop), dtype=bool) if only is None else only[:, k]
-        lowest = np.where(counts, np.maximum(lowest, plan.goals[:, k, 1] - vertical - drop), lowest)
+        reaching = plan.contacts[:, k] if only is None else only[:, k]
+        folding = np.ones(len(drop), dtype=bool) if only is None else only[:, k]
+        lowest = np.where(
+            reaching, np.maximum(lowest, plan.goals[:, k, 1] - vertical - drop), lowest
+        )
         highest = np.where(
-            counts, np.minimum(highest, plan.goals[:, k, 1] - folded - drop), highest
+            folding, np.minimum(highest, plan.goals[:, k, 1] - folded - drop), highest
         )
     plan.body[:, 1] = np.maximum(np.minimum(plan.body[:, 1], highest), lowest)
