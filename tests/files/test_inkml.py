@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 from drivers.raw import AxisRanges, RawPenFrame, Recording
 from kiosk.errors import UnusableInput
 from kiosk.files.inkml import (
+    _decode_tokens,
     decode_trace,
     pen_down_runs,
     read_inkml,
@@ -122,6 +123,25 @@ def encoded_traces(draw: st.DrawFn) -> tuple[str, np.ndarray]:
 def test_any_mix_of_encodings_decodes_to_the_values(trace: tuple[str, np.ndarray]) -> None:
     text, values = trace
     np.testing.assert_array_equal(decode_trace(text, values.shape[1]), values)
+    # The numpy decoder of marked numbers and the general one agree.
+    np.testing.assert_array_equal(_decode_tokens(text, values.shape[1], None), values)
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        " " * 100_000 + "x",
+        "1" * 50_000 + "?x",
+        " -" * 50_000,
+        "1e" * 50_000,
+        "'" * 50_000 + "1",
+        "1 2," * 20_000 + "x",
+    ],
+)
+def test_long_hostile_trace_text_is_refused(text: str) -> None:
+    # Each would take hours with a backtracking tokenizer.
+    with pytest.raises(ValueError):
+        decode_trace(text, 2)
 
 
 # ---------------------------------------------------------------- documents
@@ -372,8 +392,8 @@ def test_device_recording_is_written_in_device_units_with_ranges(encoding: str) 
     buffer = io.BytesIO()
     write_device_inkml(recording, buffer, encoding=encoding)  # type: ignore[arg-type]
     text = buffer.getvalue().decode()
-    assert 'name="X" type="integer" min="0" max="15200"' in text
-    assert 'name="Y" type="integer" min="0" max="9500"' in text
+    assert 'name="X" type="integer" units="dev" min="0" max="15200"' in text
+    assert 'name="Y" type="integer" units="dev" min="0" max="9500"' in text
     assert "Test Tablet &lt;pen&gt;" in text and "056a:0314" in text
     strokes = read_inkml(buffer.getvalue())
     runs = pen_down_runs(recording)
@@ -469,3 +489,18 @@ def test_a_document_in_the_style_microsoft_office_writes() -> None:
     np.testing.assert_array_equal(stroke.points, [[1000, 2000], [1010, 1995], [1020, 1990]])
     np.testing.assert_allclose(stroke.times, [0.02, 0.028, 0.036])
     np.testing.assert_allclose(stroke.pressure, [0.5, 0.5, 0.5], atol=1e-4)
+
+
+def test_device_units_are_mapped_onto_a_surface_when_asked() -> None:
+    buffer = io.BytesIO()
+    write_device_inkml(make_recording(), buffer)
+    raw = read_inkml(buffer.getvalue())
+    mapped = read_inkml(buffer.getvalue(), surface=(1920, 1080))
+    # 152 x 95 mm on 1920 x 1080: height-bound, 1728 px wide, 96 px margins.
+    for before, after in zip(raw, mapped, strict=True):
+        np.testing.assert_allclose(after.points[:, 0], 96 + before.points[:, 0] / 15200 * 1728)
+        np.testing.assert_allclose(after.points[:, 1], before.points[:, 1] / 9500 * 1080)
+        np.testing.assert_array_equal(after.times, before.times)
+    # Coordinates not in device units stay as written.
+    (plain,) = read_inkml(ink("<trace>5000 7000</trace>"), surface=(1920, 1080))
+    np.testing.assert_array_equal(plain.points, [[5000, 7000]])
