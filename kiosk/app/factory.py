@@ -18,9 +18,29 @@ from kiosk.app.application import Application
 from kiosk.app.drawing_app import DrawingApp
 from kiosk.config import KioskConfig
 
-__all__ = ["make_application"]
+__all__ = ["CORE_MODULES", "make_application", "preload_core"]
 
 log = logging.getLogger(__name__)
+
+
+#: The pure core the kiosk's screens call into. Importing them (and scipy with them)
+#: takes seconds on a slow machine; done lazily it would stall the first doodle.
+CORE_MODULES = ("kiosk.sketch.recognize", "kiosk.doodle.interpret", "kiosk.animation")
+
+
+def preload_core() -> list[str]:
+    """Import :data:`CORE_MODULES` now, before the loop runs; the names that imported."""
+    loaded = []
+    for name in CORE_MODULES:
+        try:
+            importlib.import_module(name)
+        except ImportError as error:
+            log.info("%s is not available: %s", name, error)
+        except Exception:  # a half-built module must not stop the kiosk starting
+            log.warning("importing %s failed", name, exc_info=True)
+        else:
+            loaded.append(name)
+    return loaded
 
 
 def make_application(
@@ -33,13 +53,18 @@ def make_application(
     session_dir: Path | None = None,
     finish_after_play: bool = False,
     source: str = "",
+    use_gallery: bool = True,
     prefer_simple: bool = False,
 ) -> Application:
     """The kiosk application for ``config`` on a ``surface_size`` surface, at simulated ``now``.
 
     ``finish_after_play`` makes the application report ``finished`` once an
     animation has played through (replays); ``source`` names the pen device;
+    ``use_gallery`` False keeps nothing and shows no earlier visitors' work
+    (replays: their frames must not depend on what earlier runs left behind);
     ``prefer_simple`` forces the :class:`DrawingApp` (tests, benchmarks).
+    The kiosk's pure core is imported first (:func:`preload_core`), so no
+    first-use import stalls the loop later.
     """
     if not prefer_simple:
         try:
@@ -49,6 +74,7 @@ def make_application(
                 raise
             log.info("the kiosk screens are not part of this build; running the drawing canvas")
         else:
+            preload_core()
             options: dict[str, Any] = {
                 "now": now,
                 "notifier": notifier,
@@ -56,6 +82,7 @@ def make_application(
                 "session_dir": session_dir,
                 "finish_after_play": finish_after_play,
                 "source": source,
+                "use_gallery": use_gallery,
             }
             accepted = inspect.signature(visit.KioskApp).parameters
             kiosk_app: Application = visit.KioskApp(
