@@ -138,6 +138,10 @@ def _plan_cycles(context: SegmentContext, gait: Gait, cycles: int) -> MotionPlan
     # progress, place the footholds under it, move the body to their smoothed
     # centroid and place them again. Footholds a doodle names stay where it says.
     body_grid = distance * ease(grid, duration, min(period, duration / 3.0))
+    drawn = _drawn_progress(context, grid)
+    if drawn is not None:
+        # Half the pace of the pen: where the visitor slowed down, so does the animal.
+        body_grid = 0.5 * body_grid + 0.5 * drawn
     footholds = np.empty((legs, cycles + 1))
     for round_ in range(4):
         if round_ == 1:
@@ -239,6 +243,24 @@ def _anchors(
     return out
 
 
+def _drawn_progress(context: SegmentContext, grid: np.ndarray) -> np.ndarray | None:
+    """How far along the doodle's path the pen was at the ``grid`` times, scaled to the distance.
+
+    ``None`` when the segment carries no usable path.
+    """
+    path, times = context.path, context.path_times
+    if len(path) < 3 or len(times) != len(path) or context.distance <= 0.0:
+        return None
+    span = float(times[-1] - times[0])
+    if span <= 1e-6:
+        return None
+    along = np.maximum.accumulate(np.clip(path[:, 0] - path[0, 0], 0.0, None))
+    if along[-1] <= 1e-6:
+        return None
+    moment = (times - times[0]) / span * context.duration
+    return context.distance * np.interp(grid, moment, along / along[-1])
+
+
 def _foot_x(
     grid: np.ndarray, starts: np.ndarray, ends: np.ndarray, holds: np.ndarray
 ) -> np.ndarray:
@@ -294,23 +316,53 @@ def _crouch_needed(
     for k, leg in enumerate(LEG_NAMES):
         base = context.base_offset(leg)
         reach = REACH * skeleton.leg_length(leg) * 0.97
-        horizontal = np.abs(plan.goals[:, k, 0] - (body_x + base[0]))
+        # Only planted feet ask the body down: a swinging foot may stretch toward its goal.
+        planted = plan.contacts[:, k]
+        horizontal = np.abs(plan.goals[planted, k, 0] - (body_x[planted] + base[0]))
         vertical = np.sqrt(np.maximum(reach**2 - horizontal**2, 0.0))
         rest_vertical = context.toe_y(leg) - (skeleton.body_centre[1] + base[1])
         worst = max(worst, float(np.max(rest_vertical - vertical, initial=0.0)))
+    # Never so low that a leg cannot fold under the body.
+    for leg in LEG_NAMES:
+        rest_vertical = context.toe_y(leg) - (skeleton.body_centre[1] + context.base_offset(leg)[1])
+        worst = min(worst, max(0.0, rest_vertical - FOLD * skeleton.leg_length(leg)))
     return worst
 
 
-def _lower_to_reach(context: SegmentContext, plan: MotionPlan) -> None:
-    """Lower the body in any frame where a foot goal would be out of its leg's reach."""
+#: Nearest a foot goal may come to its shoulder or hip, in leg lengths (how far a leg
+#: folds within its joint limits).
+FOLD = 0.6
+
+
+def _lower_to_reach(
+    context: SegmentContext, plan: MotionPlan, only: np.ndarray | None = None
+) -> None:
+    """Move the body up or down in any frame where a foot goal would be out of its leg's range.
+
+    Lowered where a planted foot is too far for its leg (a swinging foot that
+    cannot quite reach its goal just stretches toward it), raised where any
+    foot is too close for its leg to fold; when both cannot hold (a very long
+    stride for short legs), reaching wins. ``only`` ``(F, 4) bool`` are the feet
+    that count (default: the planted ones for reaching, all for folding).
+    """
     skeleton = context.skeleton
     angles, roots = posed_angles(skeleton, plan)
     nodes = skeleton.forward(roots, angles)
     lowest = np.full(len(plan.body), -math.inf)
+    highest = np.full(len(plan.body), math.inf)
     for k, leg in enumerate(LEG_NAMES):
         base = nodes[:, NODE_INDEX[LEG_CHAINS[leg][0]]]
-        reach = REACH * skeleton.leg_length(leg)
+        length = skeleton.leg_length(leg)
         horizontal = np.abs(plan.goals[:, k, 0] - base[:, 0])
-        vertical = np.sqrt(np.maximum(reach**2 - horizontal**2, 0.0))
-        lowest = np.maximum(lowest, plan.goals[:, k, 1] - vertical - (base[:, 1] - plan.body[:, 1]))
-    plan.body[:, 1] = np.maximum(plan.body[:, 1], lowest)
+        vertical = np.sqrt(np.maximum((REACH * length) ** 2 - horizontal**2, 0.0))
+        folded = np.sqrt(np.maximum((FOLD * length) ** 2 - horizontal**2, 0.0))
+        drop = base[:, 1] - plan.body[:, 1]
+        reaching = plan.contacts[:, k] if only is None else only[:, k]
+        folding = np.ones(len(drop), dtype=bool) if only is None else only[:, k]
+        lowest = np.where(
+            reaching, np.maximum(lowest, plan.goals[:, k, 1] - vertical - drop), lowest
+        )
+        highest = np.where(
+            folding, np.minimum(highest, plan.goals[:, k, 1] - folded - drop), highest
+        )
+    plan.body[:, 1] = np.maximum(np.minimum(plan.body[:, 1], highest), lowest)
