@@ -12,6 +12,9 @@ Prints, against the targets of issue 3:
 - the median time to recognise twelve strokes of 300 samples (<= 5 ms on one
   core), wall clock and CPU, with the ratio to a baseline measured in the same
   process: the principal axes alone (:func:`kiosk.sketch.geometry.link_geometries`);
+- the live labels of :func:`kiosk.sketch.progress.describe_progress` over
+  every unfinished prefix of shuffled drawings: how many strokes are named,
+  and how many of those named wrong (a wrong name misleads the visitor);
 - the time of :func:`kiosk.sketch.progress.describe_progress` at a pen-up.
 
 Run: ``.venv/bin/python benchmarks/sketch_recognize.py [--drawings N]``. The
@@ -150,6 +153,23 @@ def score_hand_drawn(count: int, seed: int) -> tuple[float, list[float], dict[st
     return right / count, errors, failures
 
 
+def live_labels(count: int, seed: int) -> tuple[int, int, int]:
+    """Strokes shown, named, and named wrong while drawing (prefixes of 1 to 11 strokes)."""
+    rng = np.random.default_rng(seed)
+    shown = named = wrong = 0
+    for _ in range(count):
+        drawing = all_proportions_and_styles(rng)
+        truth: dict[int, str] = {index: part for part, index in drawing.parts.items()}
+        for prefix in range(1, 12):
+            labels = describe_progress(drawing.strokes[:prefix]).labels
+            for index, label in enumerate(labels):
+                shown += 1
+                if label is not None:
+                    named += 1
+                    wrong += label != truth.get(index)
+    return shown, named, wrong
+
+
 def median_time(
     function: Callable[[], object], repeats: int, rounds: int = 3
 ) -> tuple[float, float]:
@@ -225,6 +245,12 @@ def main() -> None:
             f"   target <= 5 %  {'ok' if hand_error <= 5 else 'BELOW TARGET'}"
             f"   (90th percentile {hand_p90:.2f} %)"
         )
+
+    shown, named, wrong = live_labels(max(10, args.drawings // 5), 6)
+    print(
+        f"  live labels while drawing: named {100 * named / shown:5.1f} % of strokes,"
+        f" wrong {100 * wrong / max(named, 1):4.1f} % of those named"
+    )
 
     rng = np.random.default_rng(4)
     drawing = make_drawing(rng, styles=("line", "ellipse"))
