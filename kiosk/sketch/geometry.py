@@ -306,7 +306,9 @@ def contact_table(links: Sequence[LinkGeometry]) -> Contacts:
     lengths = np.array([link.length for link in links])
     slack = 0.04 * np.minimum(lengths[:, None], lengths[None, :]) + 1e-6
     near = distance <= (gap + slack)[:, None, :]  # (L, M, L)
-    sums = np.matmul(near.transpose(0, 2, 1).astype(np.float64), samples)  # (L, L, 2)
+    # einsum, not matmul: a batched matmul goes to multithreaded BLAS, whose threads cost
+    # far more than this small product when the machine is busy (2x the wall clock).
+    sums = np.einsum("amb,amd->abd", near.astype(np.float64), samples)  # (L, L, 2)
     counts = near.sum(axis=1).astype(np.float64)
     total = counts + counts.T
     meeting = (sums + sums.transpose(1, 0, 2)) / np.maximum(total, 1.0)[:, :, None]
