@@ -63,6 +63,9 @@ _KEEP_TAILS = 6
 #: Cost of leaving out a link-sized stroke as an annotation.
 _LEFTOVER_WEIGHT = 1.2
 
+#: Cost of toes running straight back from the heel (a ground line taken for toes).
+_TOES_BACKWARD_WEIGHT = 1.5
+
 #: Two links may be this many times the longer one's length times ``gap_tolerance`` apart...
 _GAP_LINK_MULTIPLE = 4.5
 #: ...but never less than this fraction of the torso times ``gap_tolerance``: at the scale of
@@ -211,6 +214,9 @@ class _TorsoReading:
         )
         self.leftover = {i: float(costs[i]) for i in candidates}
         self.torso_inside = drawing.contacts.inside[:, torso].tolist()
+        self._toes_direction: dict[tuple[int, int], float] = {}
+        # The direction along the torso in which its axis positions grow.
+        self.forward = np.array([1.0, 0.0]) if drawing.round[torso] else body.axis
         if drawing.round[torso]:
             self.downward = np.array([0.0, 1.0])
         else:
@@ -301,6 +307,21 @@ class _TorsoReading:
             found.append((cost, (tail,)))
         return self._keep(found, _KEEP_TAILS)
 
+    def toes_backward(self, leg: Chain, side: float) -> float:
+        """0 when the toes run forward from the heel, up to 1 when they run straight back."""
+        key = (leg[2], leg[3])
+        if key not in self._toes_direction:
+            links = self.drawing.links
+            toes = links[leg[3]]
+            meeting = self.drawing.contacts.meeting[leg[2], leg[3]]
+            if toes.roundness >= self.drawing.settings.round_ratio or toes.degenerate:
+                self._toes_direction[key] = 0.0
+            else:
+                run = toes.furthest_end(meeting) - meeting
+                norm = float(np.linalg.norm(run))
+                self._toes_direction[key] = float(run @ self.forward) / norm if norm else 0.0
+        return max(0.0, -side * self._toes_direction[key])
+
     def _rearmost_tail(
         self, tails: list[tuple[float, Chain]], chosen: int, used: set[int], neck_along: float
     ) -> int:
@@ -357,6 +378,10 @@ class _TorsoReading:
                     continue
                 # The front is the end the neck leaves from; the fore leg hangs nearer it.
                 side = 1.0 if position[neck] >= 0 else -1.0
+                # Toes point forward: a "toe" running back from its heel is a ground line.
+                toes_cost = _TOES_BACKWARD_WEIGHT * (
+                    self.toes_backward(leg_a, side) + self.toes_backward(leg_b, side)
+                )
                 along_a, along_b = side * position[leg_a[0]], side * position[leg_b[0]]
                 fore, rear = (leg_a, leg_b) if along_a >= along_b else (leg_b, leg_a)
                 along_fore, along_rear = max(along_a, along_b), min(along_a, along_b)
@@ -375,7 +400,15 @@ class _TorsoReading:
                         + max(0.0, along_fore - side * position[neck] - 0.15)
                     )
                     total = (
-                        base + cost_a + cost_b + crossed + cost_h + cost_t + head_cost + 3.0 * order
+                        base
+                        + cost_a
+                        + cost_b
+                        + crossed
+                        + cost_h
+                        + cost_t
+                        + head_cost
+                        + toes_cost
+                        + 3.0 * order
                     )
                     progress.complete = True
                     if best is None or total < best[0] - 1e-12:

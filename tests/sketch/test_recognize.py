@@ -425,3 +425,18 @@ def test_tiny_legs_with_gaps_wider_than_their_links_are_read(preset: str) -> Non
             continue
         right += character.parts == drawing.parts
     assert right >= 17
+
+
+def test_a_short_line_on_the_ground_behind_the_front_foot_is_not_its_toes() -> None:
+    """Toes point forward from the heel; a line running back from it is drawn on the ground."""
+    for preset, seed in (("cat", 1), ("horse", 1), ("horse", 3)):
+        rng = np.random.default_rng(seed)
+        drawing = make_drawing(rng, random_proportions(rng, preset))
+        points = np.concatenate([s.points for s in drawing.strokes])
+        middle = (points[:, 0].min() + points[:, 0].max()) / 2
+        half = 0.15 * (points[:, 0].max() - points[:, 0].min())
+        x = np.linspace(middle - half, middle + half, 80)
+        ground = Stroke.from_points(np.c_[x, np.full(80, points[:, 1].max())])
+        character = recognize([*drawing.strokes, ground])
+        fore = {p: i for p, i in character.parts.items() if p.startswith("fore_")}
+        assert fore == {p: i for p, i in drawing.parts.items() if p.startswith("fore_")}
