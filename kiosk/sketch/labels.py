@@ -670,7 +670,9 @@ def partial_labels(
         labels[neck_head[0]], labels[neck_head[1]] = "neck", "head"
         used.update(neck_head)
     for i in ends:
-        if i in used:
+        if i in used or neck_head is None:
+            # Until the neck and head are drawn, a stroke at an end of the body may be
+            # either; the legs are named for an animal facing right, as the kiosk asks.
             continue
         if front * along[i] < 0 and "tail" not in labels and joined(torso, i):
             labels[i] = "tail"
@@ -696,12 +698,22 @@ def partial_labels(
             used.add(below[0])
         for segment, stroke in zip(_LEG_SEGMENTS, chain, strict=False):
             labels[stroke] = f"{prefix}_{segment}"
-    # Unplaced strokes lying inside the head or body are annotations.
+    return _annotations_inside(labels, links, contacts, candidates, settings)
+
+
+def _annotations_inside(
+    labels: list[str | None],
+    links: Sequence[LinkGeometry],
+    contacts: Contacts,
+    candidates: Sequence[int],
+    settings: RecognitionSettings,
+) -> list[str | None]:
+    """``labels`` with the unplaced strokes lying inside the head or body as annotations."""
+    holders = [j for j, label in enumerate(labels) if label in ("torso", "head")]
     for i in candidates:
-        if labels[i] is None:
-            holders = [j for j, label in enumerate(labels) if label in ("torso", "head")]
-            if any(contacts.inside[i, j] >= settings.annotation_inside for j in holders):
-                labels[i] = ANNOTATION
+        inside = any(contacts.inside[i, j] >= settings.annotation_inside for j in holders)
+        if labels[i] is None and inside:
+            labels[i] = ANNOTATION
     return labels
 
 

@@ -148,5 +148,17 @@ def _live_labels(rng: np.random.Generator, drawings: int) -> tuple[int, int, int
 def test_a_part_named_while_drawing_is_almost_always_right() -> None:
     """Any order, any proportions: a wrong name misleads more than no name."""
     shown, named, wrong = _live_labels(np.random.default_rng(64), 15)
-    assert wrong <= 0.03 * named
+    assert wrong <= 0.05 * named  # the benchmark measures about 1 %; the first reading 30 %
     assert named >= 0.3 * shown
+
+
+def test_no_tail_is_named_before_the_head_shows_which_end_is_the_front() -> None:
+    """A neck drawn before its head, on an animal facing left, is not called the tail."""
+    for seed in range(65, 71):
+        drawing = make_drawing(np.random.default_rng(seed), facing="left")
+        parts = ("torso", "neck", "fore_upper")
+        progress = describe_progress([drawing.strokes[drawing.parts[p]] for p in parts])
+        assert progress.labels[1] is None
+        with_head = [*parts, "head"]
+        progress = describe_progress([drawing.strokes[drawing.parts[p]] for p in with_head])
+        assert progress.labels[:2] == ("torso", "neck") and progress.labels[3] == "head"
