@@ -153,15 +153,18 @@ def score_hand_drawn(count: int, seed: int) -> tuple[float, list[float], dict[st
     return right / count, errors, failures
 
 
-def live_labels(count: int, seed: int) -> tuple[int, int, int]:
+def live_labels(count: int, seed: int, mirrored: bool = False) -> tuple[int, int, int]:
     """Strokes shown, named, and named wrong while drawing (prefixes of 1 to 11 strokes)."""
     rng = np.random.default_rng(seed)
     shown = named = wrong = 0
     for _ in range(count):
         drawing = all_proportions_and_styles(rng)
+        strokes = drawing.strokes
+        if mirrored:  # facing left
+            strokes = [Stroke(s.points * (-1.0, 1.0), s.times, s.pressure) for s in strokes]
         truth: dict[int, str] = {index: part for part, index in drawing.parts.items()}
         for prefix in range(1, 12):
-            labels = describe_progress(drawing.strokes[:prefix]).labels
+            labels = describe_progress(strokes[:prefix]).labels
             for index, label in enumerate(labels):
                 shown += 1
                 if label is not None:
@@ -246,11 +249,12 @@ def main() -> None:
             f"   (90th percentile {hand_p90:.2f} %)"
         )
 
-    shown, named, wrong = live_labels(max(10, args.drawings // 5), 6)
-    print(
-        f"  live labels while drawing: named {100 * named / shown:5.1f} % of strokes,"
-        f" wrong {100 * wrong / max(named, 1):4.1f} % of those named"
-    )
+    for facing, mirrored in (("right", False), ("left", True)):
+        shown, named, wrong = live_labels(max(10, args.drawings // 5), 6, mirrored)
+        print(
+            f"  live labels while drawing, facing {facing:<5}: named {100 * named / shown:5.1f} %"
+            f" of strokes, wrong {100 * wrong / max(named, 1):4.1f} % of those named"
+        )
 
     rng = np.random.default_rng(4)
     drawing = make_drawing(rng, styles=("line", "ellipse"))
