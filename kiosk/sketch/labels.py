@@ -597,10 +597,14 @@ def partial_labels(
     """A cautious reading of an unfinished drawing: a label per link or None.
 
     Nothing is named until one stroke is clearly the body (:func:`_evident_torso`:
-    much longer and larger than any other). Then strokes touching it below its
-    axis start legs (chains give upper, lower, heel, toes), a stroke at one end
-    with another beyond it is the neck (and that one the head), a lone one at
-    the other end the tail; small strokes inside the head or body are
+    much longer and larger than any other, something joined to it). Then
+    strokes joined closely to it below its axis, not reaching past its ends,
+    start legs (chains give upper, lower, heel, toes, each link joined within
+    its own size, so a missing link is never bridged); a stroke rising from one
+    end with another beyond it is the neck (and that one the head); once they
+    show which end is the front, a stroke joined at the other end is the tail.
+    Before the neck and head, legs are named front and back for an animal
+    facing right, as the kiosk asks. Small strokes inside the head or body are
     :data:`ANNOTATION`. Indices are those of ``links``.
     """
     labels: list[str | None] = [None] * len(links)
