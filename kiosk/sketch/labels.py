@@ -702,7 +702,49 @@ def partial_labels(
             used.add(below[0])
         for segment, stroke in zip(_LEG_SEGMENTS, chain, strict=False):
             labels[stroke] = f"{prefix}_{segment}"
+    if neck_head is None and _faces_left(labels, links, contacts):
+        # The hind leg's knee says the front is on the left: swap front and back legs.
+        swap = {"fore": "rear", "rear": "fore"}
+        for i, label in enumerate(labels):
+            if label is not None and label.split("_")[0] in swap:
+                head, _, segment = label.partition("_")
+                labels[i] = f"{swap[head]}_{segment}"
     return _annotations_inside(labels, links, contacts, candidates, settings)
+
+
+#: A knee this far out of the line from hip to hock (fraction of upper + lower leg) is bent.
+_KNEE_BEND = 0.05
+
+
+def _faces_left(
+    labels: Sequence[str | None], links: Sequence[LinkGeometry], contacts: Contacts
+) -> bool:
+    """True when the legs named so far bend like hind legs of an animal facing left.
+
+    A hind leg's knee points forward, out of the line from hip to hock; a
+    foreleg is nearly straight. The leg that bends most, when it bends
+    clearly, is the hind leg and its knee the front.
+    """
+    bends: list[tuple[float, str]] = []  # (bend to +x, prefix)
+    for prefix in ("fore", "rear"):
+        if f"{prefix}_upper" not in labels or f"{prefix}_lower" not in labels:
+            continue
+        upper, lower = labels.index(f"{prefix}_upper"), labels.index(f"{prefix}_lower")
+        knee = contacts.meeting[upper, lower]
+        top = links[upper].furthest_end(knee)
+        bottom = links[lower].furthest_end(knee)
+        line = bottom - top
+        size = links[upper].length + links[lower].length
+        if float(np.linalg.norm(line)) <= 1e-9 or size <= 0:
+            continue
+        along = float((knee - top) @ line) / float(line @ line)
+        across_x = float(knee[0] - (top[0] + along * line[0]))
+        bends.append((across_x / size, prefix))
+    if not bends:
+        return False
+    bend = max((item[0] for item in bends), key=abs)
+    # Whatever it was named, the clearly bent leg is a hind leg; its knee points to the front.
+    return bend <= -_KNEE_BEND
 
 
 def _annotations_inside(

@@ -162,3 +162,18 @@ def test_no_tail_is_named_before_the_head_shows_which_end_is_the_front() -> None
         with_head = [*parts, "head"]
         progress = describe_progress([drawing.strokes[drawing.parts[p]] for p in with_head])
         assert progress.labels[:2] == ("torso", "neck") and progress.labels[3] == "head"
+
+
+def test_legs_drawn_before_the_head_are_told_apart_by_the_hind_knee() -> None:
+    """Facing left or right, the bent leg is the hind leg: front and back are not swapped."""
+    right = total = 0
+    for seed in range(71, 81):
+        for facing in ("right", "left"):
+            drawing = make_drawing(np.random.default_rng(seed), facing=facing)
+            parts = ("torso", "fore_upper", "fore_lower", "rear_upper", "rear_lower")
+            labels = describe_progress([drawing.strokes[drawing.parts[p]] for p in parts]).labels
+            named = [(label, part) for label, part in zip(labels, parts, strict=True) if label]
+            right += sum(label == part for label, part in named)
+            total += len(parts)
+            assert all(label == part for label, part in named), (seed, facing, labels)
+    assert right >= 0.8 * total
