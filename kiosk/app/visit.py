@@ -190,6 +190,9 @@ class KioskApp:
         self._recorder: SessionRecorder | None = None
         self.recording: Path | None = None
         self.ink_version += 1
+        painter = getattr(self, "_painter", None)
+        if painter is not None:
+            painter.forget()
         # A stroke half-held by the segmenter is part of the drawing too.
         self._segmenter = self.pipeline.make_segmenter()
         self._segmenter_pending = False
@@ -203,7 +206,11 @@ class KioskApp:
             self.attract_since = self.now
         self.notifier.status(phase.value)
         if self._recorder is not None and phase is not Phase.ATTRACT:
-            recorder_phase = {Phase.DRAW: "character", Phase.MOTION: "motion"}.get(phase)
+            recorder_phase = {
+                Phase.DRAW: "character",
+                Phase.MOTION: "motion",
+                Phase.PLAY: "play",
+            }.get(phase)
             if recorder_phase is not None:
                 self._guard("recording", self._recorder.phase, recorder_phase)
 

@@ -63,6 +63,11 @@ class Painter:
     def px(self, value: float) -> int:
         return self.layout.px(value)
 
+    def forget(self) -> None:
+        """Drop the cached ink layer: a wiped drawing must not linger in memory either."""
+        self._ink = None
+        self._ink_key = None
+
     def title_bar(self, surface: pygame.Surface, text: str) -> None:
         bar = self.layout.top_bar
         pygame.draw.rect(surface, BAR, bar)

@@ -16,7 +16,7 @@ from kiosk.app.screens.common import (
     PANEL,
     Painter,
 )
-from kiosk.sketch.model import PART_NAMES
+from kiosk.sketch.model import JOINT_NAMES, PART_NAMES
 
 if TYPE_CHECKING:
     from kiosk.app.visit import KioskApp
@@ -96,6 +96,27 @@ def render(surface: pygame.Surface, app: KioskApp, painter: Painter) -> None:
         )
 
     painter.ink_layer(surface, app, app.strokes, "drawing")
+    if app.character is not None:
+        _skeleton(surface, app, painter)
     painter.live_ink(surface, app)
     painter.bottom_bar(surface)
     painter.buttons(surface, app)
+
+
+SKELETON = (240, 120, 40)
+
+
+def _skeleton(surface: pygame.Surface, app: KioskApp, painter: Painter) -> None:
+    """The recognised skeleton over the drawing, thin: the visitor sees it was understood."""
+    assert app.character is not None
+    joints = app.character.joints
+    index = {name: i for i, name in enumerate(JOINT_NAMES)}
+    width = max(1, painter.px(3))
+    for parent, child in app.character.bones:
+        a, b = joints[index[parent]], joints[index[child]]
+        pygame.draw.line(
+            surface, SKELETON, (float(a[0]), float(a[1])), (float(b[0]), float(b[1])), width
+        )
+    radius = max(2, painter.px(6))
+    for x, y in joints:
+        pygame.draw.circle(surface, SKELETON, (float(x), float(y)), radius)
