@@ -219,9 +219,7 @@ class KioskApp:
         self.visits += 1
         self.message = None
         self._open_recording()
-        self._set_phase(Phase.DRAW)
-        if self._recorder is not None:
-            self._guard("recording", self._recorder.phase, "character")
+        self._set_phase(Phase.DRAW)  # marks "character" in the new recording
 
     def _open_recording(self) -> None:
         path: Path | None = None

@@ -107,11 +107,16 @@ def _draw_demo(
     parts_time = PART_SECONDS * len(DEMO_ORDER)
     shown = min(len(DEMO_ORDER), int(t / PART_SECONDS) + 1)
     width = max(3.0, app.config.display.stroke_width * 0.8)
-    for index, part in enumerate(DEMO_ORDER[:shown]):
-        points = origin + strokes[part] * scale
-        if index == shown - 1 and t < parts_time:
-            fraction = (t - index * PART_SECONDS) / PART_SECONDS
-            points = points[: max(2, int(len(points) * min(1.0, fraction * 1.4)))]
+    drawing = t < parts_time
+    finished = shown - 1 if drawing else shown
+    # The finished parts come from a cached layer; only the part being drawn is drawn anew.
+    layer = _demo_layer(painter, box, surface.get_size(), finished, width)
+    surface.blit(layer, box.topleft, pygame.Rect(box.topleft, box.size))
+    if drawing:
+        index = shown - 1
+        points = origin + strokes[DEMO_ORDER[index]] * scale
+        fraction = (t - index * PART_SECONDS) / PART_SECONDS
+        points = points[: max(2, int(len(points) * min(1.0, fraction * 1.4)))]
         draw_stroke(surface, points, None, INK, width)
     if t < parts_time:
         part = DEMO_ORDER[shown - 1]
@@ -134,6 +139,32 @@ def _draw_demo(
     painter.texts.blit_centered(
         surface, caption, painter.px(38), INK, (box.centerx, box.top - painter.px(10))
     )
+
+
+def _demo_layer(
+    painter: Painter, box: pygame.Rect, size: tuple[int, int], count: int, width: float
+) -> pygame.Surface:
+    """The first ``count`` demonstration parts drawn in ``box`` (cached per count)."""
+    cache: dict[tuple[tuple[int, ...], int], pygame.Surface] = getattr(painter, "_demo_layers", {})
+    painter._demo_layers = cache  # type: ignore[attr-defined]
+    key = (tuple(box), count)
+    layer = cache.get(key)
+    if layer is None:
+        if len(cache) > 2 * len(DEMO_ORDER) + 2:
+            cache.clear()
+        layer = pygame.Surface(size)
+        layer.set_colorkey(_LAYER_KEY)
+        layer.fill(_LAYER_KEY)
+        strokes = demo_strokes()
+        scale = min(box.width, box.height / 0.62)
+        origin = np.array([box.centerx - scale * 0.5, box.top + (box.height - 0.62 * scale) / 2])
+        for part in DEMO_ORDER[:count]:
+            draw_stroke(layer, origin + strokes[part] * scale, None, INK, width)
+        cache[key] = layer
+    return layer
+
+
+_LAYER_KEY = (BACKGROUND[0], BACKGROUND[1], BACKGROUND[2] + 1)
 
 
 def demo_duration() -> float:
@@ -219,7 +250,10 @@ def render(surface: pygame.Surface, app: KioskApp, painter: Painter) -> None:
     bar = layout.bottom_bar
     pygame.draw.rect(surface, BAR, bar)
     pulse = 0.5 + 0.5 * math.sin(t * 2 * math.pi / 2.0)
-    color = (255, int(200 + 55 * pulse), int(120 + 100 * pulse))
-    painter.texts.blit_centered(
-        surface, app.texts.get("attract.invitation"), painter.px(56), color, bar.center, bold=True
+    # One cached rendering, faded in and out (a new colour each frame would re-render the text).
+    text = painter.texts.render(
+        app.texts.get("attract.invitation"), painter.px(56), (255, 230, 170), True
     )
+    text.set_alpha(int(150 + 105 * pulse))
+    surface.blit(text, text.get_rect(center=bar.center))
+    text.set_alpha(None)

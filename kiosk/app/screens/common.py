@@ -51,6 +51,7 @@ class Painter:
         self.layout = app.layout
         self._ink: pygame.Surface | None = None
         self._ink_key: tuple[int, str] | None = None
+        self._ink_area: pygame.Rect | None = None
 
     @classmethod
     def of(cls, app: KioskApp) -> Painter:
@@ -96,12 +97,14 @@ class Painter:
                 self._ink = pygame.Surface(surface.get_size())
                 self._ink.set_colorkey(_KEY)
             self._ink.fill(_KEY)
+            width = app.config.display.stroke_width
             for stroke in strokes:
-                draw_stroke(
-                    self._ink, stroke.points, stroke.pressure, INK, app.config.display.stroke_width
-                )
+                draw_stroke(self._ink, stroke.points, stroke.pressure, INK, width)
             self._ink_key = key
-        surface.blit(self._ink, (0, 0))
+            self._ink_area = _bounds(strokes, width, surface.get_rect())
+        # Only the part with ink: a full-screen colour-keyed blit costs milliseconds.
+        if self._ink_area is not None:
+            surface.blit(self._ink, self._ink_area.topleft, self._ink_area)
 
     def live_ink(self, surface: pygame.Surface, app: KioskApp, color: Color = LIVE_INK) -> None:
         if not app.live:
@@ -139,3 +142,19 @@ class Painter:
             surface.blit(rendered, (x, y))
             y += rendered.get_height() + size // 6
         return y
+
+
+def _bounds(strokes: Sequence[Stroke], width: float, screen: pygame.Rect) -> pygame.Rect | None:
+    """The screen rectangle holding all of ``strokes`` drawn ``width`` wide (None: no ink)."""
+    points = [s.points for s in strokes if len(s.points)]
+    if not points:
+        return None
+    every = np.concatenate(points)
+    every = every[np.all(np.isfinite(every), axis=1)]
+    if not len(every):
+        return None
+    margin = int(width) + 3
+    low = np.floor(every.min(axis=0)) - margin
+    high = np.ceil(every.max(axis=0)) + margin
+    rect = pygame.Rect(int(low[0]), int(low[1]), int(high[0] - low[0]), int(high[1] - low[1]))
+    return rect.clip(screen)
