@@ -127,3 +127,21 @@ def test_numbers_are_accepted_exactly_in_range(width: int, countdown: float) -> 
     else:
         with pytest.raises(ConfigError, match=r"display\.width|idle\.countdown"):
             load_config(overrides=overrides, system_path=NO_SYSTEM)
+
+
+def test_run_with_a_bad_configuration_exits_2_naming_the_key(tmp_path: Path) -> None:
+    import os
+    import subprocess
+    import sys
+
+    path = write(tmp_path, "bad.toml", "[idle]\ncountdown = 0\n")
+    env = {**os.environ, "SDL_VIDEODRIVER": "dummy", "SDL_AUDIODRIVER": "dummy"}
+    result = subprocess.run(
+        [sys.executable, "-m", "kiosk", "run", "--headless", "--config", str(path)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=60,
+    )
+    assert result.returncode == 2
+    assert "idle.countdown" in result.stderr and "Traceback" not in result.stderr

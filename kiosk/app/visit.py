@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import contextlib
 import logging
+import os
 import shutil
 import traceback
 from enum import Enum
@@ -53,6 +54,7 @@ from kiosk.lockdown import (
     cursor_visible,
     event_requests_quit,
 )
+from kiosk.logs import JournalFormatter, configure_logging
 from kiosk.service import Notifier
 from kiosk.sketch.model import PART_NAMES, Character
 from kiosk.strokes import Stroke
@@ -75,6 +77,14 @@ class Phase(Enum):
     DECORATE = "decorate"
     MOTION = "motion"
     PLAY = "play"
+
+
+def _journal_logging() -> None:
+    """Under systemd with stderr on the journal: one structured line per record, once."""
+    root = logging.getLogger()
+    if any(isinstance(h.formatter, JournalFormatter) for h in root.handlers):
+        return
+    configure_logging(root.level if root.level != logging.NOTSET else logging.INFO)
 
 
 def _open_gallery(config: KioskConfig) -> Gallery | None:
@@ -120,6 +130,8 @@ class KioskApp:
         preload: bool = True,
     ) -> None:
         self.config = config
+        if os.environ.get("JOURNAL_STREAM"):
+            _journal_logging()
         if gallery is None and use_gallery:
             gallery = _open_gallery(config)
         self.size = surface_size

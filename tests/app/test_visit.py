@@ -380,3 +380,21 @@ def test_ready_after_the_first_frame_and_watchdog(tmp_path: Path, surface: pygam
         assert "READY=1" in messages and "WATCHDOG=1" in messages
     finally:
         server.close()
+
+
+def test_under_the_journal_logs_are_structured(monkeypatch: pytest.MonkeyPatch) -> None:
+    import logging
+
+    from kiosk.logs import JournalFormatter
+
+    root = logging.getLogger()
+    saved, level = list(root.handlers), root.level
+    monkeypatch.setenv("JOURNAL_STREAM", "8:1234")
+    try:
+        make_app(None, use_gallery=False)
+        make_app(None, use_gallery=False)  # configured once, not twice
+        journal = [h for h in root.handlers if isinstance(h.formatter, JournalFormatter)]
+        assert len(journal) == 1 and journal[0].formatter.journal_prefix  # type: ignore[union-attr]
+    finally:
+        root.handlers[:] = saved
+        root.setLevel(level)
