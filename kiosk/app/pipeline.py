@@ -140,6 +140,7 @@ class _JsonlSession:
 
     def __init__(self, path: Path, device: str, surface: tuple[int, int]) -> None:
         self._file = path.open("w", encoding="utf-8")
+        self._last_time = 0.0
         self._write(
             {
                 "format": "motion-doodles-session",
@@ -153,6 +154,7 @@ class _JsonlSession:
         self._file.write(json.dumps(obj) + "\n")
 
     def sample(self, sample: PenSample) -> None:
+        self._last_time = sample.time
         self._write(
             {
                 "t": sample.time,
@@ -166,7 +168,7 @@ class _JsonlSession:
             self._file.flush()
 
     def phase(self, name: str) -> None:
-        self._write({"phase": name})
+        self._write({"phase": name, "t": self._last_time})
         self._file.flush()
 
     def close(self) -> None:
@@ -278,7 +280,7 @@ class Pipeline:
         ("interpret", "kiosk.doodle.interpret", "interpret"),
         ("partial", "kiosk.doodle.interpret", "interpret_partial"),
         ("animate", "kiosk.animation", "animate"),
-        ("skinning", "kiosk.animation", "skinning"),
+        ("skinning", "kiosk.animation.skinning", "bind"),
         ("render", "kiosk.app.render", "render_frame"),
         ("session", "kiosk.files.session", "SessionWriter"),
     )
@@ -377,14 +379,9 @@ class Pipeline:
         return animation
 
     def skin(self, character: Character) -> Any:
-        module = self._stage("skinning", "kiosk.animation", "skinning")
-        if module is None:
-            return None
-        for name in ("bind", "bind_strokes", "make_skin", "Skin"):
-            factory = getattr(module, name, None)
-            if callable(factory):
-                return factory(character)
-        return None
+        """The drawing bound to its skeleton, for the renderer (``None`` without skinning)."""
+        bind = self._stage("skinning", "kiosk.animation.skinning", "bind")
+        return bind(character) if bind is not None else None
 
     def render_character(
         self,
@@ -399,7 +396,16 @@ class Pipeline:
             "render", "kiosk.app.render", "render_frame"
         )
         if render is not None and skin is not None and pose is not None:
-            render(surface, character, skin, pose)
+            # The screens draw their own ground line; the paper-filled body hides the far legs.
+            render(
+                surface,
+                character,
+                skin,
+                pose,
+                width=stroke_width,
+                ground_line=False,
+                body_fill=PAPER,
+            )
             return
         _render_placeholder(surface, character, pose, stroke_width)
 
@@ -433,6 +439,7 @@ def _as_progress(value: Any, stroke_count: int) -> Progress:
 
 
 INK = (30, 30, 40)
+PAPER = (250, 248, 240)
 
 
 def _render_placeholder(

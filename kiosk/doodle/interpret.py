@@ -13,7 +13,8 @@ segments are recognised so far and whether the last may still grow.
 The parse, following the report: each controller in the configured order is
 asked whether it recognises the start of the rest of the doodle; the first
 that does consumes what it can and its segment joins the queue; then all are
-asked about the rest. A piece nobody recognises is left out (the animal
+asked about the rest. A controller continues only over pieces no controller
+before it in the order recognises. A piece nobody recognises is left out (the animal
 holds its pose there); pieces too small to mean anything are ignored.
 
 Segments come in time order and do not overlap; each has direction +1.0 or
@@ -100,19 +101,30 @@ def parse(
     unmatched: list[Piece] = []
     index = 0
     reaches_end = False
+    unmatched_since = False
     while index < len(pieces):
-        for controller in controllers:
+        for position, controller in enumerate(controllers):
             if controller.recognises(doodle, index, context):
                 segment, following = controller.consume(doodle, index, context)
                 if following <= index:
                     raise RuntimeError(f"controller {controller.name} consumed nothing")
-                segments.append(segment)
+                # A controller asked earlier gets the pieces it recognises, even in the middle
+                # of another's run: that is what the configured order means.
+                earlier = controllers[:position]
+                for claimed in range(index + 1, following):
+                    if any(c.recognises(doodle, claimed, context) for c in earlier):
+                        shorter = replace(doodle, pieces=pieces[:claimed])
+                        segment, following = controller.consume(shorter, index, context)
+                        break
+                _append(segments, segment, merge=not unmatched_since)
+                unmatched_since = False
                 index = following
                 reaches_end = index >= len(pieces)
                 break
         else:
             if not pieces[index].fragment:
                 unmatched.append(pieces[index])
+                unmatched_since = True
             index += 1
             reaches_end = reaches_end and pieces[index - 1].fragment
     return Reading(
@@ -120,6 +132,26 @@ def parse(
         tuple(unmatched),
         doodle,
         reaches_end and bool(segments),
+    )
+
+
+#: Segment types that, one right after the other, are one longer segment.
+_MERGING = ("stand", "sit")
+
+
+def _append(segments: list[Segment], segment: Segment, merge: bool) -> None:
+    """Append ``segment``, or lengthen the last one when both stand (or both sit) with only
+    fragments between them."""
+    last = segments[-1] if segments else None
+    if not (merge and last is not None and last.type == segment.type in _MERGING):
+        segments.append(segment)
+        return
+    segments[-1] = replace(
+        last,
+        t_end=segment.t_end,
+        x_end=segment.x_end,
+        path=np.concatenate([last.path, segment.path]),
+        path_times=np.concatenate([last.path_times, segment.path_times]),
     )
 
 

@@ -87,21 +87,32 @@ def demo_strokes() -> dict[str, np.ndarray]:
     return out
 
 
-def _demo_doodle() -> np.ndarray:
-    """Three walking bumps then a jump, in the unit box coordinates (ground at 0.6)."""
-    x = np.linspace(0.0, 1.0, 200)
-    bumps = 0.6 - 0.06 * np.abs(np.sin(x * 3 * np.pi / 0.6))
-    jump = 0.6 - 0.45 * np.sin(np.clip((x - 0.6) / 0.4, 0, 1) * np.pi)
-    y = np.where(x < 0.6, bumps, jump)
-    return np.c_[x, y]
+#: The demonstration cat takes this share of its box's width; the doodle the rest.
+CAT_SHARE = 0.55
+
+
+def _demo_placement(box: pygame.Rect) -> tuple[float, np.ndarray]:
+    """``(scale, origin)`` putting the unit-box cat at the left of ``box``."""
+    scale = min(box.width * CAT_SHARE, box.height / 0.62)
+    origin = np.array([float(box.left), box.top + (box.height - 0.62 * scale) / 2])
+    return scale, origin
+
+
+def _demo_doodle(box: pygame.Rect, ground_y: float, height: float) -> np.ndarray:
+    """Two walking bumps then a jump, from the cat's nose to the box's right edge (pixels)."""
+    start = box.left + box.width * CAT_SHARE * 0.95
+    u = np.linspace(0.0, 1.0, 160)
+    bumps = 0.18 * height * np.abs(np.sin(u * 2 * np.pi / 0.55))
+    jump = 1.1 * height * np.sin(np.clip((u - 0.55) / 0.45, 0, 1) * np.pi)
+    rise = np.where(u < 0.55, bumps, jump)
+    return np.c_[start + u * (box.right - start), ground_y - 3 - rise]
 
 
 def _draw_demo(
     surface: pygame.Surface, app: KioskApp, painter: Painter, box: pygame.Rect, t: float
 ) -> None:
     strokes = demo_strokes()
-    scale = min(box.width, box.height / 0.62)
-    origin = np.array([box.centerx - scale * 0.5, box.top + (box.height - 0.62 * scale) / 2])
+    scale, origin = _demo_placement(box)
     ground_y = origin[1] + 0.605 * scale
     pygame.draw.line(surface, GROUND, (box.left, ground_y), (box.right, ground_y), painter.px(3))
     parts_time = PART_SECONDS * len(DEMO_ORDER)
@@ -131,7 +142,7 @@ def _draw_demo(
         )
         caption = app.texts.get("attract.demo")
     else:
-        doodle = origin + _demo_doodle() * scale
+        doodle = _demo_doodle(box, ground_y, 0.3 * scale)
         fraction = min(1.0, (t - parts_time) / DOODLE_SECONDS)
         count = max(2, int(len(doodle) * fraction))
         draw_stroke(surface, doodle[:count], None, MOTION_COLORS["walk"], width)
@@ -156,8 +167,7 @@ def _demo_layer(
         layer.set_colorkey(_LAYER_KEY)
         layer.fill(_LAYER_KEY)
         strokes = demo_strokes()
-        scale = min(box.width, box.height / 0.62)
-        origin = np.array([box.centerx - scale * 0.5, box.top + (box.height - 0.62 * scale) / 2])
+        scale, origin = _demo_placement(box)
         for part in DEMO_ORDER[:count]:
             draw_stroke(layer, origin + strokes[part] * scale, None, INK, width)
         cache[key] = layer
