@@ -13,7 +13,9 @@ written at all, and whatever an earlier run kept is deleted at start. A visit
 abandoned before its animation played is deleted, not kept.
 
 Writing a GIF takes a moment, so :meth:`Gallery.save_async` does it on a
-worker thread; pygame is not used here (frames arrive as RGB bytes).
+worker thread. Frames arrive as RGB bytes (copied off the screen by the
+visit) and are written with the project's one GIF writer,
+:func:`kiosk.app.gif.save_gif` (one palette for the whole animation).
 """
 
 from __future__ import annotations
@@ -160,17 +162,11 @@ class Gallery:
         name = self._stamp()
         temporary = entries / f".{name}"
         temporary.mkdir(parents=True, exist_ok=True)
+        from kiosk.app.gif import save_gif
+
         width, height = animation.size
         images = [Image.frombytes("RGB", (width, height), data) for data in animation.frames]
-        duration = max(20, round(1000 / animation.fps))
-        images[0].save(
-            temporary / GIF_NAME,
-            save_all=True,
-            append_images=images[1:],
-            duration=duration,
-            loop=0,
-            disposal=1,
-        )
+        save_gif(temporary / GIF_NAME, images, animation.fps)
         if recording is not None and recording.exists():
             shutil.move(str(recording), temporary / SESSION_NAME)
         final = entries / name

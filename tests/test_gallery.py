@@ -12,7 +12,13 @@ from kiosk.gallery import Gallery, GalleryFrames, data_directory
 
 def frames(count: int = 3, size: tuple[int, int] = (32, 16)) -> GalleryFrames:
     width, height = size
-    data = [bytes([40 * i % 256, 100, 200]) * (width * height) for i in range(count)]
+    # A dark block moving across paper: frames share their colours, as kiosk frames do.
+    data = []
+    for i in range(count):
+        row = bytearray(b"\xfa\xf8\xf0" * width)
+        for x in range(4 * i, 4 * i + 6):
+            row[3 * x : 3 * x + 3] = b"\x1e\x1e\x28"
+        data.append(bytes(row) * height)
     return GalleryFrames(size, 10.0, data)
 
 
