@@ -67,16 +67,18 @@ class Texts:
         return self.get(f"motions.{name}") if f"motions.{name}" in self else name
 
     def reason(self, code: str | None, sentence: str) -> str:
-        """The translated reason for ``code``; else ``sentence`` (English) or a generic one.
+        """What to tell the visitor about a drawing that cannot be read.
 
-        The recogniser's sentences are English; a German screen shows the
-        generic translated hint rather than mix languages.
+        English screens show the recogniser's own ``sentence`` (it can be more
+        precise than a translation by ``code``); other languages the
+        translation for ``code``, else their generic hint rather than mix
+        languages.
         """
+        if self.language == "en":
+            return sentence
         if code and f"reasons.{code}" in self._table:
             return self.get(f"reasons.{code}")
-        if self.language == "en" or "reasons.generic" not in self._table:
-            return sentence
-        return self.get("reasons.generic")
+        return self.get("reasons.generic") if "reasons.generic" in self._table else sentence
 
     def __contains__(self, key: str) -> bool:
         return key in self._table or key in self._fallback

@@ -54,5 +54,25 @@ def test_lookups_and_fallbacks(tmp_path: Path) -> None:
     assert texts.get("draw.counter", count=7, total=12) == "7 von 12"
     assert texts.get("draw.undo") == "Undo"  # missing in German: English
     assert texts.get("draw.nothing") == "draw.nothing"  # missing everywhere: the key
-    assert texts.reason("unknown_code", "Draw a tail.") == "Draw a tail."
+    assert texts.reason("unknown_code", "Draw a tail.") == "Draw a tail."  # no generic here
+    english = load_texts("en")
+    assert english.reason("no_tail", "Draw a tail, please.") == "Draw a tail, please."
+    german = load_texts("de")
+    assert (
+        german.reason("no_tail", "Draw a tail.") == german.get("reasons.no_tail") != "Draw a tail."
+    )
+    assert german.reason("brand_new_code", "Draw a tail.") == german.get("reasons.generic")
+
+
+def test_every_recogniser_code_is_translated() -> None:
+    codes = set()
+    for path in (KIOSK / "sketch").rglob("*.py"):
+        codes |= set(
+            re.findall(r'NotInterpretable\([^)]*?"([a-z_]+)"\s*,?\s*\)', path.read_text(), re.S)
+        )
+    codes.add("no_motion")
+    assert codes, "found no codes"
+    for language in ("de", "fr"):
+        texts = load_texts(language)
+        assert {f"reasons.{code}" for code in codes} <= set(texts._table), language
     assert LOCALE_DIR.is_dir()
