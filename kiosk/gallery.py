@@ -99,10 +99,6 @@ class Gallery:
         )
 
     @property
-    def keeps_recordings(self) -> bool:
-        return self.keep_visitor_drawings
-
-    @property
     def keeps_animations(self) -> bool:
         return self.keep_visitor_drawings and self.enabled and self.keep_last > 0
 
