@@ -8,6 +8,8 @@ from pathlib import Path
 
 import pygame
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from kiosk.animation.model import Animation
 from kiosk.app.pipeline import Pipeline
@@ -398,3 +400,41 @@ def test_under_the_journal_logs_are_structured(monkeypatch: pytest.MonkeyPatch) 
     finally:
         root.handlers[:] = saved
         root.setLevel(level)
+
+
+_samples = st.lists(
+    st.tuples(
+        st.floats(-50, SIZE[0] + 50),
+        st.floats(-50, SIZE[1] + 50),
+        st.booleans(),
+        st.floats(0.0, 1.0),
+        st.floats(0.0, 0.5),
+    ),
+    max_size=120,
+)
+
+
+@settings(max_examples=40, deadline=None)
+@given(_samples)
+def test_no_pen_input_ever_stops_the_kiosk(
+    stream: list[tuple[float, float, bool, float, float]],
+) -> None:
+    """Whatever the pen does (taps, scribbles, off-screen, long pauses), the kiosk stays up."""
+    from drivers.sample import PenSample
+
+    app = make_app(None, use_gallery=False, preload=False)
+    surface = pygame.Surface((64, 64))
+    now = 0.0
+    for index, (x, y, down, pressure, pause) in enumerate(stream):
+        app.handle_sample(
+            PenSample(now, x, y, pressure if down else 0.0, down, True, source="fuzz")
+        )
+        now += pause
+        app.update(now, 1 / 120)
+        if index % 20 == 0:
+            app.render(surface)
+        assert isinstance(app.phase, Phase)
+    app.update(now + 100.0, 1 / 120)
+    assert not app.finished
+    assert app.failures == 0
+    assert app.phase is Phase.ATTRACT  # a long silence always ends in attract mode
