@@ -14,12 +14,13 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
+from drivers.datafiles import config_directory
 from kiosk.settings import ConfigError
 
 __all__ = ["LOCALE_DIR", "Texts", "load_texts"]
 
-#: ``config/locale`` beside the package (the checkout or the installed tree).
-LOCALE_DIR = Path(__file__).resolve().parents[2] / "config" / "locale"
+#: ``config/locale``, wherever the project's data files are (see ``drivers.datafiles``).
+LOCALE_DIR = config_directory() / "locale"
 
 
 def _flatten(table: dict[str, Any], prefix: str = "") -> dict[str, str]:
