@@ -7,10 +7,11 @@ animal", or an exception injected into the animation (recovery to attract).
 Time is advanced by hand at the loop's tick rate; frames are rendered to an
 off-screen surface every few ticks; finished animations go to a real gallery
 in a temporary folder. Memory is measured with tracemalloc (Python objects)
-and as the process's resident set (RSS) after a warm-up of 20 visits.
+and as the process's resident set (RSS).
 
-Targets: memory growth flat, under 5 MB over 1,000 visits; start-up to the
-first frame at most 2 s (measured in a fresh process, against the bare
+Targets: memory growth flat, under 5 MB over 1,000 visits (measured from
+the end of a warm-up of a tenth of the visits, at most 100, while caches
+fill); start-up to the first frame at most 2 s (measured in a fresh process, against the bare
 ``import pygame`` start-up of the same interpreter as the baseline).
 
     .venv/bin/python benchmarks/kiosk_soak.py [--visits 1000] [--render-every 30]
@@ -110,7 +111,9 @@ def soak(visits: int, render_every: int) -> None:
     app = KioskApp(soak_config(), SIZE, now=0.0, gallery=gallery, pipeline=pipeline)
     surface = pygame.Surface(SIZE)
     visitor = Visitor(app, surface=surface, render_every=render_every, scale=SCALE, offset=OFFSET)
-    warm_up = min(20, visits // 5)
+    # Lazy imports, numpy's and the recogniser's caches and the font cache fill during the
+    # first few dozen visits; the growth that matters is what comes after.
+    warm_up = max(1, min(100, visits // 10))
     ok = 0
     started = time.perf_counter()
     base_traced = base_rss = 0.0
@@ -141,9 +144,15 @@ def soak(visits: int, render_every: int) -> None:
     print("after visit   traced MB   RSS MB")
     for count, t, r in samples:
         print(f"{count:>11}   {t:9.2f}   {r:6.1f}")
-    print(f"memory growth after the warm-up of {warm_up} visits:")
+    print(f"memory growth from the warm-up of {warm_up} visits to the end:")
     print(f"  tracemalloc: {traced - base_traced:+.2f} MB (target < 5 MB)")
     print(f"  RSS:         {rss - base_rss:+.2f} MB (target < 5 MB)")
+    if len(samples) >= 4:
+        half = samples[len(samples) // 2]
+        print(f"second half (visit {half[0]} to {samples[-1][0]}):")
+        traced_half = samples[-1][1] - half[1]
+        rss_half = samples[-1][2] - half[2]
+        print(f"  tracemalloc: {traced_half:+.2f} MB, RSS: {rss_half:+.2f} MB")
     print(f"gallery entries kept: {len(gallery.entries())} (keep_last 20)")
     gallery.close()
 
