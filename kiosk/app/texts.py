@@ -14,12 +14,13 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
+from drivers.datafiles import config_directory
 from kiosk.settings import ConfigError
 
 __all__ = ["LOCALE_DIR", "Texts", "load_texts"]
 
-#: ``config/locale`` beside the package (the checkout or the installed tree).
-LOCALE_DIR = Path(__file__).resolve().parents[2] / "config" / "locale"
+#: ``config/locale``, wherever the project's data files are (see ``drivers.datafiles``).
+LOCALE_DIR = config_directory() / "locale"
 
 
 def _flatten(table: dict[str, Any], prefix: str = "") -> dict[str, str]:
@@ -67,16 +68,18 @@ class Texts:
         return self.get(f"motions.{name}") if f"motions.{name}" in self else name
 
     def reason(self, code: str | None, sentence: str) -> str:
-        """The translated reason for ``code``; else ``sentence`` (English) or a generic one.
+        """What to tell the visitor about a drawing that cannot be read.
 
-        The recogniser's sentences are English; a German screen shows the
-        generic translated hint rather than mix languages.
+        English screens show the recogniser's own ``sentence`` (it can be more
+        precise than a translation by ``code``); other languages the
+        translation for ``code``, else their generic hint rather than mix
+        languages.
         """
+        if self.language == "en":
+            return sentence
         if code and f"reasons.{code}" in self._table:
             return self.get(f"reasons.{code}")
-        if self.language == "en" or "reasons.generic" not in self._table:
-            return sentence
-        return self.get("reasons.generic")
+        return self.get("reasons.generic") if "reasons.generic" in self._table else sentence
 
     def __contains__(self, key: str) -> bool:
         return key in self._table or key in self._fallback
