@@ -1,7 +1,10 @@
 """``motion-doodles convert IN --to inkml|jsonl [-o OUT]``: between the drawing formats.
 
 A thin shell over :mod:`kiosk.files`. From InkML or a session recording the
-strokes (or samples) are carried over in drawing-surface pixels, InkML T in
+strokes (or samples) are carried over in drawing-surface pixels (an InkML file
+in device units, ``units="dev"``, is first mapped onto the nominal
+1920x1080 surface keeping its aspect, as :func:`~kiosk.files.drawing.read_drawing`
+does), InkML T in
 ms from the session's first sample (or as it was, for a converted file). From a
 device recording (``.hid``, ``.events``, ``.ev``, ``.evemu``) the contract
 asks for raw device units: to InkML one trace per pen-down stroke, one point
@@ -112,7 +115,9 @@ def run(args: argparse.Namespace) -> int:
         return 0
     strokes: list[Stroke]
     if suffix == ".inkml":
-        strokes = read_inkml(source)
+        # A device-unit InkML (as written from a device recording) is mapped
+        # onto the surface the output declares, so its points are pixels there.
+        strokes = read_inkml(source, surface=NOMINAL_SURFACE)
         if args.to == "inkml":
             write_inkml(strokes, out, encoding=args.encoding, time_origin=0.0)
         else:

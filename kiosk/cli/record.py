@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+from pathlib import Path
 from typing import Any
 
 from kiosk.errors import UnusableInput
@@ -28,7 +29,12 @@ def register(sub: Any) -> None:
         required=True,
         help="/dev/hidrawN, VID:PID[:INTERFACE] (hex), or /dev/input/eventN",
     )
-    parser.add_argument("-o", "--output", required=True, help="file to write (.hid or .evemu)")
+    parser.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        help="file to write: .hid for a HID device, .events/.ev/.evemu for an evdev node",
+    )
     parser.add_argument(
         "--seconds", type=float, default=None, help="stop after this long (default: Ctrl-C)"
     )
@@ -41,15 +47,38 @@ def register(sub: Any) -> None:
     parser.set_defaults(handler=run)
 
 
+#: The suffixes ``convert``, ``replay`` and every drawing reader know each format by.
+HID_SUFFIXES = (".hid",)
+EVEMU_SUFFIXES = (".events", ".ev", ".evemu")
+
+
+def _check_suffix(device: str, output: str) -> None:
+    """Refuse a file name the readers would not recognise as this device's format."""
+    suffix = Path(output).suffix.lower()
+    if device.startswith("/dev/input/event"):
+        if suffix not in EVEMU_SUFFIXES:
+            raise UnusableInput(
+                f"-o {output}: an evdev node is recorded in evemu format; "
+                "name the file .events, .ev or .evemu"
+            )
+    elif suffix not in HID_SUFFIXES:
+        raise UnusableInput(
+            f"-o {output}: a HID device is recorded in hid-recorder format; name the file .hid"
+        )
+
+
 def run(args: argparse.Namespace) -> int:
     if args.seconds is not None and not args.seconds > 0:
         raise UnusableInput("--seconds must be positive")
+    _check_suffix(args.device, args.output)
     if args.device.startswith("/dev/input/event"):
         return _record_evdev(args)
     from drivers.hidrecorder import record_hid
 
+    output_path = Path(args.output)
+    existed = output_path.exists()
     try:
-        with open(args.output, "w", encoding="utf-8") as output:
+        with output_path.open("w", encoding="utf-8") as output:
             try:
                 count = record_hid(args.device, output, seconds=args.seconds, backend=args.backend)
             except KeyboardInterrupt:
@@ -57,6 +86,9 @@ def run(args: argparse.Namespace) -> int:
     except OSError as error:
         raise UnusableInput(f"cannot write {args.output}: {error.strerror or error}") from error
     except ValueError as error:
+        # The device could not be found or opened: leave no empty recording behind.
+        if not existed:
+            output_path.unlink(missing_ok=True)
         raise UnusableInput(str(error)) from error
     if count >= 0:
         print(f"recorded {count} reports to {args.output}", file=sys.stderr)

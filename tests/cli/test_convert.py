@@ -154,3 +154,28 @@ def test_a_hovering_pen_recording_is_exit_2(shared_data: Path) -> None:
     for target in ("inkml", "jsonl"):
         line = one_line_error(convert(source, "--to", target))
         assert "Genius_EasyPen_i405X.events" in line and "no strokes" in line
+
+
+def test_device_unit_inkml_to_jsonl_lands_on_the_surface(shared_data: Path, tmp_path: Path) -> None:
+    """A device recording's InkML (units="dev") read back and converted is in surface pixels.
+
+    Before, the device units were written as pixels of a 1920x1080 surface,
+    so the strokes of an Intuos S sat far off the surface.
+    """
+    from kiosk.files.drawing import SURFACE, read_drawing
+
+    inkml = tmp_path / "intuos.inkml"
+    session = tmp_path / "intuos.jsonl"
+    source = shared_data / "hid" / "Wacom_Intuos_S_056a_030E.hid"
+    assert convert(source, "--to", "inkml", "-o", inkml).returncode == 0
+    result = convert(inkml, "--to", "jsonl", "-o", session)
+    assert result.returncode == 0, result.stderr
+    via_session = read_drawing(session)
+    direct = read_drawing(source)
+    assert len(via_session) == len(direct)
+    for stroke in via_session:
+        assert (stroke.points >= 0).all()
+        assert (stroke.points[:, 0] <= SURFACE[0]).all()
+        assert (stroke.points[:, 1] <= SURFACE[1]).all()
+    for ours, theirs in zip(via_session, direct, strict=True):
+        np.testing.assert_allclose(ours.points, theirs.points, atol=0.01)
