@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
@@ -36,6 +37,45 @@ def test_profile_is_sound(profile) -> None:  # type: ignore[no-untyped-def]
         profile.width_mm / profile.height_mm, rel=0.05
     )
     assert profile.vendor == Path(profile.path).parent.name
+    # A plausible resolution (tablets are 20..200 lines per mm; 5080 lpi is 200).
+    assert 20 <= profile.max_x / profile.width_mm <= 400
+    assert 20 <= profile.max_y / profile.height_mm <= 400
+    # A plausible size: an A6 pad to an A3 pad.
+    assert 80 <= profile.width_mm <= 500 and 50 <= profile.height_mm <= 350
+    assert profile.pressure_max in (255, 511, 1023, 2047, 4095, 8191, 16383)
+
+
+#: Vendor folder -> the USB vendor ids its tablets may carry (Gaomon tablets
+#: use Huion's id; XP-Pen and Ugee share one).
+VENDOR_IDS = {
+    "wacom": {0x056A},
+    "huion": {0x256C},
+    "gaomon": {0x256C},
+    "xp-pen": {0x28BD},
+    "ugee": {0x28BD},
+    "uc-logic": {0x5543},
+}
+#: Words of a profile's name that also name its vendor folder.
+VENDOR_WORDS = {"xp-pen": "xp-pen", "uc-logic": "uc-logic"}
+
+
+def words(text: str) -> set[str]:
+    return set(re.findall(r"[a-z0-9]+", text.lower()))
+
+
+@pytest.mark.parametrize("profile", PROFILES, ids=lambda p: Path(p.path).stem)
+def test_profile_folder_and_file_name_match_its_contents(profile) -> None:  # type: ignore[no-untyped-def]
+    """``<vendor>/<model>.toml``: the folder is the vendor of the id, the file the model named."""
+    path = Path(profile.path)
+    assert path.parent.name in VENDOR_IDS, f"{path}: unknown vendor folder"
+    assert profile.vendor_id in VENDOR_IDS[path.parent.name], (
+        f"{path}: vendor id {profile.vendor_id:04x} is not a {path.parent.name} id"
+    )
+    vendor_word = VENDOR_WORDS.get(path.parent.name, path.parent.name)
+    assert vendor_word in profile.name.lower(), f"{path}: the name does not say {vendor_word}"
+    assert re.fullmatch(r"[a-z0-9]+(-[a-z0-9]+)*", path.stem), f"{path}: not a lowercase-dash name"
+    missing = words(path.stem.replace("-", " ")) - words(profile.name)
+    assert not missing, f"{path}: the file name says {sorted(missing)}, the name does not"
 
 
 def test_no_two_profiles_claim_one_device() -> None:
