@@ -14,12 +14,19 @@ thread, every 0.1 s by default, or from the caller) checks it:
   serial tablet that hangs;
 * while on the fallback, every ``rescan_interval`` seconds the discoverer is
   run again and the first device candidate that opens and starts takes
-  over, with a notice ("Tablet connected: <name>").
+  over, with a notice ("Tablet connected: <name>");
+* while on a tablet, every ``upgrade_interval`` seconds (default 3; 0 turns
+  it off), and only while the pen is not down, the kinds the preference
+  ranks above the current one are looked for; one that opens and starts
+  takes over (same notice), so a better tablet plugged in later is used. A
+  candidate that failed is not tried again until it has disappeared from
+  discovery. Only the better kinds are probed, never the device in use: with
+  ``discover_kinds`` (built from the configuration, or given) only their
+  discoverers run; with only a plain ``discover`` the rescan is skipped
+  while a serial tablet is in use (its port would be probed too).
 
-Devices are only rescanned while the fallback runs: probing a device in use
-(serial ports above all) would disturb it. The clock is injectable so tests
-run without waiting. Samples from a source that is no longer current are
-dropped.
+The clock is injectable so tests run without waiting. Samples from a source
+that is no longer current are dropped.
 """
 
 from __future__ import annotations
@@ -28,16 +35,22 @@ import logging
 import threading
 import time
 from collections import deque
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Collection, Sequence
 from dataclasses import replace
 from typing import Any
 
 from drivers.sample import PenSample
+from drivers.selection import DEFAULT_PREFERENCE
 from drivers.source import DeviceCandidate, PenSource, SampleSink, SourceGone
 
 __all__ = ["NOTICE_CONNECTED", "NOTICE_UNPLUGGED", "HotplugInput"]
 
 log = logging.getLogger(__name__)
+
+#: Finds the candidates of some device kinds only (best first).
+KindDiscoverer = Callable[[frozenset[str]], list[DeviceCandidate]]
+#: Seconds between looks for a better device while a tablet is in use.
+DEFAULT_UPGRADE_INTERVAL = 3.0
 
 NOTICE_UNPLUGGED = "Tablet unplugged: using the mouse"
 NOTICE_CONNECTED = "Tablet connected: {name}"
@@ -53,6 +66,12 @@ class HotplugInput:
     pass ``discover`` (candidates best first) and leave ``config`` None.
     Candidates of kind ``mouse`` are skipped: ``fallback`` makes the mouse
     source (default :class:`drivers.selection.PointerSource`).
+    ``discover_kinds`` finds only the kinds it is given (for the rescan for
+    a better device); ``preference`` ranks the kinds (default: the
+    configuration's ``input.preference``, else
+    :data:`~drivers.selection.DEFAULT_PREFERENCE`); ``upgrade_interval``
+    (default ``input.hotplug_upgrade_interval``, else 3 s) spaces those
+    rescans, 0 turns them off.
 
     :meth:`start` takes the sink every sample goes to (the loop's queue) and
     by default runs a monitor thread that calls :meth:`poll` every
@@ -68,24 +87,48 @@ class HotplugInput:
         discover: Callable[[], list[DeviceCandidate]] | None = None,
         fallback: Callable[[], PenSource] | None = None,
         rescan_interval: float | None = None,
+        discover_kinds: KindDiscoverer | None = None,
+        preference: Sequence[str] | None = None,
+        upgrade_interval: float | None = None,
         clock: Callable[[], float] = time.monotonic,
         on_notice: Callable[[str], None] | None = None,
         monitor: bool = True,
         monitor_interval: float = 0.1,
     ) -> None:
+        inputs = getattr(config, "input", None)
+        # A plain discover also probes the serial port in use: see _try_better.
+        self._probes_all_kinds = discover_kinds is None
         if discover is None:
             if config is None:
                 raise ValueError("HotplugInput needs the configuration or a discover function")
-            discover = _discover_from_config(config, surface_size)
+            discover, by_kind = _discover_from_config(config, surface_size)
+            discover_kinds = discover_kinds or by_kind
+            self._probes_all_kinds = False
+        if discover_kinds is None:
+            plain = discover
+
+            def discover_kinds(kinds: frozenset[str]) -> list[DeviceCandidate]:
+                return [candidate for candidate in plain() if candidate.kind in kinds]
+
         if rescan_interval is None:
-            rescan_interval = float(
-                getattr(getattr(config, "input", None), "hotplug_interval", 0.5)
+            rescan_interval = float(getattr(inputs, "hotplug_interval", 0.5))
+        if upgrade_interval is None:
+            upgrade_interval = float(
+                getattr(inputs, "hotplug_upgrade_interval", DEFAULT_UPGRADE_INTERVAL)
             )
+        if preference is None:
+            preference = tuple(getattr(inputs, "preference", DEFAULT_PREFERENCE))
         if fallback is None:
             from drivers.selection import PointerSource
 
             fallback = PointerSource
         self._discover = discover
+        self._discover_kinds: KindDiscoverer = discover_kinds
+        self.preference: tuple[str, ...] = tuple(dict.fromkeys(preference))
+        self.upgrade_interval = upgrade_interval
+        self._last_upgrade_scan: float | None = None
+        #: (kind, path) of better candidates that failed to open or start.
+        self._failed_upgrades: set[tuple[str, str]] = set()
         self._put: SampleSink = _discard
         self._fallback_factory = fallback
         self.rescan_interval = rescan_interval
@@ -192,11 +235,16 @@ class HotplugInput:
                 self._notice(NOTICE_UNPLUGGED)
                 self._last_scan = self._clock()
                 return
+            now = self._clock()
             if self._on_fallback:
-                now = self._clock()
                 if self._last_scan is None or now - self._last_scan >= self.rescan_interval:
                     self._last_scan = now
                     self._try_devices(announce=True)
+            elif self.upgrade_interval > 0 and not self._pen_down():
+                last = self._last_upgrade_scan
+                if last is None or now - last >= self.upgrade_interval:
+                    self._last_upgrade_scan = now
+                    self._try_better()
 
     # --- internals ---------------------------------------------------------------
 
@@ -246,11 +294,77 @@ class HotplugInput:
                 continue
             self._candidate = candidate
             self._on_fallback = False
+            self._last_upgrade_scan = self._clock()
             if announce:
                 self._notice(NOTICE_CONNECTED.format(name=candidate.name))
             log.info("using %s (%s)", candidate.name, candidate.path)
             return True
         return False
+
+    def _pen_down(self) -> bool:
+        with self._sample_lock:
+            last = self._last_sample
+        return last is not None and last.tip_down
+
+    def better_kinds(self, kind: str) -> frozenset[str]:
+        """The device kinds the preference ranks above ``kind`` (never the mouse)."""
+        if kind not in self.preference:
+            return frozenset()
+        above = self.preference[: self.preference.index(kind)]
+        return frozenset(other for other in above if other != "mouse")
+
+    def _try_better(self) -> None:
+        """Switch to a candidate of a better kind than the current one, if one starts."""
+        current = self._candidate
+        if current is None:
+            return
+        kinds = self.better_kinds(current.kind)
+        if not kinds or (self._probes_all_kinds and current.kind == "serial"):
+            return
+        try:
+            candidates = self._discover_kinds(kinds)
+        except Exception as error:
+            log.warning("device discovery failed: %s", error)
+            return
+        rank = {kind: index for index, kind in enumerate(self.preference)}
+        present: set[tuple[str, str]] = set()
+        better = sorted((c for c in candidates if c.kind in kinds), key=lambda c: rank[c.kind])
+        for candidate in better:
+            key = (candidate.kind, candidate.path)
+            present.add(key)
+            if key in self._failed_upgrades:
+                continue
+            source = self._open_and_start(candidate)
+            if source is None:
+                self._failed_upgrades.add(key)
+                continue
+            # The new source runs (its samples are dropped until it is
+            # current); only now is the old one stopped, so a failure above
+            # never leaves the visitor without the tablet in use.
+            self._release()
+            with self._sample_lock:
+                self._source = source
+                self._last_sample = None
+            self._candidate = candidate
+            log.info("switching to %s (%s)", candidate.name, candidate.path)
+            self._notice(NOTICE_CONNECTED.format(name=candidate.name))
+            break
+        # A device that went away may come back working: try it again then.
+        self._failed_upgrades &= present
+
+    def _open_and_start(self, candidate: DeviceCandidate) -> PenSource | None:
+        try:
+            source = candidate.open()
+        except Exception as error:
+            log.warning("cannot open %s: %s", candidate.name, error)
+            return None
+        try:
+            source.start(self._forwarder(id(source)))
+        except Exception as error:
+            log.warning("cannot start %s: %s", candidate.name, error)
+            _quiet_stop(source)
+            return None
+        return source
 
     def _use_fallback(self) -> None:
         self._candidate = None
@@ -302,10 +416,14 @@ def _quiet_stop(source: PenSource) -> None:
 
 def _discover_from_config(
     config: Any, surface_size: tuple[float, float] | None
-) -> Callable[[], list[DeviceCandidate]]:
-    """Discovery over the built-in discoverers, from a ``KioskConfig``-like object."""
+) -> tuple[Callable[[], list[DeviceCandidate]], KindDiscoverer]:
+    """Discovery over the built-in discoverers, from a ``KioskConfig``-like object.
+
+    Returns the discovery of every kind, and that of some kinds only (which
+    runs only the discoverers that can find them).
+    """
     from drivers.mapping import mapping_factory
-    from drivers.selection import DEFAULT_PREFERENCE, default_discoverers, discover
+    from drivers.selection import discover, discoverers_by_kind
 
     inputs, tablet = config.input, config.tablet
     if surface_size is None:
@@ -319,14 +437,19 @@ def _discover_from_config(
         tip_threshold=inputs.tip_threshold,
     )
     preference: Sequence[str] = getattr(inputs, "preference", DEFAULT_PREFERENCE)
-    discoverers = default_discoverers(
+    by_kind = discoverers_by_kind(
         mapping, tuple(inputs.serial_ports), hid_backend=getattr(inputs, "hid_backend", "hidraw")
     )
 
     def find() -> list[DeviceCandidate]:
-        return discover(preference, mapping=mapping, discoverers=discoverers)
+        return discover(preference, mapping=mapping, discoverers=list(by_kind.values()))
 
-    return find
+    def find_kinds(kinds: Collection[str]) -> list[DeviceCandidate]:
+        wanted = [kind for kind in preference if kind in kinds]
+        chosen = [found for found_kinds, found in by_kind.items() if set(found_kinds) & set(kinds)]
+        return discover(wanted, mapping=mapping, discoverers=chosen)
+
+    return find, find_kinds
 
 
 def _discard(sample: PenSample) -> None:

@@ -36,6 +36,7 @@ __all__ = [
     "choose",
     "default_discoverers",
     "discover",
+    "discoverers_by_kind",
     "open_first",
     "open_named",
     "order_candidates",
@@ -99,6 +100,33 @@ def _discover_hid(mapping: MappingFactory, backend: str) -> list[DeviceCandidate
     return discover_hid(default_profiles(), backend, mapping=mapping)
 
 
+def discoverers_by_kind(
+    mapping: MappingFactory,
+    serial_ports: Sequence[str] = (),
+    *,
+    hid_backend: str = "hidraw",
+    serial_silence_timeout: float = 0.5,
+) -> dict[tuple[str, ...], Discoverer]:
+    """The built-in discoverers, each under the device kinds it can find.
+
+    Lets a caller look for some kinds only (the hot-plug watcher's rescan
+    for a better device must not probe the serial port it is reading).
+    """
+    from drivers.evdev_source import discover_evdev
+    from drivers.serial.device import discover_serial
+
+    ports = tuple(serial_ports)
+    discoverers: dict[tuple[str, ...], Discoverer] = {
+        ("profiled-hid", "generic-hid"): lambda: _discover_hid(mapping, hid_backend),
+        ("evdev",): lambda: discover_evdev(mapping),
+    }
+    if ports:
+        discoverers[("serial",)] = lambda: discover_serial(
+            ports, mapping, silence_timeout=serial_silence_timeout
+        )
+    return discoverers
+
+
 def default_discoverers(
     mapping: MappingFactory,
     serial_ports: Sequence[str] = (),
@@ -107,19 +135,14 @@ def default_discoverers(
     serial_silence_timeout: float = 0.5,
 ) -> list[Discoverer]:
     """HID, evdev and serial discoverers for the given mapping and ports."""
-    from drivers.evdev_source import discover_evdev
-    from drivers.serial.device import discover_serial
-
-    ports = tuple(serial_ports)
-    discoverers: list[Discoverer] = [
-        lambda: _discover_hid(mapping, hid_backend),
-        lambda: discover_evdev(mapping),
-    ]
-    if ports:
-        discoverers.append(
-            lambda: discover_serial(ports, mapping, silence_timeout=serial_silence_timeout)
-        )
-    return discoverers
+    return list(
+        discoverers_by_kind(
+            mapping,
+            serial_ports,
+            hid_backend=hid_backend,
+            serial_silence_timeout=serial_silence_timeout,
+        ).values()
+    )
 
 
 def order_candidates(

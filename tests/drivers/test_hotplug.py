@@ -228,3 +228,211 @@ def test_built_from_a_kiosk_like_configuration() -> None:
         hotplug.stop()
     with pytest.raises(ValueError):
         HotplugInput(None, None)
+
+
+class KindWorld(World):
+    """Devices of several kinds; records which kinds each rescan looked for."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.kinds: dict[str, str] = {}  # tablet name -> kind
+        self.asked: list[frozenset[str]] = []
+
+    def discover(self) -> list[DeviceCandidate]:
+        self.scans += 1
+        order = ["profiled-hid", "evdev", "generic-hid", "serial"]
+        found = [
+            DeviceCandidate(
+                kind=self.kinds[t.name], name=t.name, path=f"/dev/{t.name}", open=lambda t=t: t
+            )
+            for t in self.present
+            if t.plugged
+        ]
+        found.sort(key=lambda c: order.index(c.kind))
+        return [
+            *found,
+            DeviceCandidate(kind="mouse", name="mouse", path="pointer", open=PointerSource),
+        ]
+
+    def discover_kinds(self, kinds: frozenset[str]) -> list[DeviceCandidate]:
+        self.asked.append(kinds)
+        return [c for c in self.discover() if c.kind in kinds]
+
+
+def make_kinds(
+    world: KindWorld, *, with_kinds: bool = True
+) -> tuple[HotplugInput, list[PenSample]]:
+    samples: list[PenSample] = []
+    hotplug = HotplugInput(
+        None,
+        None,
+        discover=world.discover,
+        discover_kinds=world.discover_kinds if with_kinds else None,
+        rescan_interval=0.5,
+        upgrade_interval=3.0,
+        clock=world.clock,
+        monitor=False,
+    )
+    hotplug.start(samples.append)
+    return hotplug, samples
+
+
+def test_a_better_tablet_plugged_in_later_takes_over_but_not_mid_stroke() -> None:
+    world = KindWorld()
+    serial = FakeTablet("Serial")
+    world.kinds = {"Serial": "serial", "Wacom": "profiled-hid"}
+    world.present = [serial]
+    hotplug, samples = make_kinds(world)
+    assert hotplug.source is serial
+    assert hotplug.better_kinds("serial") == {"profiled-hid", "evdev", "generic-hid"}
+    assert hotplug.better_kinds("profiled-hid") == frozenset()
+
+    wacom = FakeTablet("Wacom")
+    world.present.append(wacom)
+    # Not before the upgrade interval has passed.
+    world.now = 1.0
+    hotplug.poll()
+    assert hotplug.source is serial and world.asked == []
+    # Not while the pen is down on the tablet in use.
+    serial.draw(3.0, 10.0)
+    world.now = 3.5
+    hotplug.poll()
+    assert hotplug.source is serial and world.asked == []
+    serial.draw(3.6, 20.0, tip_down=False)
+    world.now = 3.7
+    hotplug.poll()
+    # Only the better kinds were looked for: the serial port in use was not probed.
+    assert world.asked == [frozenset({"profiled-hid", "evdev", "generic-hid"})]
+    assert hotplug.source is wacom and serial.stopped and not hotplug.on_fallback
+    assert hotplug.candidate is not None and hotplug.candidate.kind == "profiled-hid"
+    assert hotplug.drain_notices() == ["Tablet connected: Wacom"]
+    # Nothing drawn was lost; the old tablet's late samples are dropped.
+    assert [s.x for s in samples] == [10.0, 20.0]
+    serial.draw(3.8, 99.0)
+    wacom.draw(3.9, 30.0)
+    assert [s.x for s in samples] == [10.0, 20.0, 30.0]
+    # On the best kind there is nothing better to look for.
+    world.now = 10.0
+    hotplug.poll()
+    assert len(world.asked) == 1
+    hotplug.stop()
+
+
+def test_a_better_tablet_that_fails_keeps_the_one_in_use_and_is_not_retried() -> None:
+    world = KindWorld()
+    evdev = FakeTablet("Evdev")
+    world.kinds = {"Evdev": "evdev", "Broken": "profiled-hid"}
+    world.present = [evdev]
+    hotplug, _ = make_kinds(world)
+    broken = BrokenTablet("Broken")
+    world.present.append(broken)
+    world.now = 3.0
+    hotplug.poll()
+    assert hotplug.source is evdev and not evdev.stopped and not hotplug.on_fallback
+    assert hotplug.drain_notices() == []
+    # Not tried again while it stays plugged in ...
+    world.now = 6.0
+    hotplug.poll()
+    assert hotplug.source is evdev
+    # ... but once it has gone and come back (now working), it is.
+    world.present = [evdev]
+    world.now = 9.0
+    hotplug.poll()
+    fixed = FakeTablet("Broken")
+    world.present = [evdev, fixed]
+    world.now = 12.0
+    hotplug.poll()
+    assert hotplug.source is fixed and evdev.stopped
+    hotplug.stop()
+
+
+def test_with_a_plain_discover_a_serial_tablet_in_use_is_never_probed_again() -> None:
+    world = KindWorld()
+    serial = FakeTablet("Serial")
+    world.kinds = {"Serial": "serial", "Wacom": "profiled-hid"}
+    world.present = [serial, FakeTablet("Wacom")]
+    world.present[1].plugged = False
+    hotplug, _ = make_kinds(world, with_kinds=False)
+    assert hotplug.source is serial
+    world.present[1].plugged = True
+    scans = world.scans
+    world.now = 4.0
+    hotplug.poll()
+    assert world.scans == scans and hotplug.source is serial
+    hotplug.stop()
+
+
+def test_upgrade_interval_zero_turns_the_rescan_off() -> None:
+    world = KindWorld()
+    evdev = FakeTablet("Evdev")
+    world.kinds = {"Evdev": "evdev", "Wacom": "profiled-hid"}
+    world.present = [evdev]
+    hotplug = HotplugInput(
+        None,
+        None,
+        discover=world.discover,
+        discover_kinds=world.discover_kinds,
+        upgrade_interval=0.0,
+        clock=world.clock,
+        monitor=False,
+    )
+    hotplug.start(lambda sample: None)
+    world.present.append(FakeTablet("Wacom"))
+    world.now = 100.0
+    hotplug.poll()
+    assert hotplug.source is evdev and world.asked == []
+    hotplug.stop()
+
+
+def test_from_the_configuration_the_upgrade_rescan_runs_only_the_better_discoverers(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    import drivers.selection
+
+    calls: list[str] = []
+    serial = FakeTablet("Serial")
+
+    def fake_discoverers(mapping: object, ports: object, **_: object) -> dict:  # type: ignore[type-arg]
+        def hid() -> list[DeviceCandidate]:
+            calls.append("hid")
+            return []
+
+        def evdev() -> list[DeviceCandidate]:
+            calls.append("evdev")
+            return []
+
+        def serial_ports() -> list[DeviceCandidate]:
+            calls.append("serial")
+            return [DeviceCandidate("serial", "Serial", "/dev/ttyS0", lambda: serial)]
+
+        return {
+            ("profiled-hid", "generic-hid"): hid,
+            ("evdev",): evdev,
+            ("serial",): serial_ports,
+        }
+
+    monkeypatch.setattr(drivers.selection, "discoverers_by_kind", fake_discoverers)
+    config = Section(
+        input=Section(
+            preference=("evdev", "serial", "profiled-hid", "mouse"),
+            serial_ports=("/dev/ttyS0",),
+            hid_backend="hidraw",
+            hotplug_interval=0.5,
+            hotplug_upgrade_interval=2.0,
+            pressure_gamma=1.0,
+            tip_threshold=0.02,
+        ),
+        tablet=Section(area=(0.0, 0.0, 1.0, 1.0), rotation=0, keep_aspect=True),
+        display=Section(width=800, height=600),
+    )
+    clock = World()
+    hotplug = HotplugInput(config, None, monitor=False, clock=clock.clock)
+    assert hotplug.upgrade_interval == 2.0
+    hotplug.start(lambda sample: None)
+    assert hotplug.source is serial and sorted(calls) == ["evdev", "hid", "serial"]
+    calls.clear()
+    clock.now = 2.5
+    hotplug.poll()
+    # evdev is the only kind ranked above serial here: only its discoverer runs.
+    assert calls == ["evdev"] and hotplug.source is serial
+    hotplug.stop()
