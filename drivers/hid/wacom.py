@@ -40,6 +40,13 @@ Intuos Pro PTH-x51, and their Cintiq relatives; 10-byte reports, id 0x02)::
         type 5: Art Pen rotation packet (position only)
 
 Reports of other ids (pad buttons, touch, status 0xC0) give None.
+
+A frame is ``in_range`` (a hovering pen the kiosk may show) only once a
+position has been reported since the pen came into range, as the kernel
+reports the tool only once it has had a position (``reporting_data``):
+a Bamboo's first "in range, not in proximity" reports and an Intuos enter
+packet carry no position, and would otherwise show the pen at (0, 0) or
+where the last tool left.
 """
 
 from __future__ import annotations
@@ -60,15 +67,19 @@ class BambooPenParser:
         self.ranges = ranges
         self._x = 0
         self._y = 0
+        self._position_known = False
 
     def decode(self, report: bytes, time: float) -> RawPenFrame | None:
         if len(report) < 9 or report[0] != _PEN_REPORT_ID:
             return None
         status = report[1]
-        in_range = bool(status & 0x80)
         if status & 0x40:  # in proximity: the position is valid
             self._x = report[2] | report[3] << 8
             self._y = report[4] | report[5] << 8
+            self._position_known = True
+        in_range = bool(status & 0x80) and self._position_known
+        if not status & 0x80:
+            self._position_known = False  # out of range: the next entry starts afresh
         ready = status & 0x20
         pressure = (report[6] | report[7] << 8) if ready else 0
         return RawPenFrame(
@@ -76,7 +87,7 @@ class BambooPenParser:
             x=self._x,
             y=self._y,
             pressure=pressure,
-            tip_down=bool(ready and status & 0x01),
+            tip_down=bool(in_range and ready and status & 0x01),
             in_range=in_range,
             buttons=(status >> 1) & 0x3 if ready else 0,
             eraser=bool(status & 0x08),
@@ -104,6 +115,7 @@ class IntuosPenParser:
         self._tilt_x = 0.0
         self._tilt_y = 0.0
         self._buttons = 0
+        self._position_known = False
 
     def decode(self, report: bytes, time: float) -> RawPenFrame | None:
         if len(report) < 10 or report[0] != _PEN_REPORT_ID:
@@ -116,10 +128,11 @@ class IntuosPenParser:
                 | (report[7] & 0x0F) << 20
                 | (report[8] & 0xF0) << 12
             )
-            return self._frame(time, in_range=True, tip_down=False)
+            self._position_known = False  # the enter packet carries no position
+            return self._frame(time, in_range=False, tip_down=False)
         if status & 0xFE == 0x20:  # in range, out of proximity: hovering high
             self._pressure = 0
-            return self._frame(time, in_range=True, tip_down=False)
+            return self._frame(time, in_range=self._position_known, tip_down=False)
         if status & 0xFE == 0x80:  # the tool leaves
             had_tool = self._tool
             self._tool = 0
@@ -130,6 +143,7 @@ class IntuosPenParser:
             return None  # no enter packet yet: the tool is unknown
         self._x = report[2] << 9 | report[3] << 1 | (report[9] >> 1) & 1
         self._y = report[4] << 9 | report[5] << 1 | report[9] & 1
+        self._position_known = True
         packet_type = (status >> 1) & 0x0F
         if packet_type <= 3:  # the general pen packet
             pressure = report[6] << 3 | (report[7] & 0xC0) >> 5 | status & 1

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+import math
 from pathlib import Path
 
 import pytest
@@ -120,3 +122,64 @@ def test_garbage_never_raises_and_decoding_resumes(garbage: list[bytes]) -> None
     intuos_parser.decode(bytes.fromhex("02c2802238 0a9a910000".replace(" ", "")), 1.0)
     frame = intuos_parser.decode(intuos(0xE0, 4321, 1234, 700), 1.1)
     assert frame is not None and (frame.x, frame.y, frame.pressure) == (4321, 1234, 700)
+
+
+def test_bamboo_is_in_range_only_once_a_position_was_reported() -> None:
+    parser = BambooPenParser(BAMBOO_RANGES)
+    # In range but not yet in proximity: no position, so no hovering pen (the
+    # kernel reports nothing either); before, this was a pen at (0, 0).
+    early = parser.decode(bamboo(0x80, 0, 0, 0), 0.0)
+    assert early is not None and not early.in_range and not early.tip_down
+    near = parser.decode(bamboo(0xC0, 500, 600, 0), 0.1)
+    assert near is not None and near.in_range and (near.x, near.y) == (500, 600)
+    high = parser.decode(bamboo(0x80, 0, 0, 0), 0.2)
+    assert high is not None and high.in_range and (high.x, high.y) == (500, 600)
+    parser.decode(bamboo(0x00, 0, 0, 0), 0.3)
+    again = parser.decode(bamboo(0x80, 0, 0, 0), 0.4)
+    assert again is not None and not again.in_range
+
+
+def test_intuos_enter_packet_is_not_a_hovering_pen_at_a_stale_position() -> None:
+    parser = IntuosPenParser(INTUOS_RANGES)
+    enter = bytes.fromhex("02c2802238 0a9a910000".replace(" ", ""))
+    frame = parser.decode(enter, 0.0)
+    assert frame is not None and not frame.in_range
+    high = parser.decode(bytes([2, 0x20, 0, 0, 0, 0, 0, 0, 0, 0]), 0.05)
+    assert high is not None and not high.in_range
+    moved = parser.decode(intuos(0xE0, 1001, 2001, 0), 0.1)
+    assert moved is not None and moved.in_range and (moved.x, moved.y) == (1001, 2001)
+    high = parser.decode(bytes([2, 0x20, 0, 0, 0, 0, 0, 0, 0, 0]), 0.15)
+    assert high is not None and high.in_range and (high.x, high.y) == (1001, 2001)
+
+
+@pytest.mark.parametrize(
+    "name",
+    [
+        "Wacom_Bamboo_Pen_056a_00D4.hid",
+        "Wacom_Intuos_S_056a_030E.hid",
+        "Wacom_Intuos_Pro_S_056a_0314.hid",
+    ],
+)
+def test_recorded_hover_never_starts_at_a_position_not_reported(
+    shared_data: Path, name: str
+) -> None:
+    """Each time the pen comes into range its first frames are where it is.
+
+    Before, every recording began with a pen hovering at (0, 0), and the
+    kiosk's cursor would have jumped to the corner.
+    """
+    recording = read_hid_recording(shared_data / "hid" / name)
+    ranges = recording.ranges
+    diagonal = math.hypot(ranges.x_max, ranges.y_max)
+    runs = [
+        list(group)
+        for in_range, group in itertools.groupby(recording.frames, key=lambda f: f.in_range)
+        if in_range
+    ]
+    assert len(runs) >= 4
+    for run in runs:
+        assert (run[0].x, run[0].y) != (0, 0)
+        moved = [f for f in run if (f.x, f.y) != (run[0].x, run[0].y)]
+        if moved:
+            first_move = moved[0]
+            assert math.hypot(first_move.x - run[0].x, first_move.y - run[0].y) < 0.05 * diagonal
