@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from drivers.hotplug import NOTICE_UNPLUGGED, HotplugInput
@@ -435,4 +437,60 @@ def test_from_the_configuration_the_upgrade_rescan_runs_only_the_better_discover
     hotplug.poll()
     # evdev is the only kind ranked above serial here: only its discoverer runs.
     assert calls == ["evdev"] and hotplug.source is serial
+    hotplug.stop()
+
+
+def test_a_real_hid_source_unplugged_mid_stroke_and_plugged_back(shared_data: Path) -> None:
+    """The whole path: hidapi (faked) -> discovery -> HidPenSource -> hot-plug -> sink.
+
+    The Intuos S is unplugged with the pen down: every sample it read
+    reaches the sink, the stroke is closed by a pen-up, the mouse takes over
+    at the next poll (the monitor polls every 0.1 s), and the tablet plugged
+    back in is used again.
+    """
+    from drivers.hid.device import HidPenSource, discover_hid
+    from drivers.hid.parsers import parser_for_descriptor
+    from drivers.hid.profiles import default_profiles
+    from drivers.mapping import mapping_factory
+    from tests.drivers.hid.test_device import FakeDevice, FakeHid, entry, recorded
+
+    wacom = recorded(shared_data, "Wacom_Intuos_S_056a_030E.hid")
+    parser = parser_for_descriptor(wacom.vendor_id, wacom.product_id, wacom.descriptor)
+    assert parser is not None
+    reports = [report for _, report in wacom.reports]
+    decoded = [parser.decode(report, 0.0) for report in reports]
+    # Cut the recording at a report with the pen down, mid-stroke.
+    cut = next(i for i, f in enumerate(decoded) if i > 800 and f is not None and f.tip_down) + 1
+    down_before_cut = sum(1 for f in decoded[:cut] if f is not None and f.tip_down)
+
+    path = b"1-1:1.0"
+    hid = FakeHid({path: (entry(path, wacom), FakeDevice(reports[:cut], wacom.descriptor))})
+    mapping = mapping_factory((1920.0, 1080.0))
+    world = World()
+
+    def discover() -> list[DeviceCandidate]:
+        return discover_hid(default_profiles(), "libusb", mapping=mapping, module=hid)
+
+    samples: list[PenSample] = []
+    hotplug = HotplugInput(
+        None, None, discover=discover, rescan_interval=0.5, clock=world.clock, monitor=False
+    )
+    hotplug.start(samples.append)
+    source = hotplug.source
+    assert isinstance(source, HidPenSource) and source._thread is not None
+    source._thread.join(timeout=10)  # it read every report, then the device went away
+    assert not source.alive
+    del hid.interfaces[path]  # unplugged: no longer enumerated
+    hotplug.poll()
+    assert hotplug.on_fallback and isinstance(hotplug.source, PointerSource)
+    assert hotplug.drain_notices() == [NOTICE_UNPLUGGED]
+    assert sum(1 for s in samples[:-1] if s.tip_down) == down_before_cut
+    assert samples[-2].tip_down and not samples[-1].tip_down  # the stroke is closed
+    assert all(0 <= s.x <= 1920 and 0 <= s.y <= 1080 for s in samples)
+
+    hid.interfaces[path] = (entry(path, wacom), FakeDevice(reports[:50], wacom.descriptor))
+    world.now = 0.6
+    hotplug.poll()
+    assert not hotplug.on_fallback and isinstance(hotplug.source, HidPenSource)
+    assert hotplug.drain_notices() == [f"Tablet connected: {hotplug.source.name}"]
     hotplug.stop()

@@ -88,3 +88,18 @@ def test_garbage_never_raises_and_decoding_resumes(garbage: list[bytes]) -> None
         v2.decode(report, 0.0)
     frame = v2.decode(v2_report(0x81, 70000, 1234, 4000, 5, -5), 1.0)
     assert frame is not None and (frame.x, frame.y, frame.pressure) == (70000, 1234, 4000)
+    frame = v1.decode(bytes([0x07, 0x81, 0x10, 0x27, 0x20, 0x4E, 0x00, 0x02]), 1.0)
+    assert frame is not None and (frame.x, frame.y, frame.pressure) == (10000, 20000, 512)
+    assert frame.tip_down and frame.in_range
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.binary(max_size=40))
+def test_fuzz_parameter_blocks_give_ranges_or_value_error(block: bytes) -> None:
+    for parse in (ranges_from_v1_parameters, ranges_from_v2_parameters):
+        try:
+            ranges = parse(block)
+        except ValueError:
+            continue
+        assert ranges.x_max > ranges.x_min and ranges.y_max > ranges.y_min
+        assert ranges.pressure_max >= 1
