@@ -60,12 +60,12 @@ def _millimetres(maximum: int, resolution: int) -> float | None:
     return maximum / resolution * 25.4 if resolution else None
 
 
-def ranges_from_v1_parameters(parameters: bytes) -> AxisRanges:
-    """Ranges from the raw v1 string descriptor (12+ bytes); ValueError if too short."""
+def _ranges_from_parameters(parameters: bytes, version: int, coordinate_bytes: int) -> AxisRanges:
+    """The ranges of a v1 or v2 parameter block; both have pressure at 8 and resolution at 10."""
     if len(parameters) < 12:
-        raise ValueError(f"UC-Logic v1 parameters need 12 bytes, got {len(parameters)}")
-    x_max = int.from_bytes(parameters[2:4], "little")
-    y_max = int.from_bytes(parameters[4:6], "little")
+        raise ValueError(f"UC-Logic v{version} parameters need 12 bytes, got {len(parameters)}")
+    x_max = int.from_bytes(parameters[2 : 2 + coordinate_bytes], "little")
+    y_max = int.from_bytes(parameters[2 + coordinate_bytes : 2 + 2 * coordinate_bytes], "little")
     resolution = int.from_bytes(parameters[10:12], "little")
     return AxisRanges(
         x_min=0,
@@ -76,24 +76,16 @@ def ranges_from_v1_parameters(parameters: bytes) -> AxisRanges:
         width_mm=_millimetres(x_max, resolution),
         height_mm=_millimetres(y_max, resolution),
     )
+
+
+def ranges_from_v1_parameters(parameters: bytes) -> AxisRanges:
+    """Ranges from the raw v1 string descriptor (12+ bytes, 16-bit maxima); ValueError if short."""
+    return _ranges_from_parameters(parameters, 1, 2)
 
 
 def ranges_from_v2_parameters(parameters: bytes) -> AxisRanges:
-    """Ranges from the raw v2 string descriptor (12+ bytes); ValueError if too short."""
-    if len(parameters) < 12:
-        raise ValueError(f"UC-Logic v2 parameters need 12 bytes, got {len(parameters)}")
-    x_max = int.from_bytes(parameters[2:5], "little")
-    y_max = int.from_bytes(parameters[5:8], "little")
-    resolution = int.from_bytes(parameters[10:12], "little")
-    return AxisRanges(
-        x_min=0,
-        x_max=x_max,
-        y_min=0,
-        y_max=y_max,
-        pressure_max=int.from_bytes(parameters[8:10], "little"),
-        width_mm=_millimetres(x_max, resolution),
-        height_mm=_millimetres(y_max, resolution),
-    )
+    """Ranges from the raw v2 string descriptor (12+ bytes, 24-bit maxima); ValueError if short."""
+    return _ranges_from_parameters(parameters, 2, 3)
 
 
 class UCLogicV1Parser:
