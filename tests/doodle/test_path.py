@@ -67,6 +67,8 @@ def test_unusable_doodles_say_what_is_wrong() -> None:
         )
     with pytest.raises(UnusableInput, match="single tap"):
         prepare_path([Stroke.from_points([[10, 10], [11, 10]])], CONTEXT)
+    with pytest.raises(UnusableInput, match="no timing"):
+        prepare_path([Stroke.from_points([[10, 10], [500, 10]], [3.0, 3.0])], CONTEXT)
     with pytest.raises(UnusableInput, match="off the drawing surface"):
         prepare_path([line((-500, 100), (-100, 100), 0, 1)], CONTEXT, surface=(1920, 1080))
 
@@ -112,3 +114,5 @@ def test_movements_are_runs_of_eight_directions() -> None:
     assert [m.direction for m in runs] == ["right", "up_right", "up", "down_left"]
     assert all(a.end == b.start for a, b in itertools.pairwise(runs))
     assert runs[0].start == 0 and runs[-1].end == len(path) - 1
+    assert runs[0].start_point == pytest.approx((100, 700))
+    assert runs[2].end_point == pytest.approx((400, 400), abs=12)
