@@ -4,7 +4,7 @@ A thin shell over :mod:`kiosk.files`. From InkML or a session recording the
 strokes (or samples) are carried over in drawing-surface pixels (an InkML file
 in device units, ``units="dev"``, is first mapped onto the nominal
 1920x1080 surface keeping its aspect, as :func:`~kiosk.files.drawing.read_drawing`
-does), InkML T in
+does, and so is a device-unit session on its way to InkML), InkML T in
 ms from the session's first sample (or as it was, for a converted file). From a
 device recording (``.hid``, ``.events``, ``.ev``, ``.evemu``) the contract
 asks for raw device units: to InkML one trace per pen-down stroke, one point
@@ -26,7 +26,7 @@ from typing import IO, Any
 from drivers.raw import Recording
 from drivers.sample import PenSample
 from kiosk.errors import UnusableInput
-from kiosk.files.drawing import DEVICE_SUFFIXES, read_device_recording
+from kiosk.files.drawing import DEVICE_SUFFIXES, read_device_recording, session_strokes
 from kiosk.files.inkml import pen_down_runs, read_inkml, write_device_inkml, write_inkml
 from kiosk.files.session import (
     PRESEGMENTED,
@@ -141,7 +141,9 @@ def run(args: argparse.Namespace) -> int:
                 out, samples, session.device, session.surface, phases=phases, header=extra
             )
             return 0
-        strokes = session.strokes(args.phase)
+        # A session in device units (converted from a device recording) is
+        # mapped onto the surface first, as read_drawing reads it.
+        strokes = session_strokes(session, args.phase)
         if not strokes:
             raise UnusableInput(f"{source}: no strokes (the pen never touched)")
         # Times count from the session's first sample, except in a file that was

@@ -34,6 +34,7 @@ __all__ = [
     "read_device_recording",
     "read_drawing",
     "recording_samples",
+    "session_strokes",
 ]
 
 #: The drawing surface device recordings are mapped onto, in pixels.
@@ -96,7 +97,7 @@ def recording_samples(recording: Recording, surface: tuple[int, int] = SURFACE) 
     return [mapping.to_sample(frame, recording.name) for frame in recording.frames]
 
 
-def _session_strokes(session: Session, phase: str | None) -> list[Stroke]:
+def session_strokes(session: Session, phase: str | None = None) -> list[Stroke]:
     """A session's strokes on the surface; a device-unit session (converted) is mapped first."""
     if session.header.get("units", "surface") != "device":
         return session.strokes(phase)
@@ -148,7 +149,7 @@ def read_drawing(path: str | Path, phase: str | None = None) -> list[Stroke]:
     if suffix == ".inkml":
         strokes = read_inkml(path, surface=SURFACE)
     elif suffix == ".jsonl":
-        strokes = _session_strokes(read_session(path), phase)
+        strokes = session_strokes(read_session(path), phase)
     else:
         strokes = strokes_from_samples(recording_samples(read_device_recording(path)))
     if not strokes:

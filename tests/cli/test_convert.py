@@ -179,3 +179,26 @@ def test_device_unit_inkml_to_jsonl_lands_on_the_surface(shared_data: Path, tmp_
         assert (stroke.points[:, 1] <= SURFACE[1]).all()
     for ours, theirs in zip(via_session, direct, strict=True):
         np.testing.assert_allclose(ours.points, theirs.points, atol=0.01)
+
+
+def test_device_unit_session_to_inkml_lands_on_the_surface(
+    shared_data: Path, tmp_path: Path
+) -> None:
+    """A device recording converted to JSON Lines, then to InkML, is in surface pixels.
+
+    Before, the session's device units were written to the InkML as pixels
+    (an Intuos S drawing 15200 pixels wide).
+    """
+    from kiosk.files.drawing import read_drawing
+
+    session = tmp_path / "intuos.jsonl"
+    inkml = tmp_path / "intuos.inkml"
+    source = shared_data / "hid" / "Wacom_Intuos_S_056a_030E.hid"
+    assert convert(source, "--to", "jsonl", "-o", session).returncode == 0
+    result = convert(session, "--to", "inkml", "-o", inkml)
+    assert result.returncode == 0, result.stderr
+    via_inkml = read_drawing(inkml)
+    direct = read_drawing(source)
+    assert len(via_inkml) == len(direct)
+    for ours, theirs in zip(via_inkml, direct, strict=True):
+        np.testing.assert_allclose(ours.points, theirs.points, atol=0.01)
