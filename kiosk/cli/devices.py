@@ -11,13 +11,20 @@ With ``--json`` stdout is one object::
 
     {"source": "auto",
      "devices": [{"kind": "evdev", "name": "...", "path": "...", "detail": "..."}, ...],
-     "selected": {"kind": ..., "name": ..., "path": ..., "detail": ...} or null}
+     "selected": {"kind": ..., "name": ..., "path": ..., "detail": ...} or null,
+     "searched": ["HID tablets (hidraw backend)", "evdev tablets", "serial: ..."]}
+
+``searched`` (also printed as a ``Searched:`` line) says where was looked and
+why a kind was not, so "only the mouse" on a kiosk can be told apart from
+"hidapi is missing" or "no serial port configured".
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import json
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -90,6 +97,39 @@ def selected_device(
     return _describe(chosen), f"would use {chosen.name} ({chosen.kind}, {chosen.path})"
 
 
+def _installed(module: str) -> bool:
+    try:
+        return importlib.util.find_spec(module) is not None
+    except (ImportError, ValueError):
+        return False
+
+
+def searched(preference: Sequence[str], ports: Sequence[str], hid_backend: str) -> list[str]:
+    """Where discovery looked for each kind of tablet, or why it did not."""
+    notes = []
+    if {"profiled-hid", "generic-hid"} & set(preference):
+        if _installed("hid"):
+            notes.append(f"HID tablets ({hid_backend} backend)")
+        else:
+            notes.append("HID tablets: not searched (the hidapi package is not installed)")
+    else:
+        notes.append("HID tablets: not in the preference")
+    if "evdev" in preference:
+        if _installed("evdev"):
+            notes.append("evdev tablets")
+        else:
+            notes.append("evdev tablets: not searched (python-evdev is not installed)")
+    else:
+        notes.append("evdev tablets: not in the preference")
+    if "serial" not in preference:
+        notes.append("serial: not in the preference")
+    elif ports:
+        notes.append(f"serial ports {', '.join(ports)}")
+    else:
+        notes.append("serial: no port configured (input.serial_ports or --serial-port PORT)")
+    return notes
+
+
 def _table(candidates: list[DeviceCandidate]) -> str:
     rows = [("KIND", "NAME", "PATH", "DETAIL")] + [
         (c.kind, c.name, c.path, c.detail) for c in candidates
@@ -127,6 +167,7 @@ def run(args: argparse.Namespace) -> int:
     except ValueError as error:
         raise UnusableInput(f"--preference: {error}") from None
     selected, sentence = selected_device(source, candidates)
+    looked = searched(preference, ports, config.input.hid_backend)
     if args.json:
         print(
             json.dumps(
@@ -134,11 +175,13 @@ def run(args: argparse.Namespace) -> int:
                     "source": source,
                     "devices": [_describe(c) for c in candidates],
                     "selected": selected,
+                    "searched": looked,
                 }
             )
         )
     else:
         print(_table(candidates))
         print()
+        print("Searched: " + "; ".join(looked) + ".")
         print(sentence[0].upper() + sentence[1:] + ".")
     return 0

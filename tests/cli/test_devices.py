@@ -89,3 +89,28 @@ def test_text_output_and_bad_preference() -> None:
     )
     assert bad.returncode == 2 and "Traceback" not in bad.stderr
     assert "tablets" in bad.stderr
+
+
+def test_the_output_says_where_it_looked(capsys: pytest.CaptureFixture[str]) -> None:
+    """On a machine with only a mouse, the user learns what was searched and what was not."""
+    assert main(["devices", "--preference", "evdev,mouse"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    (line,) = [line for line in lines if line.startswith("Searched: ")]
+    assert "HID tablets: not in the preference" in line
+    assert "serial: not in the preference" in line
+    assert main(["devices", "--json", "--serial-port", "/dev/ttyQA-missing"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert "serial ports /dev/ttyQA-missing" in report["searched"]
+    assert any(note.startswith("HID tablets") for note in report["searched"])
+
+
+def test_a_missing_driver_package_is_named(monkeypatch: pytest.MonkeyPatch) -> None:
+    import kiosk.cli.devices as devices
+
+    monkeypatch.setattr(devices, "_installed", lambda module: module != "evdev")
+    notes = devices.searched(("profiled-hid", "evdev", "serial", "mouse"), (), "hidraw")
+    assert notes == [
+        "HID tablets (hidraw backend)",
+        "evdev tablets: not searched (python-evdev is not installed)",
+        "serial: no port configured (input.serial_ports or --serial-port PORT)",
+    ]
