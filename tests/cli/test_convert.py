@@ -156,49 +156,35 @@ def test_a_hovering_pen_recording_is_exit_2(shared_data: Path) -> None:
         assert "Genius_EasyPen_i405X.events" in line and "no strokes" in line
 
 
-def test_device_unit_inkml_to_jsonl_lands_on_the_surface(shared_data: Path, tmp_path: Path) -> None:
-    """A device recording's InkML (units="dev") read back and converted is in surface pixels.
+@pytest.mark.parametrize(
+    ("recording", "middle", "last"),
+    [
+        ("hid/Wacom_Intuos_S_056a_030E.hid", "inkml", "jsonl"),
+        ("hid/Wacom_Intuos_S_056a_030E.hid", "jsonl", "inkml"),
+        ("evemu/UC-LOGIC_Tablet_WP5540U_Pen.events", "inkml", "jsonl"),
+        ("evemu/UC-LOGIC_Tablet_WP5540U_Pen.events", "jsonl", "inkml"),
+    ],
+)
+def test_a_device_recording_converted_twice_lands_on_the_surface(
+    shared_data: Path, tmp_path: Path, recording: str, middle: str, last: str
+) -> None:
+    """Device units survive a second conversion as surface pixels, where the recording draws.
 
-    Before, the device units were written as pixels of a 1920x1080 surface,
-    so the strokes of an Intuos S sat far off the surface.
+    Before, the device units of the first conversion (device-unit InkML, or a
+    device-unit session) were written out as pixels of a 1920x1080 surface,
+    so an Intuos S drawing was 15200 pixels wide.
     """
     from kiosk.files.drawing import SURFACE, read_drawing
 
-    inkml = tmp_path / "intuos.inkml"
-    session = tmp_path / "intuos.jsonl"
-    source = shared_data / "hid" / "Wacom_Intuos_S_056a_030E.hid"
-    assert convert(source, "--to", "inkml", "-o", inkml).returncode == 0
-    result = convert(inkml, "--to", "jsonl", "-o", session)
+    source = shared_data / recording
+    first = tmp_path / f"first.{middle}"
+    second = tmp_path / f"second.{last}"
+    assert convert(source, "--to", middle, "-o", first).returncode == 0
+    result = convert(first, "--to", last, "-o", second)
     assert result.returncode == 0, result.stderr
-    via_session = read_drawing(session)
+    converted = read_drawing(second)
     direct = read_drawing(source)
-    assert len(via_session) == len(direct)
-    for stroke in via_session:
-        assert (stroke.points >= 0).all()
-        assert (stroke.points[:, 0] <= SURFACE[0]).all()
-        assert (stroke.points[:, 1] <= SURFACE[1]).all()
-    for ours, theirs in zip(via_session, direct, strict=True):
-        np.testing.assert_allclose(ours.points, theirs.points, atol=0.01)
-
-
-def test_device_unit_session_to_inkml_lands_on_the_surface(
-    shared_data: Path, tmp_path: Path
-) -> None:
-    """A device recording converted to JSON Lines, then to InkML, is in surface pixels.
-
-    Before, the session's device units were written to the InkML as pixels
-    (an Intuos S drawing 15200 pixels wide).
-    """
-    from kiosk.files.drawing import read_drawing
-
-    session = tmp_path / "intuos.jsonl"
-    inkml = tmp_path / "intuos.inkml"
-    source = shared_data / "hid" / "Wacom_Intuos_S_056a_030E.hid"
-    assert convert(source, "--to", "jsonl", "-o", session).returncode == 0
-    result = convert(session, "--to", "inkml", "-o", inkml)
-    assert result.returncode == 0, result.stderr
-    via_inkml = read_drawing(inkml)
-    direct = read_drawing(source)
-    assert len(via_inkml) == len(direct)
-    for ours, theirs in zip(via_inkml, direct, strict=True):
+    assert len(converted) == len(direct)
+    for ours, theirs in zip(converted, direct, strict=True):
+        assert (ours.points >= 0).all() and (ours.points <= SURFACE).all()
         np.testing.assert_allclose(ours.points, theirs.points, atol=0.01)

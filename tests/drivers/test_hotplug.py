@@ -262,7 +262,7 @@ class KindWorld(World):
 
 
 def make_kinds(
-    world: KindWorld, *, with_kinds: bool = True
+    world: KindWorld, *, with_kinds: bool = True, upgrade_interval: float = 3.0
 ) -> tuple[HotplugInput, list[PenSample]]:
     samples: list[PenSample] = []
     hotplug = HotplugInput(
@@ -271,7 +271,7 @@ def make_kinds(
         discover=world.discover,
         discover_kinds=world.discover_kinds if with_kinds else None,
         rescan_interval=0.5,
-        upgrade_interval=3.0,
+        upgrade_interval=upgrade_interval,
         clock=world.clock,
         monitor=False,
     )
@@ -369,16 +369,7 @@ def test_upgrade_interval_zero_turns_the_rescan_off() -> None:
     evdev = FakeTablet("Evdev")
     world.kinds = {"Evdev": "evdev", "Wacom": "profiled-hid"}
     world.present = [evdev]
-    hotplug = HotplugInput(
-        None,
-        None,
-        discover=world.discover,
-        discover_kinds=world.discover_kinds,
-        upgrade_interval=0.0,
-        clock=world.clock,
-        monitor=False,
-    )
-    hotplug.start(lambda sample: None)
+    hotplug, _ = make_kinds(world, upgrade_interval=0.0)
     world.present.append(FakeTablet("Wacom"))
     world.now = 100.0
     hotplug.poll()
