@@ -154,3 +154,37 @@ def test_a_hovering_pen_recording_is_exit_2(shared_data: Path) -> None:
     for target in ("inkml", "jsonl"):
         line = one_line_error(convert(source, "--to", target))
         assert "Genius_EasyPen_i405X.events" in line and "no strokes" in line
+
+
+@pytest.mark.parametrize(
+    ("recording", "middle", "last"),
+    [
+        ("hid/Wacom_Intuos_S_056a_030E.hid", "inkml", "jsonl"),
+        ("hid/Wacom_Intuos_S_056a_030E.hid", "jsonl", "inkml"),
+        ("evemu/UC-LOGIC_Tablet_WP5540U_Pen.events", "inkml", "jsonl"),
+        ("evemu/UC-LOGIC_Tablet_WP5540U_Pen.events", "jsonl", "inkml"),
+    ],
+)
+def test_a_device_recording_converted_twice_lands_on_the_surface(
+    shared_data: Path, tmp_path: Path, recording: str, middle: str, last: str
+) -> None:
+    """Device units survive a second conversion as surface pixels, where the recording draws.
+
+    Before, the device units of the first conversion (device-unit InkML, or a
+    device-unit session) were written out as pixels of a 1920x1080 surface,
+    so an Intuos S drawing was 15200 pixels wide.
+    """
+    from kiosk.files.drawing import SURFACE, read_drawing
+
+    source = shared_data / recording
+    first = tmp_path / f"first.{middle}"
+    second = tmp_path / f"second.{last}"
+    assert convert(source, "--to", middle, "-o", first).returncode == 0
+    result = convert(first, "--to", last, "-o", second)
+    assert result.returncode == 0, result.stderr
+    converted = read_drawing(second)
+    direct = read_drawing(source)
+    assert len(converted) == len(direct)
+    for ours, theirs in zip(converted, direct, strict=True):
+        assert (ours.points >= 0).all() and (ours.points <= SURFACE).all()
+        np.testing.assert_allclose(ours.points, theirs.points, atol=0.01)
