@@ -39,6 +39,7 @@ from __future__ import annotations
 import math
 from collections.abc import Collection, Mapping
 from dataclasses import dataclass
+from typing import Any
 
 from drivers.raw import AxisRanges, RawPenFrame
 from drivers.sample import BUTTON_BARREL, BUTTON_BARREL_2
@@ -64,6 +65,7 @@ __all__ = [
     "TOOL_KEYS",
     "AbsInfo",
     "EvdevFrameDecoder",
+    "absinfo_of",
     "ranges_from_absinfo",
 ]
 
@@ -239,3 +241,20 @@ class EvdevFrameDecoder:
             buttons=buttons if in_range else 0,
             eraser=eraser,
         )
+
+
+def absinfo_of(capabilities: Mapping[int, Collection[Any]]) -> dict[int, AbsInfo]:
+    """The EV_ABS axes of ``capabilities(absinfo=True)`` as :class:`AbsInfo` values."""
+    axes: dict[int, AbsInfo] = {}
+    for entry in capabilities.get(EV_ABS, ()):
+        if isinstance(entry, tuple):
+            code, info = entry
+            axes[int(code)] = AbsInfo(
+                minimum=info.min,
+                maximum=info.max,
+                fuzz=info.fuzz,
+                flat=info.flat,
+                resolution=info.resolution,
+                value=info.value,
+            )
+    return axes

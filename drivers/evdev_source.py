@@ -42,8 +42,8 @@ from drivers.evdev_decode import (
     SYN_DROPPED,
     SYN_REPORT,
     TOOL_KEYS,
-    AbsInfo,
     EvdevFrameDecoder,
+    absinfo_of,
     ranges_from_absinfo,
 )
 from drivers.mapping import MappingFactory, SurfaceMapping
@@ -99,23 +99,6 @@ def is_pen_device(capabilities: Mapping[int, Collection[Any]]) -> bool:
     if BTN_TOOL_PEN in keys:
         return True
     return BTN_TOUCH in keys and BTN_STYLUS in keys and ABS_PRESSURE in axes
-
-
-def absinfo_of(capabilities: Mapping[int, Collection[Any]]) -> dict[int, AbsInfo]:
-    """The EV_ABS axes of ``capabilities(absinfo=True)`` as :class:`AbsInfo` values."""
-    axes: dict[int, AbsInfo] = {}
-    for entry in capabilities.get(EV_ABS, ()):
-        if isinstance(entry, tuple):
-            code, info = entry
-            axes[int(code)] = AbsInfo(
-                minimum=info.min,
-                maximum=info.max,
-                fuzz=info.fuzz,
-                flat=info.flat,
-                resolution=info.resolution,
-                value=info.value,
-            )
-    return axes
 
 
 class EvdevPenSource:

@@ -49,6 +49,7 @@ from drivers.evdev_decode import (
     TOOL_KEYS,
     AbsInfo,
     EvdevFrameDecoder,
+    absinfo_of,
     ranges_from_absinfo,
 )
 from drivers.raw import AxisRanges, Recording
@@ -370,24 +371,11 @@ def record_evemu(
     try:
         info = device.info
         capabilities = device.capabilities(absinfo=True)
-        absinfo: dict[int, AbsInfo] = {}
-        plain: dict[int, list[int]] = {}
-        for type_, codes in capabilities.items():
-            plain[type_] = []
-            for entry in codes:
-                if type_ == EV_ABS and isinstance(entry, tuple):
-                    code, axis = entry
-                    absinfo[code] = AbsInfo(
-                        minimum=axis.min,
-                        maximum=axis.max,
-                        fuzz=axis.fuzz,
-                        flat=axis.flat,
-                        resolution=axis.resolution,
-                        value=axis.value,
-                    )
-                    plain[type_].append(code)
-                else:
-                    plain[type_].append(int(entry))
+        absinfo = absinfo_of(capabilities)
+        plain: dict[int, list[int]] = {
+            type_: [int(entry[0] if isinstance(entry, tuple) else entry) for entry in codes]
+            for type_, codes in capabilities.items()
+        }
         with open(out_path, "w", encoding="utf-8") as stream:
             write_evemu_header(
                 stream,

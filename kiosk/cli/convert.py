@@ -20,11 +20,12 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import replace
 from pathlib import Path
 from typing import IO, Any
 
+from drivers.hid.device import unit_mapping
 from drivers.raw import Recording
-from drivers.sample import PenSample
 from kiosk.errors import UnusableInput
 from kiosk.files.drawing import DEVICE_SUFFIXES, read_device_recording, session_strokes
 from kiosk.files.inkml import pen_down_runs, read_inkml, write_device_inkml, write_inkml
@@ -63,22 +64,8 @@ def register(sub: Any) -> None:
 def _device_session(recording: Recording, out: str | Path | IO[str]) -> None:
     ranges = recording.ranges
     origin = recording.frames[0].time if recording.frames else 0.0
-    pressure_max = max(1, ranges.pressure_max)
-    samples = [
-        PenSample(
-            time=frame.time - origin,
-            x=float(frame.x),
-            y=float(frame.y),
-            pressure=min(1.0, max(0.0, frame.pressure / pressure_max)),
-            tip_down=frame.tip_down,
-            in_range=frame.in_range,
-            tilt_x=frame.tilt_x,
-            tilt_y=frame.tilt_y,
-            buttons=frame.buttons,
-            eraser=frame.eraser,
-        )
-        for frame in recording.frames
-    ]
+    to_sample = unit_mapping(ranges, source="")
+    samples = [replace(to_sample(frame), time=frame.time - origin) for frame in recording.frames]
     device = {
         "name": recording.name,
         "vendor_id": f"{recording.vendor_id:04x}",
