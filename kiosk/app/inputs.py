@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import importlib
 import logging
+import os
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -159,15 +160,46 @@ def _watched(
     except ValueError as error:
         raise UnusableInput(f"config: tablet mapping: {error}") from error
 
-    def discover() -> list[DeviceCandidate]:
+    wanted = os.path.realpath(path) if path else ""
+
+    def discover_kinds(kinds: frozenset[str]) -> list[DeviceCandidate]:
+        # Only the discoverers of these kinds run: the hot-plug watcher's
+        # rescan for a better device must not probe the serial port in use.
         found: list[DeviceCandidate] = selection.discover(
-            preference, ports, mapping=mapping, hid_backend=config.input.hid_backend
+            tuple(k for k in preference if k in kinds),
+            ports if "serial" in kinds else (),
+            mapping=mapping,
+            hid_backend=config.input.hid_backend,
         )
+        found = [candidate for candidate in found if candidate.kind in kinds]
         if path:
-            found = [candidate for candidate in found if candidate.path == path]
+            # /dev/input/by-id/... and /dev/serial/by-id/... name the same node.
+            found = [c for c in found if os.path.realpath(c.path) == wanted]
+            if not found and kind == "evdev" and "evdev" in kinds and os.path.exists(path):
+                # Named explicitly: use it even if it does not look like a pen.
+                found = [
+                    DeviceCandidate(
+                        kind="evdev",
+                        name=path,
+                        path=path,
+                        open=lambda: selection.open_named(f"evdev:{path}", mapping),
+                        detail="named by --input",
+                    )
+                ]
         return found
 
-    source = WatchedInput(hotplug.HotplugInput, discover, selection.PointerSource, config)
+    def discover() -> list[DeviceCandidate]:
+        return discover_kinds(frozenset(preference))
+
+    source = WatchedInput(
+        hotplug.HotplugInput,
+        discover,
+        selection.PointerSource,
+        config,
+        discover_kinds=discover_kinds,
+        preference=preference,
+        wanted=f"{kind}:{path}" if path else kind,
+    )
     label = kind if not path else f"{kind} {path}"
     return InputPlan(
         description=f"{label} (mouse until a pen device is in use)",
@@ -194,9 +226,16 @@ class WatchedInput:
         discover: Callable[[], list[DeviceCandidate]],
         pointer_class: Callable[[], Any],
         config: KioskConfig,
+        *,
+        discover_kinds: Callable[[frozenset[str]], list[DeviceCandidate]] | None = None,
+        preference: tuple[str, ...] | None = None,
+        wanted: str = "auto",
     ) -> None:
         self._hotplug_class = hotplug_class
         self._discover = discover
+        self._discover_kinds = discover_kinds
+        self._preference = preference
+        self._wanted = wanted
         self._pointer_class = pointer_class
         self._config = config
         self._hotplug: Any = None
@@ -213,6 +252,8 @@ class WatchedInput:
             discover=self._discover,
             fallback=self._make_pointer,
             rescan_interval=self._config.input.hotplug_interval,
+            discover_kinds=self._discover_kinds,
+            preference=self._preference,
             on_notice=lambda text: log.warning("%s", text),
             monitor=True,
         )
@@ -220,6 +261,12 @@ class WatchedInput:
         candidate = self._hotplug.candidate
         if candidate is not None:
             log.info("pen input: %s %s at %s", candidate.kind, candidate.name, candidate.path)
+        elif self._wanted != "auto":
+            log.warning(
+                "%s: not found or not answering; using the mouse and touch fallback "
+                "until it appears",
+                self._wanted,
+            )
         else:
             log.warning("no pen device found; using the mouse and touch fallback")
 

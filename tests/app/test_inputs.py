@@ -109,3 +109,49 @@ def test_no_device_means_the_mouse_feeds_the_queue(monkeypatch: pytest.MonkeyPat
 def test_replay_source_needs_an_existing_file(tmp_path: object) -> None:
     with pytest.raises(UnusableInput, match="no such file"):
         open_input("replay:/no/such/drawing.inkml", KioskConfig(), SIZE)
+
+
+def test_evdev_by_id_link_finds_its_node_and_rescans_ask_only_for_better_kinds(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: object
+) -> None:
+    import os
+    from pathlib import Path
+
+    import drivers.selection
+
+    node = Path(str(tmp_path)) / "event7"
+    node.write_text("")
+    link = Path(str(tmp_path)) / "usb-Wacom-event-stylus"
+    os.symlink(node, link)
+    asked: list[tuple[tuple[str, ...], tuple[str, ...]]] = []
+
+    def discover(preference, ports, **kwargs):  # type: ignore[no-untyped-def]
+        asked.append((tuple(preference), tuple(ports)))
+        return [
+            DeviceCandidate(kind="evdev", name="pen", path=str(node), open=lambda: None),  # type: ignore[arg-type,return-value]
+            DeviceCandidate(kind="serial", name="isdv4", path="/dev/ttyS0", open=lambda: None),  # type: ignore[arg-type,return-value]
+        ]
+
+    monkeypatch.setattr(drivers.selection, "discover", discover)
+    plan = open_input(f"evdev:{link}", KioskConfig(), SIZE)
+    watched = plan.sources[0]
+    found = watched._discover()
+    assert [c.path for c in found] == [str(node)]
+    assert asked[-1] == (("evdev",), ())
+    # A rescan for kinds the evdev-only preference does not hold finds nothing.
+    assert watched._discover_kinds(frozenset({"serial"})) == []
+
+
+def test_a_named_evdev_node_that_does_not_look_like_a_pen_is_still_used(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: object
+) -> None:
+    from pathlib import Path
+
+    import drivers.selection
+
+    node = Path(str(tmp_path)) / "event3"
+    node.write_text("")
+    monkeypatch.setattr(drivers.selection, "discover", lambda *a, **k: [])
+    plan = open_input(f"evdev:{node}", KioskConfig(), SIZE)
+    found = plan.sources[0]._discover()
+    assert len(found) == 1 and found[0].path == str(node) and found[0].detail == "named by --input"
