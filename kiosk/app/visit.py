@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import contextlib
 import logging
+import os
 import shutil
 import traceback
 from enum import Enum
@@ -53,6 +54,7 @@ from kiosk.lockdown import (
     cursor_visible,
     event_requests_quit,
 )
+from kiosk.logs import JournalFormatter, configure_logging
 from kiosk.service import Notifier
 from kiosk.sketch.model import PART_NAMES, Character
 from kiosk.strokes import Stroke
@@ -75,6 +77,14 @@ class Phase(Enum):
     DECORATE = "decorate"
     MOTION = "motion"
     PLAY = "play"
+
+
+def _journal_logging() -> None:
+    """Under systemd with stderr on the journal: one structured line per record, once."""
+    root = logging.getLogger()
+    if any(isinstance(h.formatter, JournalFormatter) for h in root.handlers):
+        return
+    configure_logging(root.level if root.level != logging.NOTSET else logging.INFO)
 
 
 def _open_gallery(config: KioskConfig) -> Gallery | None:
@@ -120,6 +130,8 @@ class KioskApp:
         preload: bool = True,
     ) -> None:
         self.config = config
+        if os.environ.get("JOURNAL_STREAM"):
+            _journal_logging()
         if gallery is None and use_gallery:
             gallery = _open_gallery(config)
         self.size = surface_size
@@ -190,6 +202,9 @@ class KioskApp:
         self._recorder: SessionRecorder | None = None
         self.recording: Path | None = None
         self.ink_version += 1
+        painter = getattr(self, "_painter", None)
+        if painter is not None:
+            painter.forget()
         # A stroke half-held by the segmenter is part of the drawing too.
         self._segmenter = self.pipeline.make_segmenter()
         self._segmenter_pending = False
@@ -203,7 +218,11 @@ class KioskApp:
             self.attract_since = self.now
         self.notifier.status(phase.value)
         if self._recorder is not None and phase is not Phase.ATTRACT:
-            recorder_phase = {Phase.DRAW: "character", Phase.MOTION: "motion"}.get(phase)
+            recorder_phase = {
+                Phase.DRAW: "character",
+                Phase.MOTION: "motion",
+                Phase.PLAY: "play",
+            }.get(phase)
             if recorder_phase is not None:
                 self._guard("recording", self._recorder.phase, recorder_phase)
 
@@ -212,9 +231,7 @@ class KioskApp:
         self.visits += 1
         self.message = None
         self._open_recording()
-        self._set_phase(Phase.DRAW)
-        if self._recorder is not None:
-            self._guard("recording", self._recorder.phase, "character")
+        self._set_phase(Phase.DRAW)  # marks "character" in the new recording
 
     def _open_recording(self) -> None:
         path: Path | None = None

@@ -1,7 +1,10 @@
 """``motion-doodles convert IN --to inkml|jsonl [-o OUT]``: between the drawing formats.
 
 A thin shell over :mod:`kiosk.files`. From InkML or a session recording the
-strokes (or samples) are carried over in drawing-surface pixels, InkML T in
+strokes (or samples) are carried over in drawing-surface pixels (an InkML file
+in device units, ``units="dev"``, is first mapped onto the nominal
+1920x1080 surface keeping its aspect, as :func:`~kiosk.files.drawing.read_drawing`
+does, and so is a device-unit session on its way to InkML), InkML T in
 ms from the session's first sample (or as it was, for a converted file). From a
 device recording (``.hid``, ``.events``, ``.ev``, ``.evemu``) the contract
 asks for raw device units: to InkML one trace per pen-down stroke, one point
@@ -17,13 +20,14 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import replace
 from pathlib import Path
 from typing import IO, Any
 
+from drivers.hid.device import unit_mapping
 from drivers.raw import Recording
-from drivers.sample import PenSample
 from kiosk.errors import UnusableInput
-from kiosk.files.drawing import DEVICE_SUFFIXES, read_device_recording
+from kiosk.files.drawing import DEVICE_SUFFIXES, read_device_recording, session_strokes
 from kiosk.files.inkml import pen_down_runs, read_inkml, write_device_inkml, write_inkml
 from kiosk.files.session import (
     PRESEGMENTED,
@@ -60,22 +64,8 @@ def register(sub: Any) -> None:
 def _device_session(recording: Recording, out: str | Path | IO[str]) -> None:
     ranges = recording.ranges
     origin = recording.frames[0].time if recording.frames else 0.0
-    pressure_max = max(1, ranges.pressure_max)
-    samples = [
-        PenSample(
-            time=frame.time - origin,
-            x=float(frame.x),
-            y=float(frame.y),
-            pressure=min(1.0, max(0.0, frame.pressure / pressure_max)),
-            tip_down=frame.tip_down,
-            in_range=frame.in_range,
-            tilt_x=frame.tilt_x,
-            tilt_y=frame.tilt_y,
-            buttons=frame.buttons,
-            eraser=frame.eraser,
-        )
-        for frame in recording.frames
-    ]
+    to_sample = unit_mapping(ranges, source="")
+    samples = [replace(to_sample(frame), time=frame.time - origin) for frame in recording.frames]
     device = {
         "name": recording.name,
         "vendor_id": f"{recording.vendor_id:04x}",
@@ -112,7 +102,9 @@ def run(args: argparse.Namespace) -> int:
         return 0
     strokes: list[Stroke]
     if suffix == ".inkml":
-        strokes = read_inkml(source)
+        # A device-unit InkML (as written from a device recording) is mapped
+        # onto the surface the output declares, so its points are pixels there.
+        strokes = read_inkml(source, surface=NOMINAL_SURFACE)
         if args.to == "inkml":
             write_inkml(strokes, out, encoding=args.encoding, time_origin=0.0)
         else:
@@ -136,7 +128,9 @@ def run(args: argparse.Namespace) -> int:
                 out, samples, session.device, session.surface, phases=phases, header=extra
             )
             return 0
-        strokes = session.strokes(args.phase)
+        # A session in device units (converted from a device recording) is
+        # mapped onto the surface first, as read_drawing reads it.
+        strokes = session_strokes(session, args.phase)
         if not strokes:
             raise UnusableInput(f"{source}: no strokes (the pen never touched)")
         # Times count from the session's first sample, except in a file that was

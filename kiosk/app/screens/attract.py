@@ -87,31 +87,47 @@ def demo_strokes() -> dict[str, np.ndarray]:
     return out
 
 
-def _demo_doodle() -> np.ndarray:
-    """Three walking bumps then a jump, in the unit box coordinates (ground at 0.6)."""
-    x = np.linspace(0.0, 1.0, 200)
-    bumps = 0.6 - 0.06 * np.abs(np.sin(x * 3 * np.pi / 0.6))
-    jump = 0.6 - 0.45 * np.sin(np.clip((x - 0.6) / 0.4, 0, 1) * np.pi)
-    y = np.where(x < 0.6, bumps, jump)
-    return np.c_[x, y]
+#: The demonstration cat takes this share of its box's width; the doodle the rest.
+CAT_SHARE = 0.55
+
+
+def _demo_placement(box: pygame.Rect) -> tuple[float, np.ndarray]:
+    """``(scale, origin)`` putting the unit-box cat at the left of ``box``."""
+    scale = min(box.width * CAT_SHARE, box.height / 0.62)
+    origin = np.array([float(box.left), box.top + (box.height - 0.62 * scale) / 2])
+    return scale, origin
+
+
+def _demo_doodle(box: pygame.Rect, ground_y: float, height: float) -> np.ndarray:
+    """Two walking bumps then a jump, from the cat's nose to the box's right edge (pixels)."""
+    start = box.left + box.width * CAT_SHARE * 0.95
+    u = np.linspace(0.0, 1.0, 160)
+    bumps = 0.18 * height * np.abs(np.sin(u * 2 * np.pi / 0.55))
+    jump = 1.1 * height * np.sin(np.clip((u - 0.55) / 0.45, 0, 1) * np.pi)
+    rise = np.where(u < 0.55, bumps, jump)
+    return np.c_[start + u * (box.right - start), ground_y - 3 - rise]
 
 
 def _draw_demo(
     surface: pygame.Surface, app: KioskApp, painter: Painter, box: pygame.Rect, t: float
 ) -> None:
     strokes = demo_strokes()
-    scale = min(box.width, box.height / 0.62)
-    origin = np.array([box.centerx - scale * 0.5, box.top + (box.height - 0.62 * scale) / 2])
+    scale, origin = _demo_placement(box)
     ground_y = origin[1] + 0.605 * scale
     pygame.draw.line(surface, GROUND, (box.left, ground_y), (box.right, ground_y), painter.px(3))
     parts_time = PART_SECONDS * len(DEMO_ORDER)
     shown = min(len(DEMO_ORDER), int(t / PART_SECONDS) + 1)
     width = max(3.0, app.config.display.stroke_width * 0.8)
-    for index, part in enumerate(DEMO_ORDER[:shown]):
-        points = origin + strokes[part] * scale
-        if index == shown - 1 and t < parts_time:
-            fraction = (t - index * PART_SECONDS) / PART_SECONDS
-            points = points[: max(2, int(len(points) * min(1.0, fraction * 1.4)))]
+    drawing = t < parts_time
+    finished = shown - 1 if drawing else shown
+    # The finished parts come from a cached layer; only the part being drawn is drawn anew.
+    layer = _demo_layer(painter, box, surface.get_size(), finished, width)
+    surface.blit(layer, box.topleft, pygame.Rect(box.topleft, box.size))
+    if drawing:
+        index = shown - 1
+        points = origin + strokes[DEMO_ORDER[index]] * scale
+        fraction = (t - index * PART_SECONDS) / PART_SECONDS
+        points = points[: max(2, int(len(points) * min(1.0, fraction * 1.4)))]
         draw_stroke(surface, points, None, INK, width)
     if t < parts_time:
         part = DEMO_ORDER[shown - 1]
@@ -126,7 +142,7 @@ def _draw_demo(
         )
         caption = app.texts.get("attract.demo")
     else:
-        doodle = origin + _demo_doodle() * scale
+        doodle = _demo_doodle(box, ground_y, 0.3 * scale)
         fraction = min(1.0, (t - parts_time) / DOODLE_SECONDS)
         count = max(2, int(len(doodle) * fraction))
         draw_stroke(surface, doodle[:count], None, MOTION_COLORS["walk"], width)
@@ -134,6 +150,31 @@ def _draw_demo(
     painter.texts.blit_centered(
         surface, caption, painter.px(38), INK, (box.centerx, box.top - painter.px(10))
     )
+
+
+def _demo_layer(
+    painter: Painter, box: pygame.Rect, size: tuple[int, int], count: int, width: float
+) -> pygame.Surface:
+    """The first ``count`` demonstration parts drawn in ``box`` (cached per count)."""
+    cache: dict[tuple[tuple[int, ...], int], pygame.Surface] = getattr(painter, "_demo_layers", {})
+    painter._demo_layers = cache  # type: ignore[attr-defined]
+    key = (tuple(box), count)
+    layer = cache.get(key)
+    if layer is None:
+        if len(cache) > 2 * len(DEMO_ORDER) + 2:
+            cache.clear()
+        layer = pygame.Surface(size)
+        layer.set_colorkey(_LAYER_KEY)
+        layer.fill(_LAYER_KEY)
+        strokes = demo_strokes()
+        scale, origin = _demo_placement(box)
+        for part in DEMO_ORDER[:count]:
+            draw_stroke(layer, origin + strokes[part] * scale, None, INK, width)
+        cache[key] = layer
+    return layer
+
+
+_LAYER_KEY = (BACKGROUND[0], BACKGROUND[1], BACKGROUND[2] + 1)
 
 
 def demo_duration() -> float:
@@ -219,7 +260,10 @@ def render(surface: pygame.Surface, app: KioskApp, painter: Painter) -> None:
     bar = layout.bottom_bar
     pygame.draw.rect(surface, BAR, bar)
     pulse = 0.5 + 0.5 * math.sin(t * 2 * math.pi / 2.0)
-    color = (255, int(200 + 55 * pulse), int(120 + 100 * pulse))
-    painter.texts.blit_centered(
-        surface, app.texts.get("attract.invitation"), painter.px(56), color, bar.center, bold=True
+    # One cached rendering, faded in and out (a new colour each frame would re-render the text).
+    text = painter.texts.render(
+        app.texts.get("attract.invitation"), painter.px(56), (255, 230, 170), True
     )
+    text.set_alpha(int(150 + 105 * pulse))
+    surface.blit(text, text.get_rect(center=bar.center))
+    text.set_alpha(None)
