@@ -604,7 +604,8 @@ def partial_labels(
     end with another beyond it is the neck (and that one the head); once they
     show which end is the front, a stroke joined at the other end is the tail.
     Before the neck and head, legs are named front and back for an animal
-    facing right, as the kiosk asks. Small strokes inside the head or body are
+    facing right, as the kiosk asks, unless a clearly bent leg (a hind knee,
+    :func:`_faces_left`) points left. Small strokes inside the head or body are
     :data:`ANNOTATION`. Indices are those of ``links``.
     """
     labels: list[str | None] = [None] * len(links)

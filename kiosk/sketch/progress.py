@@ -8,7 +8,9 @@ something joined to it); then strokes joined closely to it below its axis
 start legs, whose chains give upper, lower, heel and toes (a link is never
 bridged over a missing one); a stroke rising from one end of the body with
 another beyond it is the neck (and that one the head), one joined at the
-other end the tail. Small strokes inside the head or body are annotations.
+other end the tail (before the head, legs are named for an animal facing
+right unless a bent hind knee points left). Small strokes inside the head or
+body are annotations.
 Once there are twelve candidate links it runs the full
 :func:`~kiosk.sketch.recognize.recognize` and reports its reading, or its
 sentence when the drawing has no consistent reading.
