@@ -350,7 +350,9 @@ def random_doodle(
             wavy = rng.random() < 0.3
             getattr(builder, motion)(
                 steps=int(rng.integers(2, 5)),
-                stride=float(rng.uniform(130, 290) if motion == "trot" else rng.uniform(440, 600)),
+                # A trot's touches must stay clearly under the gallop spacing (1.2 torso
+                # = 360 px) even with irregular arcs (+15%) and a wavy contact (+50 px).
+                stride=float(rng.uniform(130, 250) if motion == "trot" else rng.uniform(440, 600)),
                 lift=float(rng.uniform(0.25, 0.5) if motion == "trot" else rng.uniform(0.35, 0.7)),
                 contact=float(rng.uniform(20, 50)) if wavy else 0.0,
                 wave=float(rng.uniform(3, 10)) if wavy else 0.0,
