@@ -27,6 +27,8 @@ from __future__ import annotations
 import importlib
 import logging
 import os
+import threading
+from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -80,6 +82,16 @@ class InputPlan:
     pointer_enabled: Callable[[], bool] = lambda: True
     #: Where pointer samples go (None: straight into the loop's queue).
     pointer_sink: SampleSink | None = None
+    #: Notices for the screen (a tablet unplugged or connected), as text keys
+    #: of ``config/locale`` with their values; filled by reader threads.
+    notices: deque[tuple[str, dict[str, str]]] = field(default_factory=lambda: deque(maxlen=8))
+
+    def drain_notices(self) -> list[tuple[str, dict[str, str]]]:
+        """The notices since the last call, oldest first."""
+        out = []
+        while self.notices:
+            out.append(self.notices.popleft())
+        return out
 
     def start(self, queue: SampleQueue) -> None:
         for source in self.sources:
@@ -201,13 +213,27 @@ def _watched(
         wanted=f"{kind}:{path}" if path else kind,
     )
     label = kind if not path else f"{kind} {path}"
-    return InputPlan(
+    plan = InputPlan(
         description=f"{label} (mouse until a pen device is in use)",
         sources=[source],
         pointer=True,
         pointer_enabled=source.on_fallback,
         pointer_sink=source.feed_pointer,
     )
+    source.notices = plan.notices
+    return plan
+
+
+def screen_notice(text: str) -> tuple[str, dict[str, str]] | None:
+    """The on-screen text key for a hot-plug notice of ``drivers.hotplug``, or None."""
+    from drivers import hotplug
+
+    if text == hotplug.NOTICE_UNPLUGGED:
+        return ("notice.unplugged", {})
+    prefix = hotplug.NOTICE_CONNECTED.split("{", 1)[0]
+    if text.startswith(prefix):
+        return ("notice.connected", {"name": text[len(prefix) :]})
+    return None
 
 
 class WatchedInput:
@@ -240,6 +266,16 @@ class WatchedInput:
         self._config = config
         self._hotplug: Any = None
         self._pointer: Any = None
+        #: Set by :func:`_watched` to the plan's notices.
+        self.notices: deque[tuple[str, dict[str, str]]] | None = None
+        self._notice_lock = threading.Lock()
+
+    def _notice(self, text: str) -> None:
+        log.warning("%s", text)
+        key = screen_notice(text)
+        if key is not None and self.notices is not None:
+            with self._notice_lock:
+                self.notices.append(key)
 
     def _make_pointer(self) -> Any:
         self._pointer = self._pointer_class()
@@ -254,7 +290,7 @@ class WatchedInput:
             rescan_interval=self._config.input.hotplug_interval,
             discover_kinds=self._discover_kinds,
             preference=self._preference,
-            on_notice=lambda text: log.warning("%s", text),
+            on_notice=self._notice,
             monitor=True,
         )
         self._hotplug.start(put)

@@ -271,7 +271,8 @@ class FixedRateLoop:
     ``pointer_enabled()`` is true (off while a tablet is in use, whose driver
     also moves the system cursor), into ``pointer_sink`` (the queue by
     default; the hot-plug watcher while the mouse is its fallback).
-    ``pump_events`` False skips pygame's event queue entirely (tests without
+    ``quit_stops`` False leaves a ``pygame.QUIT`` to the application alone
+    (kiosk mode). ``pump_events`` False skips pygame's event queue entirely (tests without
     a display). ``start_time`` is the simulated
     time of the first tick.
     """
@@ -296,6 +297,7 @@ class FixedRateLoop:
         stats_clock: Callable[[], float] = time.perf_counter,
         pump_events: bool = True,
         start_time: float = 0.0,
+        quit_stops: bool = True,
     ) -> None:
         if tick_rate <= 0:
             raise ValueError(f"tick_rate must be positive, not {tick_rate}")
@@ -319,6 +321,7 @@ class FixedRateLoop:
         self.stats_clock = stats_clock
         self.pump_events = pump_events
         self.start_time = start_time
+        self.quit_stops = quit_stops
 
         self.tick_count = 0
         self.frame_count = 0
@@ -396,7 +399,9 @@ class FixedRateLoop:
                     if sample is not None:
                         self.pointer_sink(sample)
                 continue
-            if event.type == pygame.QUIT:
+            # In kiosk mode a window-manager close (Alt+F4) must not end the visit:
+            # the application decides (hidden gesture and PIN); signals still stop.
+            if event.type == pygame.QUIT and self.quit_stops:
                 self.request_stop("window closed")
             if self.display.handle_event(event):
                 self._force_frame = True

@@ -216,7 +216,20 @@ def run_application(
         hooks=hooks,
         frames_out=frames_out,
         start_time=start_time,
+        quit_stops=not getattr(app, "kiosk_mode", False),
     )
+    show_notice = getattr(app, "show_notice", None)
+    if plan is not None and show_notice is not None:
+        # Hot-plug notices come from reader threads; the loop's thread shows them.
+        previous = hooks.on_iteration
+
+        def on_iteration(now: float) -> None:
+            for key, values in plan.drain_notices():
+                show_notice(key, **values)
+            if previous is not None:
+                previous(now)
+
+        hooks.on_iteration = on_iteration
     if plan is not None:
         log.info("input: %s", plan.description)
         plan.start(queue)

@@ -71,6 +71,10 @@ PARTIAL_INTERVAL = 0.1
 MAX_GIF_FRAMES = 150
 
 
+#: Seconds a device notice stays on screen.
+NOTICE_SECONDS = 4.0
+
+
 class Phase(Enum):
     ATTRACT = "attract"
     DRAW = "draw"
@@ -155,6 +159,9 @@ class KioskApp:
         self.visits = 0
         self.failures = 0
         self.message: str | None = None
+        #: A small notice at the foot of the screen (a tablet unplugged ...), and until when.
+        self.notice: str | None = None
+        self.notice_until = 0.0
         self.message_until = 0.0
         self.keypad: PinPad | None = None
         self.keypad_message: str | None = None
@@ -340,6 +347,11 @@ class KioskApp:
         key = pygame.key.name(event.key) if event.type == pygame.KEYDOWN else None
         if event_requests_quit(kind, key, self.kiosk_mode):
             self.quit_requested = True
+
+    def show_notice(self, key: str, **values: str) -> None:
+        """Show the text ``key`` of ``config/locale`` for a few seconds; the visit goes on."""
+        self.notice = self.texts.get(key, **values)
+        self.notice_until = self.now + NOTICE_SECONDS
 
     def command(self, name: str) -> None:
         self._guard(f"command {name}", self._command, name)
@@ -758,6 +770,8 @@ class KioskApp:
             self.keypad = None
         if self.message is not None and now >= self.message_until:
             self.message = None
+        if self.notice is not None and now >= self.notice_until:
+            self.notice = None
         left = self.countdown_left()
         if left is not None and left <= 0.0:
             log.info("idle: back to attract", extra={"phase": self.phase.value})

@@ -227,6 +227,17 @@ def test_window_close_stops(window: pygame.Surface) -> None:
     assert loop.run(exit_after=10.0).reason == "window closed"
 
 
+def test_in_kiosk_mode_a_window_close_goes_to_the_app_only(window: pygame.Surface) -> None:
+    clock = SimulatedClock()
+    app = Recorder()
+    loop = FixedRateLoop(
+        app, SampleQueue(8), Display(window), clock=clock, sleep=clock.sleep, quit_stops=False
+    )
+    pygame.event.post(pygame.event.Event(pygame.QUIT))
+    assert loop.run(exit_after=0.5).reason == "exit-after"
+    assert pygame.QUIT in app.events
+
+
 def test_real_clock_runs_about_in_time() -> None:
     app = Recorder()
     loop = FixedRateLoop(app, SampleQueue(8), Display(pygame.Surface((8, 8))), pump_events=False)

@@ -57,6 +57,10 @@ def test_every_screen_looks_different(
     shots["countdown"] = frame(visitor, surface, tmp_path, "countdown")
     visitor.wait(app.config.idle.countdown)
     assert app.phase is Phase.ATTRACT
+    # The finished animation is saved on the gallery's thread; wait for it, so that
+    # both kiosks below show the same gallery whatever the machine's load.
+    if app.gallery is not None:
+        app.gallery.wait()
     shots["attract_again"] = frame(visitor, surface, tmp_path, "attract_again")
 
     names = list(shots)

@@ -67,7 +67,19 @@ def keypad(surface: pygame.Surface, app: KioskApp, painter: Painter) -> None:
         draw_button(surface, button, app.texts.get(button.text), painter.texts)
 
 
+def notice(surface: pygame.Surface, painter: Painter, text: str) -> None:
+    """A small banner at the foot of the screen that does not stop the visit."""
+    font_size = painter.px(30)
+    width = min(surface.get_width() - 40, painter.px(900))
+    rect = pygame.Rect(0, 0, width, painter.px(70))
+    rect.midbottom = (surface.get_width() // 2, surface.get_height() - painter.px(130))
+    pygame.draw.rect(surface, BAR, rect, border_radius=painter.px(16))
+    painter.wrapped(surface, text, font_size, (255, 255, 255), rect.inflate(-20, -16), center=True)
+
+
 def render(surface: pygame.Surface, app: KioskApp, painter: Painter) -> None:
+    if app.notice is not None:
+        notice(surface, painter, app.notice)
     left = app.countdown_left()
     if left is not None:
         countdown(surface, app, painter, left)
