@@ -32,6 +32,25 @@ def frame_duration_ms(fps: float) -> int:
     return max(20, round(100.0 / fps) * 10)
 
 
+def shared_palette(images: list[Image.Image], samples: int = 8, colours: int = 64) -> Image.Image:
+    """One palette for the whole animation, so colours do not flicker between frames.
+
+    Built from up to ``samples`` frames spread over the animation side by side,
+    so a colour that shows only in some frames (a segment's label, the far legs
+    at one moment) is kept.
+    """
+    step = max(1, len(images) // samples)
+    chosen = [image.convert("RGB") for image in images[::step][:samples]]
+    width = max(image.width for image in chosen)
+    height = sum(image.height for image in chosen)
+    sheet = Image.new("RGB", (width, height))
+    y = 0
+    for image in chosen:
+        sheet.paste(image, (0, y))
+        y += image.height
+    return sheet.quantize(colors=colours)
+
+
 def save_gif(path: str | Path, frames: Iterable[pygame.Surface | Image.Image], fps: float) -> int:
     """Write ``frames`` as a looping GIF at ``fps``; returns how many frames were given."""
     duration = frame_duration_ms(fps)
@@ -40,8 +59,7 @@ def save_gif(path: str | Path, frames: Iterable[pygame.Surface | Image.Image], f
     ]
     if not images:
         raise UnusableInput("no frames to write")
-    # One palette for the whole animation, so colours do not flicker between frames.
-    palette = images[len(images) // 2].convert("RGB").quantize(colors=64)
+    palette = shared_palette(images)
     paletted = [
         image.convert("RGB").quantize(palette=palette, dither=Image.Dither.NONE) for image in images
     ]

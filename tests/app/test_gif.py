@@ -68,3 +68,18 @@ def test_a_rendered_walk_has_every_frame_and_the_cat_moves(tmp_path: Path) -> No
     assert len(images) == len(animation.frames) == 41
     ink = [np.argwhere(image < 100)[:, 1].mean() for image in images]
     assert ink[-1] - ink[0] > 0.8 * 450 * scale
+
+
+def test_a_colour_seen_in_one_frame_only_keeps_its_hue(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from PIL import Image
+
+    from kiosk.app.gif import save_gif
+
+    frames = [Image.new("RGB", (40, 30), (250, 248, 240)) for _ in range(9)]
+    frames[1].paste((220, 40, 40), (5, 5, 25, 25))  # red only in the second frame
+    path = tmp_path / "one.gif"
+    save_gif(path, frames, fps=10)
+    with Image.open(path) as gif:
+        gif.seek(1)
+        r, g, b = gif.convert("RGB").getpixel((10, 10))
+    assert r > 180 and g < 90 and b < 90
