@@ -117,6 +117,13 @@ class InputSettings:
     hotplug_interval: float = field(
         default=0.5, metadata=_doc("Seconds between device re-scans.", range=(0.1, 10.0))
     )
+    hotplug_upgrade_interval: float = field(
+        default=3.0,
+        metadata=_doc(
+            "Seconds between looks for a better-ranked tablet while one is in use (0: never).",
+            range=(0.0, 60.0),
+        ),
+    )
     tip_threshold: float = field(
         default=0.02,
         metadata=_doc("Normalised pressure over which the tip is down.", range=(0.0, 1.0)),

@@ -485,3 +485,14 @@ def test_a_real_hid_source_unplugged_mid_stroke_and_plugged_back(shared_data: Pa
     assert not hotplug.on_fallback and isinstance(hotplug.source, HidPenSource)
     assert hotplug.drain_notices() == [f"Tablet connected: {hotplug.source.name}"]
     hotplug.stop()
+
+
+def test_the_upgrade_interval_comes_from_the_configuration() -> None:
+    from dataclasses import replace
+
+    from kiosk.config import KioskConfig
+
+    config = KioskConfig()
+    config = replace(config, input=replace(config.input, hotplug_upgrade_interval=7.5))
+    watcher = HotplugInput(config, (640, 480), discover=lambda: [], monitor=False)
+    assert watcher.upgrade_interval == 7.5
