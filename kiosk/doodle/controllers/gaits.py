@@ -12,7 +12,7 @@ from kiosk.doodle.controllers.base import arc_record, run_of, segment_from_piece
 from kiosk.doodle.model import Segment
 from kiosk.doodle.pieces import AnalysedDoodle
 
-__all__ = ["gait_segment"]
+__all__ = ["GaitController", "gait_segment"]
 
 
 def gait_segment(
@@ -51,3 +51,31 @@ def gait_segment(
         },
     )
     return segment, end
+
+
+class GaitController:
+    """A gait read as a run of arcs: a subclass says which pieces it takes (:meth:`takes`).
+
+    ``with_footholds`` says whether the segment lists its ground touches.
+    """
+
+    name = ""
+    with_footholds = True
+
+    def takes(self, doodle: AnalysedDoodle, index: int, context: DoodleContext) -> bool:
+        raise NotImplementedError
+
+    def recognises(self, doodle: AnalysedDoodle, start: int, context: DoodleContext) -> bool:
+        return self.takes(doodle, start, context)
+
+    def consume(
+        self, doodle: AnalysedDoodle, start: int, context: DoodleContext
+    ) -> tuple[Segment, int]:
+        return gait_segment(
+            self.name,
+            doodle,
+            start,
+            context,
+            lambda i: self.takes(doodle, i, context),
+            with_footholds=self.with_footholds,
+        )

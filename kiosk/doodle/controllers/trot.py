@@ -8,35 +8,19 @@ from __future__ import annotations
 
 from kiosk.doodle.context import DoodleContext
 from kiosk.doodle.controllers.base import is_ground_arc, resolved_stride
-from kiosk.doodle.controllers.gaits import gait_segment
-from kiosk.doodle.model import Segment
+from kiosk.doodle.controllers.gaits import GaitController
 from kiosk.doodle.pieces import AnalysedDoodle
 
 __all__ = ["CONTROLLER", "TrotController"]
 
 
-class TrotController:
+class TrotController(GaitController):
     name = "trot"
 
-    def _takes(self, doodle: AnalysedDoodle, index: int, context: DoodleContext) -> bool:
+    def takes(self, doodle: AnalysedDoodle, index: int, context: DoodleContext) -> bool:
         return (
             is_ground_arc(doodle.pieces[index], context)
             and resolved_stride(doodle, index, context) < context.gallop_stride
-        )
-
-    def recognises(self, doodle: AnalysedDoodle, start: int, context: DoodleContext) -> bool:
-        return self._takes(doodle, start, context)
-
-    def consume(
-        self, doodle: AnalysedDoodle, start: int, context: DoodleContext
-    ) -> tuple[Segment, int]:
-        return gait_segment(
-            self.name,
-            doodle,
-            start,
-            context,
-            lambda i: self._takes(doodle, i, context),
-            with_footholds=True,
         )
 
 
