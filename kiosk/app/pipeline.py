@@ -390,8 +390,12 @@ class Pipeline:
         skin: Any,
         pose: Pose | None,
         stroke_width: float,
+        view: tuple[float, tuple[float, float]] = (1.0, (0.0, 0.0)),
     ) -> None:
-        """The drawing riding on ``pose`` (the rest pose when ``None``)."""
+        """The drawing riding on ``pose`` (the rest pose when ``None``), seen through ``view``.
+
+        ``view`` is ``(scale, offset)`` from :meth:`stage_view`.
+        """
         render: Callable[..., Any] | None = self._stage(
             "render", "kiosk.app.render", "render_frame"
         )
@@ -405,9 +409,25 @@ class Pipeline:
                 width=stroke_width,
                 ground_line=False,
                 body_fill=PAPER,
+                scale=view[0],
+                offset=view[1],
             )
             return
         _render_placeholder(surface, character, pose, stroke_width)
+
+    def stage_view(
+        self,
+        character: Character,
+        skin: Any,
+        animation: Animation | None,
+        stage: tuple[int, int, int, int],
+    ) -> tuple[float, tuple[float, float]]:
+        """How to show ``animation`` so the animal stays on ``stage`` (identity if it does)."""
+        view = self._stage("view", "kiosk.app.render", "stage_view")
+        if view is None or skin is None or animation is None or not animation.frames:
+            return 1.0, (0.0, 0.0)
+        result: tuple[float, tuple[float, float]] = view(character, skin, animation, stage)
+        return result
 
     # recordings
     def open_session(self, path: Path, device: str, surface: tuple[int, int]) -> SessionRecorder:

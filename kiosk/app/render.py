@@ -28,7 +28,7 @@ from kiosk.animation.skinning import Skin
 from kiosk.app.draw import draw_stroke
 from kiosk.sketch.model import END_NAMES, END_PARENTS, JOINT_INDEX, Character
 
-__all__ = ["INK", "far_colour", "fit_view", "render_frame"]
+__all__ = ["INK", "far_colour", "fit_view", "render_frame", "stage_view"]
 
 Colour = tuple[int, int, int]
 
@@ -219,3 +219,47 @@ def fit_view(
     centre = (low + high) / 2.0
     offset = np.array([width, height], dtype=np.float64) / 2.0 - centre * scale
     return scale, (float(offset[0]), float(offset[1]))
+
+
+def stage_view(
+    character: Character,
+    skin: Skin,
+    poses: Iterable[Pose] | Animation,
+    stage: tuple[int, int, int, int],
+    margin: float = 0.03,
+) -> tuple[float, tuple[float, float]]:
+    """``(scale, offset)`` that keeps the whole animation on the ``stage`` rectangle.
+
+    ``stage`` is (left, top, width, height) on the surface. The drawing stays
+    exactly where it was drawn (scale 1, no offset) whenever the animation fits;
+    otherwise it is shrunk about the ground line, which stays put, and centred
+    across, so a doodle that runs off the screen never takes the animal with it.
+    """
+    frames = poses.frames if isinstance(poses, Animation) else list(poses)
+    step = max(1, len(frames) // 40)
+    chosen = frames[::step] + frames[-1:]
+    points = (
+        np.vstack([np.vstack(skin.deform(pose)) for pose in chosen])
+        if chosen
+        else np.vstack([s.points for s in character.strokes])
+    )
+    low, high = points.min(axis=0), points.max(axis=0)
+    left, top, width, _height = stage
+    pad = margin * width
+    room_x = (left + pad, left + width - pad)
+    room_top = top + pad
+    ground = character.ground_y
+    if low[0] >= room_x[0] and high[0] <= room_x[1] and low[1] >= room_top:
+        return 1.0, (0.0, 0.0)
+    scale = min(
+        1.0,
+        (room_x[1] - room_x[0]) / max(high[0] - low[0], 1.0),
+        (ground - room_top) / max(ground - low[1], 1.0),
+    )
+    if scale == 1.0:
+        # It fits once moved across: move it no further than needed.
+        shift_x = min(max(0.0, room_x[0] - low[0]), room_x[1] - high[0])
+    else:
+        centre = (low[0] + high[0]) / 2.0
+        shift_x = (room_x[0] + room_x[1]) / 2.0 - centre * scale
+    return float(scale), (float(shift_x), float(ground * (1.0 - scale)))

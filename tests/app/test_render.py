@@ -92,3 +92,36 @@ def test_body_fill_hides_the_far_legs_behind_the_torso() -> None:
 def test_far_colour() -> None:
     assert sum(far_colour((200, 200, 200))) < 600
     assert sum(far_colour((20, 20, 20))) > 60
+
+
+def _walk_animation(distance: float):  # type: ignore[no-untyped-def]
+    from kiosk.animation import animate
+    from kiosk.doodle.model import Segment
+
+    cat = make_cat()
+    segment = Segment("walk", 0.0, 3.0, 650.0, 650.0 + distance)
+    return cat, animate(cat, [segment], fps=20.0)
+
+
+def test_an_animation_that_stays_on_stage_is_shown_where_it_was_drawn() -> None:
+    from kiosk.animation.skinning import bind
+    from kiosk.app.render import stage_view
+
+    cat, animation = _walk_animation(200.0)
+    assert stage_view(cat, bind(cat), animation, (0, 100, 1920, 830)) == (1.0, (0.0, 0.0))
+
+
+def test_an_animation_that_runs_off_stage_is_brought_back_with_the_ground_in_place() -> None:
+    import numpy as np
+
+    from kiosk.animation.skinning import bind
+    from kiosk.app.render import stage_view
+
+    cat, animation = _walk_animation(1500.0)
+    skin = bind(cat)
+    scale, (dx, dy) = stage_view(cat, skin, animation, (0, 100, 1920, 830))
+    assert scale < 1.0
+    assert cat.ground_y * scale + dy == pytest.approx(cat.ground_y)
+    for pose in animation.frames:
+        xs = np.vstack(skin.deform(pose))[:, 0] * scale + dx
+        assert xs.min() >= 0.0 and xs.max() <= 1920.0
