@@ -24,7 +24,6 @@ from __future__ import annotations
 import contextlib
 import logging
 import select
-import threading
 import time
 from collections.abc import Callable, Collection, Mapping
 from typing import Any
@@ -47,7 +46,7 @@ from drivers.evdev_decode import (
     ranges_from_absinfo,
 )
 from drivers.mapping import MappingFactory, SurfaceMapping
-from drivers.source import DeviceCandidate, PenSource, SampleSink
+from drivers.source import DeviceCandidate, PenSource, ReaderThread, SampleSink
 
 __all__ = ["EvdevPenSource", "absinfo_of", "discover_evdev", "is_pen_device"]
 
@@ -101,7 +100,7 @@ def is_pen_device(capabilities: Mapping[int, Collection[Any]]) -> bool:
     return BTN_TOUCH in keys and BTN_STYLUS in keys and ABS_PRESSURE in axes
 
 
-class EvdevPenSource:
+class EvdevPenSource(ReaderThread):
     """A :class:`~drivers.source.PenSource` reading one evdev node.
 
     ``mapping`` builds the surface mapping from the device's ranges when the
@@ -127,22 +126,10 @@ class EvdevPenSource:
         self._open_device = open_device
         self._poll_interval = poll_interval
         self._device: Any = None
-        self._thread: threading.Thread | None = None
-        self._stopping = threading.Event()
-        self._reason: str | None = None
-
-    @property
-    def alive(self) -> bool:
-        thread = self._thread
-        return thread is not None and thread.is_alive() and self._reason is None
-
-    @property
-    def reason(self) -> str | None:
-        return self._reason
+        ReaderThread.__init__(self)
 
     def start(self, put: SampleSink) -> None:
-        if self._thread is not None:
-            raise RuntimeError(f"{self.name} is already started")
+        self._check_not_started(self.name)
         device = self._open_device(self.path)
         self._device = device
         capabilities = device.capabilities(absinfo=True)
@@ -155,13 +142,9 @@ class EvdevPenSource:
         decoder = EvdevFrameDecoder(
             absinfo, tool_keys=not keys.isdisjoint(TOOL_KEYS), touch_key=BTN_TOUCH in keys
         )
-        self._thread = threading.Thread(
-            target=self._read_loop,
-            args=(device, decoder, self.mapping, put),
-            name=f"evdev-pen {self.path}",
-            daemon=True,
+        self._start_reader(
+            self._read_loop, (device, decoder, self.mapping, put), f"evdev-pen {self.path}"
         )
-        self._thread.start()
 
     def _read_loop(
         self, device: Any, decoder: EvdevFrameDecoder, mapping: SurfaceMapping, put: SampleSink
@@ -203,10 +186,7 @@ class EvdevPenSource:
         decoder.resync(values, set(device.active_keys()))
 
     def stop(self) -> None:
-        self._stopping.set()
-        thread = self._thread
-        if thread is not None and thread is not threading.current_thread():
-            thread.join(timeout=1.0)
+        self._join_reader()
         device, self._device = self._device, None
         if device is not None:
             try:

@@ -29,7 +29,6 @@ import contextlib
 import logging
 import os
 import select
-import threading
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -40,7 +39,7 @@ import serial
 from drivers.mapping import MappingFactory, SurfaceMapping
 from drivers.raw import AxisRanges, RawPenFrame
 from drivers.serial import isdv4, protocol4
-from drivers.source import DeviceCandidate, PenSource, SampleSink
+from drivers.source import DeviceCandidate, PenSource, ReaderThread, SampleSink
 
 __all__ = [
     "PortOpener",
@@ -271,7 +270,7 @@ def _reader(port: Any) -> Callable[[float], bytes]:
     return read_descriptor
 
 
-class SerialPenSource:
+class SerialPenSource(ReaderThread):
     """A :class:`~drivers.source.PenSource` reading a probed :class:`SerialTablet`.
 
     ``mapping`` maps its frames to the drawing surface; ``silence_timeout``
@@ -296,20 +295,8 @@ class SerialPenSource:
         self.read_timeout = read_timeout
         self._opener = opener
         self._port: Any = None
-        self._thread: threading.Thread | None = None
-        self._stopping = threading.Event()
-        self._reason: str | None = None
+        ReaderThread.__init__(self)
         self.frames_read = 0
-
-    @property
-    def alive(self) -> bool:
-        thread = self._thread
-        return thread is not None and thread.is_alive() and self._reason is None
-
-    @property
-    def reason(self) -> str | None:
-        """Why the source stopped, or None while it runs (or was stopped by :meth:`stop`)."""
-        return self._reason
 
     def _decoder(self) -> isdv4.Isdv4Decoder | protocol4.Protocol4Decoder:
         if self.tablet.protocol == "isdv4":
@@ -330,14 +317,10 @@ class SerialPenSource:
         return protocol4.COMMAND_MODEL
 
     def start(self, put: SampleSink) -> None:
-        if self._thread is not None:
-            raise RuntimeError(f"{self.name} is already started")
+        self._check_not_started(self.name)
         self._port = self._opener(self.tablet.port, self.tablet.baudrate, self.read_timeout)
         self._port.write(self._start_commands())
-        self._thread = threading.Thread(
-            target=self._read_loop, args=(put,), name=f"serial-pen {self.tablet.port}", daemon=True
-        )
-        self._thread.start()
+        self._start_reader(self._read_loop, (put,), f"serial-pen {self.tablet.port}")
 
     def _read_loop(self, put: SampleSink) -> None:
         port = self._port
@@ -384,10 +367,7 @@ class SerialPenSource:
                 self._reason = f"{self.name} went away: {error}"
 
     def stop(self) -> None:
-        self._stopping.set()
-        thread = self._thread
-        if thread is not None and thread is not threading.current_thread():
-            thread.join(timeout=1.0)
+        self._join_reader()
         port, self._port = self._port, None
         if port is not None:
             try:
