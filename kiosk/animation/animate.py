@@ -33,7 +33,13 @@ import numpy as np
 from kiosk.animation import controllers as _controllers  # noqa: F401  (registers them)
 from kiosk.animation.ik import solve_ccd
 from kiosk.animation.model import Animation, Pose
-from kiosk.animation.plan import CONTROLLERS, MotionPlan, SegmentContext, posed_angles
+from kiosk.animation.plan import (
+    CONTROLLERS,
+    DEFAULT_STANDING_HEIGHT_M,
+    MotionPlan,
+    SegmentContext,
+    posed_angles,
+)
 from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX, Skeleton, wrap_angle
 from kiosk.doodle.model import Segment
 from kiosk.errors import UnusableInput
@@ -54,9 +60,17 @@ TAIL_GAIN = 0.05
 
 
 def animate(
-    character: Character, segments: Sequence[Segment], fps: float = 60.0, speed: float = 1.0
+    character: Character,
+    segments: Sequence[Segment],
+    fps: float = 60.0,
+    speed: float = 1.0,
+    metres_per_pixel: float | None = None,
 ) -> Animation:
     """The animation of ``segments`` played by ``character`` at ``fps`` frames per second.
+
+    ``metres_per_pixel`` is the animal's scale (gravity in a jump, stride
+    timing); ``None`` takes a cat's typical standing height
+    (:data:`~kiosk.animation.plan.DEFAULT_STANDING_HEIGHT_M`) over the drawn one.
 
     Frames are at ``k / fps`` seconds for ``k = 0 .. floor(duration * fps)``;
     ``duration`` is the sum of the segments' durations divided by ``speed``.
@@ -72,6 +86,10 @@ def animate(
         if segment.type not in CONTROLLERS:
             raise UnusableInput(f"no controller plays a {segment.type!r} segment")
     skeleton = Skeleton.from_character(character)
+    if metres_per_pixel is None:
+        metres_per_pixel = DEFAULT_STANDING_HEIGHT_M / max(skeleton.standing_height, 1e-6)
+    if not (math.isfinite(metres_per_pixel) and metres_per_pixel > 0.0):
+        raise UnusableInput(f"metres per pixel must be positive, got {metres_per_pixel}")
     durations = np.array([max(0.0, float(s.duration)) / speed for s in segments])
     total = float(durations.sum())
     count = math.floor(total * fps + 1e-9) + 1
@@ -104,6 +122,7 @@ def animate(
             direction,
             speed,
             index == len(segments) - 1,
+            metres_per_pixel,
         )
         plan = CONTROLLERS[segment.type](context)
         plans.append(plan)
@@ -120,6 +139,7 @@ def animate(
             facing,
             1.0,
             True,
+            metres_per_pixel,
         )
         plans.append(CONTROLLERS["stand"](context))
         placements.append((body_x, facing))
@@ -157,6 +177,7 @@ def _context(
     direction: float,
     speed: float,
     is_last: bool,
+    metres_per_pixel: float,
 ) -> SegmentContext:
     """The segment seen from its local frame: x from where it starts, toward its direction."""
     moving = segment.type in _MOVING
@@ -181,6 +202,7 @@ def _context(
         path=path,
         path_times=path_times,
         is_last=is_last,
+        metres_per_pixel=metres_per_pixel,
     )
 
 

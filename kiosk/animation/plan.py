@@ -29,6 +29,8 @@ from kiosk.sketch.model import LEG_NAMES
 
 __all__ = [
     "CONTROLLERS",
+    "DEFAULT_STANDING_HEIGHT_M",
+    "GRAVITY",
     "MotionPlan",
     "SegmentContext",
     "controller",
@@ -36,6 +38,13 @@ __all__ = [
     "posed_angles",
     "smoothstep",
 ]
+
+
+#: Standard gravity, m/s^2.
+GRAVITY = 9.80665
+#: Standing height (ground to the top of the back) assumed when no body plan says otherwise: a
+#: cat's, 0.30 m.
+DEFAULT_STANDING_HEIGHT_M = 0.30
 
 
 @dataclass(frozen=True, eq=False)
@@ -50,6 +59,8 @@ class SegmentContext:
     ``path`` ``(N, 2)`` the doodle's points in the local frame with
     ``path_times`` ``(N,)`` in playback seconds from the segment's start.
     ``is_last`` says no segment follows (a sitting cat then stays down).
+    ``metres_per_pixel`` is the scale the animation assumes (the body plan's
+    typical standing height over the drawn one); :attr:`gravity` follows from it.
     """
 
     skeleton: Skeleton
@@ -63,6 +74,12 @@ class SegmentContext:
     path: np.ndarray
     path_times: np.ndarray
     is_last: bool
+    metres_per_pixel: float = DEFAULT_STANDING_HEIGHT_M / 100.0
+
+    @property
+    def gravity(self) -> float:
+        """Standard gravity in pixels per second squared at this animal's scale."""
+        return GRAVITY / self.metres_per_pixel
 
     @property
     def rest_body(self) -> np.ndarray:
