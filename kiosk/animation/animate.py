@@ -14,8 +14,12 @@ frame, then, over all frames at once where it can:
    ground line;
 4. adds the tail's follow-through: the tail joints turn with the body's
    vertical speed, each a little later than the one before;
-5. mirrors each segment into the drawing: an animal moving toward -x turns
-   round and faces -x.
+5. places each segment into the drawing: an animal moving toward -x faces
+   -x. When the way it goes reverses (or the first segment goes against the
+   drawing's facing) it turns round over :data:`TURN_TIME` seconds or more about
+   its body centre: seen from the side, the body foreshortens (x scaled by
+   the cosine of the turn angle, :attr:`Pose.yaw`) and swings round, the
+   planted feet pivoting in place.
 
 Joint angles are held inside the limits throughout, and bone lengths are
 those of the drawing because every pose comes from forward kinematics.
@@ -53,6 +57,9 @@ _TAIL = [NODE_INDEX[n] for n in ("tail_1", "tail_2", "tail_3", "tail_4", "tail_e
 _ROOT = NODE_INDEX["root"]
 _JOINTS = len(JOINT_NAMES)
 
+#: Shortest turn round, seconds (the issue asks for at least 0.25 s); a long animal takes
+#: longer, up to 1 s, so that its head does not swing more than 0.3 H a frame at 60 fps.
+TURN_TIME = 0.4
 #: Seconds each tail joint lags the one before it.
 TAIL_LAG = 0.05
 #: Radians a tail joint turns per standing height per second of body vertical speed.
@@ -150,8 +157,26 @@ def animate(
     origin = np.repeat(np.array([p[0] for p in placements]), frame_counts)
     directions = np.repeat(np.array([p[1] for p in placements]), frame_counts)
     nodes = _solve(skeleton, plan, fps)
+    # Long enough that no joint swings more than about 0.3 H a frame at 60 fps.
+    rest_x = skeleton.rest[:, 0] - skeleton.rest[_ROOT, 0]
+    turn_time = float(
+        np.clip(
+            1.5 * math.pi * np.abs(rest_x).max() / (0.3 * skeleton.standing_height * 60.0),
+            TURN_TIME,
+            1.0,
+        )
+    )
+    yaw = _yaw(times, directions, np.array(frame_counts), character.direction, turn_time)
+    # The body centre travels the way the segment goes; the animal is seen turned by yaw
+    # about it: foreshortened by cos(yaw), mirrored once it has turned past side-on.
+    centre_x = plan.body[:, 0][:, None]
     world = nodes.copy()
-    world[..., 0] = origin[:, None] + directions[:, None] * nodes[..., 0]
+    world[..., 0] = (
+        origin[:, None]
+        + directions[:, None] * centre_x
+        + np.cos(yaw)[:, None] * (nodes[..., 0] - centre_x)
+    )
+    facing_now = np.where(np.abs(np.cos(yaw)) > 1e-9, np.sign(np.cos(yaw)), directions)
 
     poses = [
         Pose(
@@ -161,11 +186,50 @@ def animate(
             ends=world[f, _JOINTS:],
             contacts={leg: bool(plan.contacts[f, k]) for k, leg in enumerate(LEG_NAMES)},
             angles=plan.angles[f],
-            direction=float(directions[f]),
+            direction=float(facing_now[f]),
+            yaw=float(yaw[f]),
         )
         for f in range(len(times))
     ]
     return Animation(fps=fps, duration=total, ground_y=float(character.ground_y), frames=poses)
+
+
+def _yaw(
+    times: np.ndarray,
+    directions: np.ndarray,
+    counts: np.ndarray,
+    facing: float,
+    turn_time: float = 0.4,
+) -> np.ndarray:
+    """``(F,)`` radians the animal is turned about the vertical axis: 0 faces +x, pi faces -x.
+
+    Each segment that goes the other way from the way the animal faces (the
+    first one too, against the drawing's facing) starts with a turn round of
+    ``turn_time`` seconds, eased in and out. Only the past is looked at,
+    so a frame does not change when segments are added after it.
+    """
+    yaw = np.zeros(len(times))
+    current = 0.0 if facing >= 0 else math.pi
+    starts = np.concatenate([[0], np.cumsum(counts)])
+    turn_from, turn_to, turn_start = current, current, -math.inf
+    for index in range(len(counts)):
+        first, last = int(starts[index]), int(starts[index + 1])
+        if last <= first:
+            continue
+        target = 0.0 if directions[first] >= 0 else math.pi
+        if target != turn_to:
+            # Turn from wherever the animal is now (maybe half-way through a turn).
+            progress = (times[first] - turn_start) / turn_time
+            turn_from = turn_from + (turn_to - turn_from) * float(_ease01(progress))
+            turn_to, turn_start = target, float(times[first])
+        progress = (times[first:last] - turn_start) / turn_time
+        yaw[first:last] = turn_from + (turn_to - turn_from) * _ease01(progress)
+    return yaw
+
+
+def _ease01(s: np.ndarray | float) -> np.ndarray:
+    s = np.clip(s, 0.0, 1.0)
+    return s * s * (3.0 - 2.0 * s)
 
 
 def _context(

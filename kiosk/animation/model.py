@@ -25,7 +25,11 @@ class Pose:
     planted. ``segment`` is the index of the segment being played (-1 before
     the first). ``angles`` may carry the joint angles the pose came from.
     ``direction`` is +1.0 when the animal faces +x, -1.0 when it faces -x
-    (0.0: not known; then it is inferred from the joints).
+    (0.0: not known; then it is inferred from the joints). ``yaw`` is the
+    angle in radians the animal is turned about the vertical axis, 0 facing
+    +x and pi facing -x (``None``: not known); between the two it is turning
+    round, seen foreshortened by ``cos(yaw)`` (``direction`` is then the way
+    it is nearer facing).
     """
 
     t: float
@@ -35,6 +39,7 @@ class Pose:
     contacts: dict[str, bool]
     angles: np.ndarray | None = None
     direction: float = 0.0
+    yaw: float | None = None
 
     def to_json(self) -> dict[str, Any]:
         return {

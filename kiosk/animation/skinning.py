@@ -13,7 +13,8 @@ bound a second time to the far legs' bones, to be drawn behind the body.
 :meth:`Skin.deform` then places every stroke on a :class:`Pose` with a few
 matrix products: each bone's motion from the rest pose to the pose is a
 rotation and a translation (a reflection too when the animal has turned to
-face the other way), and each point is the weighted sum of its two bones'
+face the other way; a bone seen shorter, as in a turn round, shortens its
+stroke along it), and each point is the weighted sum of its two bones'
 motions. Strokes are thinned to points at least ``spacing`` pixels apart when
 bound, so a long tablet stroke costs no more than it needs to.
 
@@ -174,6 +175,7 @@ class Skin:
         self._weights = np.vstack(weight_list) if weight_list else np.zeros((0, 2))
         # Each point in the local frame of each of its two bones, at rest.
         origin, axis, normal = self._frames(rest, 1.0)
+        self._rest_lengths = self._lengths(rest)
         relative = points[:, None, :] - origin[self._bones]
         self._local = np.stack(
             [
@@ -199,13 +201,24 @@ class Skin:
         """``(N, 2) float`` points of every stroke on ``pose``, in :attr:`layers` order."""
         nodes = np.vstack([pose.joints, pose.ends])
         origin, axis, normal = self._frames(nodes, self._handedness(pose))
+        # A bone seen foreshortened (turning round) carries its stroke shortened with it.
+        stretch = np.where(
+            self._rest_lengths > 1e-9,
+            self._lengths(nodes) / np.maximum(self._rest_lengths, 1e-9),
+            1.0,
+        )
         placed = (
             origin[self._bones]
-            + self._local[..., 0:1] * axis[self._bones]
+            + (self._local[..., 0:1] * stretch[self._bones][..., None]) * axis[self._bones]
             + self._local[..., 1:2] * normal[self._bones]
         )  # (P, 2 bones, 2)
         blended = np.einsum("pb,pbd->pd", self._weights, placed)
         return np.split(blended, self._splits)
+
+    def _lengths(self, nodes: np.ndarray) -> np.ndarray:
+        """``(B,)`` length of every bound bone in ``nodes``."""
+        vector = nodes[self.bone_nodes[:, 1]] - nodes[self.bone_nodes[:, 0]]
+        return np.asarray(np.hypot(vector[:, 0], vector[:, 1]))
 
     def _handedness(self, pose: Pose) -> float:
         """-1.0 when the pose faces the other way from the drawing (a reflection), else 1.0."""

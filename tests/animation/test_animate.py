@@ -80,18 +80,22 @@ def test_physically_sane_in_every_frame(motion: str, scale: float, facing: str) 
     cat = make_cat(scale=scale, facing=facing)
     animation = _played(motion, scale, facing)
     nodes = _nodes(animation)
-    # Bone lengths: those of the drawing.
+    # Bone lengths: those of the drawing (in 3-D: a turn round foreshortens x by cos(yaw)).
+    yaw = np.array([p.yaw for p in animation.frames])
+    seen = np.abs(np.cos(yaw))
+    visible = seen > 0.2
     for parent, child in BONES:
         drawn = np.linalg.norm(cat.joint(child) - cat.joint(parent))
-        moved = np.linalg.norm(nodes[:, JOINT_INDEX[child]] - nodes[:, JOINT_INDEX[parent]], axis=1)
+        vector = nodes[:, JOINT_INDEX[child]] - nodes[:, JOINT_INDEX[parent]]
+        moved = np.hypot(vector[visible, 0] / seen[visible], vector[visible, 1])
         assert np.allclose(moved, drawn, atol=1e-6), (parent, child)
+        assert np.all(np.hypot(vector[:, 0], vector[:, 1]) <= drawn + 1e-6)
     # Nothing below the ground line.
     assert nodes[..., 1].max() <= cat.ground_y + 0.5
-    # Planted feet do not slide (a turn round, which mirrors the animal, is not a slide).
+    # Planted feet do not slide (in a turn round they pivot in place).
     tolerance = 0.5
     contacts = _contacts(animation)
-    facing = np.array([p.direction for p in animation.frames])
-    same_facing = facing[1:] == facing[:-1]
+    same_facing = yaw[1:] == yaw[:-1]
     for k, (_, _, toe, toes_end) in enumerate(LEG_CHAINS.values()):
         both = contacts[1:, k] & contacts[:-1, k] & same_facing
         for node in (toe, toes_end):

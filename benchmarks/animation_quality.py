@@ -1,0 +1,85 @@
+"""Motion quality (issue 11) per motion and body plan, on generated drawings and doodles.
+
+For every body (``tests/animation/quality.py``: kitten, cat, dachshund,
+horse, long front legs, long legs, facing left, walking pose) and every
+doodle (walk, trot, gallop, jump, sit, a walk out and back, a sequence), read
+by the real interpreter and played at 60 fps at the animal's scale:
+
+- ``turn``: the largest turn of any bone between two frames, degrees (target <= 30);
+- ``step``: the largest move of any joint relative to the root, in H (<= 0.35);
+- sit: pelvis over its standing height (<= 0.35), hocks above the ground in
+  H (<= 0.15), torso pitch in degrees (30-70), forefeet planted, seated to the end;
+- jump: gravity of each flight of the root, m/s^2 (5-20);
+- turn round: seconds it takes (>= 0.25).
+
+Run: ``PYTHONPATH=$PWD .venv/bin/python benchmarks/animation_quality.py``.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from tests.animation.quality import (
+    BODIES,
+    MOTIONS,
+    body,
+    flight_gravity,
+    metres_per_pixel,
+    played,
+    sit_measures,
+    smoothness,
+    turn_measures,
+)
+
+
+def main() -> None:
+    started = time.perf_counter()
+    failures = 0
+    print(f"{'body':12} {'motion':9} {'segments':34} {'turn':>6} {'step':>5}  details")
+    for name in BODIES:
+        character = body(name)
+        for motion in MOTIONS:
+            animation, segments = played(motion, name)
+            turn, step = smoothness(animation, character)
+            bad = turn > 30.0 or step > 0.35
+            details = []
+            if any(s.type == "sit" for s in segments):
+                sit = sit_measures(animation, character, segments)
+                ok = (
+                    sit.pelvis <= 0.35
+                    and sit.hocks <= 0.15
+                    and 30.0 <= sit.torso <= 70.0
+                    and sit.forefeet_planted
+                    and sit.seated_to_end
+                )
+                bad |= not ok
+                details.append(
+                    f"sit pelvis {sit.pelvis:.2f} hocks {sit.hocks:.2f} torso {sit.torso:.0f}"
+                    f"{'' if sit.forefeet_planted else ' fore-lifted'}"
+                    f"{'' if sit.seated_to_end else ' not-held'}"
+                )
+            if any(s.type == "jump" for s in segments):
+                gravity = flight_gravity(animation, character, metres_per_pixel(name))
+                jumps = sum(s.type == "jump" for s in segments)
+                bad |= len(gravity) < jumps or any(not 5.0 <= g <= 20.0 for g in gravity)
+                details.append("g " + " ".join(f"{g:.1f}" for g in gravity))
+            if motion in ("turn", "sequence"):
+                seconds, yaw_step = turn_measures(animation)
+                bad |= seconds < 0.25
+                details.append(f"turn {seconds:.2f}s ({yaw_step:.0f} deg/frame)")
+            failures += bad
+            types = " ".join(s.type for s in segments)
+            print(
+                f"{name:12} {motion:9} {types[:34]:34} {turn:6.1f} {step:5.2f}  "
+                f"{'; '.join(details)}{'  <-- FAIL' if bad else ''}"
+            )
+    print(f"\n{failures} failing of {len(BODIES) * len(MOTIONS)}")
+    print(f"({time.perf_counter() - started:.1f} s)")
+
+
+if __name__ == "__main__":
+    main()

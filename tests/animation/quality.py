@@ -1,0 +1,303 @@
+"""Motion-quality measures (issue 11) on generated drawings of every body plan.
+
+Shared by ``tests/animation/test_quality.py`` and ``benchmarks/animation_quality.py``.
+
+Bodies: generated drawings (:mod:`tests.sketch.synthetic`) of a kitten, a
+cat, a dachshund, a horse, long front legs, a long-legged animal, a cat
+facing left and a cat drawn in a walking pose, turned into a
+:class:`~kiosk.sketch.model.Character` from their true joints (no
+recogniser). Each has the typical standing height of its kind, so the
+animation runs at the animal's scale.
+
+Doodles: drawn by :class:`tests.doodle.synthetic.DoodleBuilder` at the
+body's size and read by the real interpreter, so segment seams are the
+interpreter's.
+
+Measures (H: standing height; 60 fps):
+
+- :func:`smoothness`: the largest turn of any bone between two frames (in
+  3-D: a turn round swings bones about the vertical axis), and the largest
+  move of any joint relative to the root, in H;
+- :func:`sit_measures`: the seated pose at the end of the sit;
+- :func:`flight_gravity`: the gravity the root's flight implies, in m/s^2;
+- :func:`turn_measures`: how long a turn round takes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
+
+from kiosk.animation import animate
+from kiosk.animation.model import Animation
+from kiosk.animation.skeleton import NODE_INDEX, NODE_NAMES, Skeleton
+from kiosk.doodle.interpret import interpret
+from kiosk.doodle.model import Segment
+from kiosk.sketch.model import BONES, JOINT_INDEX, LEG_NAMES, Character
+from tests.doodle.synthetic import DoodleBuilder
+from tests.sketch.synthetic import PRESETS, make_drawing
+
+__all__ = [
+    "BODIES",
+    "MOTIONS",
+    "Body",
+    "body",
+    "doodle_segments",
+    "flight_gravity",
+    "played",
+    "sit_measures",
+    "smoothness",
+    "turn_measures",
+]
+
+
+@dataclass(frozen=True)
+class Body:
+    """A generated drawing: preset, ``make_drawing`` options, typical standing height (m)."""
+
+    preset: str
+    facing: str = "right"
+    lean: float = 0.0
+    metres: float = 0.30
+    seed: int = 7
+
+
+BODIES: dict[str, Body] = {
+    "kitten": Body("kitten", metres=0.16),
+    "cat": Body("cat"),
+    "dachshund": Body("dachshund", metres=0.26),
+    "horse": Body("horse", metres=1.60),
+    "long_front": Body("long_front"),
+    "long_legged": Body("long_legged", metres=0.6),
+    "cat_left": Body("cat", facing="left"),
+    "cat_walking": Body("cat", lean=14.0),
+}
+
+#: The doodles measured, one motion (or a pair) each.
+MOTIONS: tuple[str, ...] = ("walk", "trot", "gallop", "jump", "sit", "turn", "sequence")
+
+
+@cache
+def body(name: str) -> Character:
+    """The :class:`Character` of the generated drawing ``name`` (true joints, no recogniser)."""
+    spec = BODIES[name]
+    from dataclasses import replace
+
+    proportions = replace(PRESETS[spec.preset], lean=spec.lean)
+    drawing = make_drawing(
+        np.random.default_rng(spec.seed),
+        proportions,
+        facing=spec.facing,
+        offset=(900.0, 600.0),
+        scale=0.8,
+    )
+    parts = drawing.parts
+    toes = [drawing.strokes[parts[p]].points[:, 1].max() for p in ("fore_toes", "rear_toes")]
+    ground_y = float(max(toes))
+    torso_top = float(drawing.strokes[parts["torso"]].points[:, 1].min())
+    joints = drawing.joints
+    root, spine_3 = joints[JOINT_INDEX["root"]], joints[JOINT_INDEX["spine_3"]]
+    return Character(
+        strokes=list(drawing.strokes),
+        parts=dict(parts),
+        annotations={},
+        facing="right" if spec.facing == "right" else "left",
+        joints=joints,
+        ends=drawing.ends,
+        ground_y=ground_y,
+        standing_height=ground_y - torso_top,
+        torso_length=float(np.linalg.norm(spine_3 - root)),
+        bones=list(BONES),
+    )
+
+
+def metres_per_pixel(name: str) -> float:
+    return BODIES[name].metres / body(name).standing_height
+
+
+def _builder(character: Character, heading: float = 0.0) -> DoodleBuilder:
+    h = character.standing_height
+    facing = character.direction if heading == 0.0 else heading
+    centre = (character.joint("root")[0] + character.joint("spine_3")[0]) / 2.0
+    return DoodleBuilder(
+        x=float(centre),
+        heading=facing,
+        ground_y=character.ground_y,
+        standing_height=h,
+        speed=2.2 * h,
+        jitter=0.5,
+        seed=3,
+    )
+
+
+def doodle_segments(motion: str, character: Character) -> list[Segment]:
+    """The segments the interpreter reads from a doodle of ``motion`` drawn for ``character``."""
+    h = character.standing_height
+    t = character.torso_length
+    b = _builder(character)
+    if motion == "walk":
+        b.walk(steps=3, stride=0.9 * h, base=0.3, lift=0.3)
+    elif motion == "trot":
+        b.trot(steps=4, stride=0.75 * t)
+    elif motion == "gallop":
+        b.speed = 4.0 * h
+        b.gallop(steps=3, stride=1.8 * t, lift=0.5)
+    elif motion == "jump":
+        b.jump(length=1.6 * h, apex=1.5)
+        b.stand(0.5)
+    elif motion == "sit":
+        b.walk(steps=1, stride=0.9 * h)
+        b.sit(size=0.25)
+        b.stand(0.6)
+    elif motion == "turn":
+        b.walk(steps=2, stride=0.9 * h)
+        b.heading = -b.heading
+        b.walk(steps=2, stride=0.9 * h)
+    elif motion == "sequence":
+        b.walk(steps=2, stride=0.9 * h)
+        b.trot(steps=2, stride=0.75 * t)
+        b.jump(length=1.4 * h, apex=1.4)
+        b.heading = -b.heading
+        b.walk(steps=2, stride=0.9 * h)
+        b.sit(size=0.25)
+    else:
+        raise ValueError(motion)
+    return interpret(b.build().strokes, character)
+
+
+@cache
+def played(motion: str, name: str, fps: float = 60.0) -> tuple[Animation, tuple[Segment, ...]]:
+    """The animation of ``motion``'s doodle played by body ``name``, and its segments."""
+    character = body(name)
+    segments = doodle_segments(motion, character)
+    animation = animate(character, segments, fps=fps, metres_per_pixel=metres_per_pixel(name))
+    return animation, tuple(segments)
+
+
+def _nodes(animation: Animation) -> np.ndarray:
+    return np.array([np.vstack([p.joints, p.ends]) for p in animation.frames])
+
+
+def _yaw(animation: Animation) -> np.ndarray:
+    """``(F,)`` radians the animal is turned from facing +x (0) toward facing -x (pi)."""
+    out = []
+    for pose in animation.frames:
+        yaw = getattr(pose, "yaw", None)
+        out.append(float(yaw) if yaw is not None else (0.0 if pose.direction >= 0 else np.pi))
+    return np.array(out)
+
+
+def bone_directions(animation: Animation, character: Character) -> np.ndarray:
+    """``(F, B, 3)`` unit directions of every bone in 3-D (x, y, depth).
+
+    From the poses' canonical angles and their yaw: a bone at canonical angle
+    ``a`` points along ``(cos a cos yaw, sin a, cos a sin yaw)``.
+    """
+    skeleton = Skeleton.from_character(character)
+    angles = np.array([p.angles for p in animation.frames])
+    absolute = skeleton.absolute_angles(angles)
+    yaw = _yaw(animation)[:, None]
+    real = np.array([i for i, name in enumerate(NODE_NAMES) if skeleton.lengths[i] > 1e-6])
+    real = real[real != NODE_INDEX["root"]]
+    a = absolute[:, real]
+    return np.stack([np.cos(a) * np.cos(yaw), np.sin(a), np.cos(a) * np.sin(yaw)], axis=-1)
+
+
+def smoothness(animation: Animation, character: Character) -> tuple[float, float]:
+    """(largest bone turn between two frames in degrees, largest joint step relative to the
+    root in H)."""
+    if len(animation.frames) < 2:
+        return 0.0, 0.0
+    directions = bone_directions(animation, character)
+    dots = np.clip(np.sum(directions[1:] * directions[:-1], axis=-1), -1.0, 1.0)
+    turn = float(np.degrees(np.arccos(dots)).max())
+    nodes = _nodes(animation)
+    relative = nodes - nodes[:, NODE_INDEX["root"]][:, None]
+    step = np.linalg.norm(np.diff(relative, axis=0), axis=-1).max()
+    return turn, float(step / character.standing_height)
+
+
+@dataclass(frozen=True)
+class SitMeasures:
+    pelvis: float  # root height over its standing height
+    hocks: float  # highest hock above the ground, in H
+    torso: float  # degrees, nose up
+    forefeet_planted: bool
+    seated_to_end: bool  # the seated pose holds until the sit's end (or the doodle's)
+
+
+def sit_measures(animation: Animation, character: Character, segments: tuple[Segment, ...]):  # type: ignore[no-untyped-def]
+    """The pose at the end of the first sit (or of the doodle, for a last sit)."""
+    index = next(i for i, s in enumerate(segments) if s.type == "sit")
+    frames = [f for f, p in enumerate(animation.frames) if p.segment == index]
+    last_sit = index == len(segments) - 1
+    ground = character.ground_y
+    rest_root = ground - character.joint("root")[1]
+
+    def measure(f: int) -> tuple[float, float, float, bool]:
+        pose = animation.frames[f]
+        j = pose.joints
+        pelvis = (ground - j[JOINT_INDEX["root"], 1]) / rest_root
+        hocks = max(ground - j[JOINT_INDEX[f"rear_{s}_hock"], 1] for s in ("near", "far"))
+        body = j[JOINT_INDEX["spine_3"]] - j[JOINT_INDEX["root"]]
+        torso = float(np.degrees(np.arctan2(-body[1], abs(body[0]))))
+        planted = all(pose.contacts[leg] for leg in LEG_NAMES[:2])
+        return float(pelvis), float(hocks / character.standing_height), torso, planted
+
+    # Seated: from 60% of the sit to its end (the whole rest of the doodle for a last sit);
+    # not a last sit: the animal gets up in the last 0.35 s.
+    end_t = animation.frames[frames[-1]].t
+    hold = [f for f in frames if animation.frames[f].t >= animation.frames[frames[0]].t + 0.6 * (end_t - animation.frames[frames[0]].t)]
+    if not last_sit:
+        hold = [f for f in hold if animation.frames[f].t <= end_t - 0.35]
+    values = [measure(f) for f in hold] if hold else [measure(frames[-1])]
+    pelvis = max(v[0] for v in values)
+    hocks = max(v[1] for v in values)
+    torso_values = [v[2] for v in values]
+    planted = all(v[3] for v in values)
+    seated = pelvis <= 0.35 and hocks <= 0.15
+    return SitMeasures(
+        pelvis=pelvis,
+        hocks=hocks,
+        torso=float(np.median(torso_values)),
+        forefeet_planted=planted,
+        seated_to_end=seated and (not last_sit or hold[-1] == len(animation.frames) - 1),
+    )
+
+
+def flight_gravity(animation: Animation, character: Character, mpp: float) -> list[float]:
+    """Gravity in m/s^2 implied by each flight (no foot down) of the root: a parabola fit."""
+    contacts = np.array([[p.contacts[leg] for leg in LEG_NAMES] for p in animation.frames])
+    flying = ~contacts.any(axis=1)
+    times = np.array([p.t for p in animation.frames])
+    root_y = np.array([p.joints[JOINT_INDEX["root"], 1] for p in animation.frames])
+    out = []
+    padded = np.r_[False, flying, False].astype(int)
+    edges = np.flatnonzero(np.diff(padded))
+    for a, b in zip(edges[::2], edges[1::2], strict=True):
+        if b - a < 5:
+            continue
+        fit = np.polyfit(times[a:b], root_y[a:b], 2)
+        out.append(float(2.0 * fit[0] * mpp))
+    return out
+
+
+def turn_measures(animation: Animation) -> tuple[float, float]:
+    """(seconds the longest turn round takes, largest yaw step in degrees per frame)."""
+    yaw = _yaw(animation)
+    times = np.array([p.t for p in animation.frames])
+    turning = (yaw > 1e-6) & (yaw < np.pi - 1e-6)
+    padded = np.r_[False, turning, False].astype(int)
+    edges = np.flatnonzero(np.diff(padded))
+    longest = 0.0
+    for a, b in zip(edges[::2], edges[1::2], strict=True):
+        start = max(a - 1, 0)
+        end = min(b, len(times) - 1)
+        longest = max(longest, float(times[end] - times[start]))
+    step = float(np.degrees(np.abs(np.diff(yaw))).max(initial=0.0))
+    flips = np.flatnonzero(np.abs(np.diff(yaw)) > np.radians(90))
+    if len(flips):
+        longest = 0.0 if longest == 0.0 else longest
+    return longest, step
