@@ -35,6 +35,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from kiosk.animation import controllers as _controllers  # noqa: F401  (registers them)
+from kiosk.animation.controllers.sit import plan_held
 from kiosk.animation.ik import solve_ccd
 from kiosk.animation.model import Animation, Pose
 from kiosk.animation.plan import (
@@ -60,6 +61,8 @@ _JOINTS = len(JOINT_NAMES)
 #: Shortest turn round, seconds (the issue asks for at least 0.25 s); a long animal takes
 #: longer, up to 1 s, so that its head does not swing more than 0.3 H a frame at 60 fps.
 TURN_TIME = 0.4
+#: Seconds a sitting animal takes to get up at the start of the next segment.
+GET_UP_TIME = 0.4
 #: Seconds each tail joint lags the one before it.
 TAIL_LAG = 0.05
 #: Radians a tail joint turns per standing height per second of body vertical speed.
@@ -131,7 +134,14 @@ def animate(
             index == len(segments) - 1,
             metres_per_pixel,
         )
-        plan = CONTROLLERS[segment.type](context)
+        seated = bool(plans) and not plans[-1].end_standing
+        if seated and segment.type == "stand":
+            # The pen held still after a sit: the animal stays sitting.
+            plan = plan_held(context)
+        else:
+            plan = CONTROLLERS[segment.type](context)
+            if seated:
+                _get_up(plans[-1], plan, context.times)
         plans.append(plan)
         placements.append((body_x, direction))
         body_x += direction * plan.end_body_x
@@ -270,10 +280,61 @@ def _context(
     )
 
 
+def _get_up(previous: MotionPlan, plan: MotionPlan, times: np.ndarray) -> None:
+    """Blend the start of ``plan`` from the last pose of ``previous`` (a sit) over
+    :data:`GET_UP_TIME`: the body rises, the hind feet step back to where ``plan`` has them.
+
+    Both plans are canonical and relative to the same body centre, so this holds
+    whichever way the next segment goes (a turn round plays over it).
+    """
+    last = -1
+    weight = 1.0 - _ease01(times / GET_UP_TIME)
+    rows = np.flatnonzero(weight > 0.0)
+    if len(rows) == 0:
+        return
+    w = weight[rows]
+    plan.body[rows] = w[:, None] * previous.body[last] + (1.0 - w[:, None]) * plan.body[rows]
+    for name in ("pitch", "spine_bend"):
+        values = getattr(plan, name)
+        values[rows] = w * getattr(previous, name)[last] + (1.0 - w) * values[rows]
+    plan.angles[rows] = w[:, None] * previous.angles[last] + (1.0 - w[:, None]) * plan.angles[rows]
+    plan.toes_flex[rows] = (
+        w[:, None] * previous.toes_flex[last] + (1.0 - w[:, None]) * plan.toes_flex[rows]
+    )
+    old_heel, old_weight = _heels(previous)
+    heel, heel_weight = _heels(plan)
+    heel, heel_weight = heel.copy(), heel_weight.copy()
+    named = np.isfinite(old_heel[last])
+    heel[np.ix_(rows, np.flatnonzero(named))] = old_heel[last][named]
+    heel_weight[rows] = np.where(
+        named, np.maximum(w[:, None] * old_weight[last], heel_weight[rows]), heel_weight[rows]
+    )
+    plan.heel, plan.heel_weight = heel, heel_weight
+    for k in range(len(LEG_NAMES)):
+        start = previous.goals[last, k]
+        moved = np.hypot(*(plan.goals[rows, k] - start).T) > 0.25
+        if not moved.any():
+            continue
+        # A foot that is somewhere else in the next motion steps there, lifted a little.
+        length = float(np.hypot(*(plan.goals[rows[-1], k] - start)))
+        plan.goals[rows, k] = w[:, None] * start + (1.0 - w[:, None]) * plan.goals[rows, k]
+        plan.goals[rows, k, 1] -= 0.15 * length * np.sin(np.pi * (1.0 - w))
+        plan.contacts[rows, k] = False
+
+
+def _heels(plan: MotionPlan) -> tuple[np.ndarray, np.ndarray]:
+    """The plan's ``(F, 4)`` heel angles and weights (zero weight where it names none)."""
+    shape = plan.contacts.shape
+    heel = plan.heel if plan.heel is not None else np.full(shape, np.nan)
+    weight = plan.heel_weight if plan.heel_weight is not None else np.zeros(shape)
+    return heel, weight
+
+
 def _concatenate(plans: list[MotionPlan]) -> MotionPlan:
     first = plans[0]
     if len(plans) == 1:
         return first
+    heels = [_heels(p) for p in plans]
     return MotionPlan(
         body=np.concatenate([p.body for p in plans]),
         pitch=np.concatenate([p.pitch for p in plans]),
@@ -285,6 +346,8 @@ def _concatenate(plans: list[MotionPlan]) -> MotionPlan:
         toes_flex=np.concatenate([p.toes_flex for p in plans]),
         end_body_x=plans[-1].end_body_x,
         end_standing=plans[-1].end_standing,
+        heel=np.concatenate([h[0] for h in heels]),
+        heel_weight=np.concatenate([h[1] for h in heels]),
     )
 
 
@@ -358,6 +421,10 @@ def _solve_legs(
             + np.clip(0.5 * wrap_angle(tilt), -0.5, 0.5)
             + fold * plan.toes_flex[rows, k]
         )
+        # Where the plan asks for a heel angle (a seated hock flat on the ground), blend to it.
+        wanted, weight = (h[rows, k] for h in _heels(plan))
+        named = np.isfinite(wanted) & (weight > 0.0)
+        heel = np.where(named, heel + np.nan_to_num(wrap_angle(wanted - heel)) * weight, heel)
         wrist = goal - heel_len * np.c_[np.cos(heel), np.sin(heel)]
         to_wrist = wrist - base
         reach = np.clip(

@@ -114,7 +114,10 @@ class MotionPlan:
     radians added to the toes link of a lifted foot. ``end_body_x`` is where
     the body centre stands at the segment's end (the next segment starts
     there); ``end_standing`` is False when the segment ends in a pose other
-    than standing (a last sit).
+    than standing (a sit). ``heel`` ``(F, 4)`` absolute angles of the heel
+    links (the metatarsus of a hind leg) that inverse kinematics should give
+    with weight ``heel_weight`` ``(F, 4)`` in 0..1 (0 or ``None``: the solver's
+    own choice), as a seated hock lies flat on the ground.
     """
 
     body: np.ndarray
@@ -128,6 +131,8 @@ class MotionPlan:
     end_body_x: float
     end_standing: bool = True
     notes: dict[str, float] = field(default_factory=dict)
+    heel: np.ndarray | None = None
+    heel_weight: np.ndarray | None = None
 
     @classmethod
     def standing(cls, context: SegmentContext) -> MotionPlan:

@@ -72,7 +72,7 @@ LEG_CHAINS: dict[str, tuple[str, tuple[str, str, str], str, str]] = {
 # carpus folds the paw back, the knee folds the shin back, the hock folds the
 # foot forward. Ranges are wide enough for a gallop and a sit.
 _LIMITS_DEGREES: dict[str, tuple[float, float]] = {
-    "root": (-60.0, 60.0),  # absolute body pitch, not relative
+    "root": (-75.0, 60.0),  # absolute body pitch, not relative (a sit pitches nose up)
     "spine_1": (-25.0, 25.0),
     "spine_2": (-25.0, 25.0),
     "spine_3": (-25.0, 25.0),
@@ -91,8 +91,8 @@ _LIMITS_DEGREES: dict[str, tuple[float, float]] = {
     "fore_toe": (-60.0, 130.0),  # carpus
     "fore_toes_end": (-70.0, 100.0),
     "rear_knee": (-75.0, 65.0),  # the thigh swings about the hip
-    "rear_hock": (-25.0, 130.0),  # knee
-    "rear_toe": (-130.0, 50.0),  # hock
+    "rear_hock": (-25.0, 150.0),  # knee (folds deep in a sit)
+    "rear_toe": (-150.0, 50.0),  # hock
     "rear_toes_end": (-70.0, 100.0),
 }
 

@@ -221,49 +221,55 @@ def smoothness(animation: Animation, character: Character) -> tuple[float, float
 
 @dataclass(frozen=True)
 class SitMeasures:
-    pelvis: float  # root height over its standing height
+    pelvis: float  # hip height over its standing height
     hocks: float  # highest hock above the ground, in H
     torso: float  # degrees, nose up
     forefeet_planted: bool
     seated_to_end: bool  # the seated pose holds until the sit's end (or the doodle's)
 
 
-def sit_measures(animation: Animation, character: Character, segments: tuple[Segment, ...]):  # type: ignore[no-untyped-def]
-    """The pose at the end of the first sit (or of the doodle, for a last sit)."""
+def sit_measures(
+    animation: Animation, character: Character, segments: tuple[Segment, ...]
+) -> SitMeasures:
+    """The seated pose of the first sit, from the end of its sit-down (0.7 s at most) until
+    the next motion starts (stands after a sit keep sitting) or the doodle ends."""
     index = next(i for i, s in enumerate(segments) if s.type == "sit")
-    frames = [f for f, p in enumerate(animation.frames) if p.segment == index]
-    last_sit = index == len(segments) - 1
+    until = index + 1
+    while until < len(segments) and segments[until].type in ("stand", "sit"):
+        until += 1
+    start = segments[index].t_start - segments[0].t_start
+    down = min(0.7, 0.45 * segments[index].duration) + 1e-6
     ground = character.ground_y
-    rest_root = ground - character.joint("root")[1]
+    rest_hip = ground - character.joint("rear_near_hip")[1]
 
     def measure(f: int) -> tuple[float, float, float, bool]:
         pose = animation.frames[f]
         j = pose.joints
-        pelvis = (ground - j[JOINT_INDEX["root"], 1]) / rest_root
+        pelvis = max(ground - j[JOINT_INDEX[f"rear_{s}_hip"], 1] for s in ("near", "far"))
         hocks = max(ground - j[JOINT_INDEX[f"rear_{s}_hock"], 1] for s in ("near", "far"))
         body = j[JOINT_INDEX["spine_3"]] - j[JOINT_INDEX["root"]]
         torso = float(np.degrees(np.arctan2(-body[1], abs(body[0]))))
         planted = all(pose.contacts[leg] for leg in LEG_NAMES[:2])
-        return float(pelvis), float(hocks / character.standing_height), torso, planted
+        return float(pelvis / rest_hip), float(hocks / character.standing_height), torso, planted
 
-    # Seated: from 60% of the sit to its end (the whole rest of the doodle for a last sit);
-    # not a last sit: the animal gets up in the last 0.35 s.
-    end_t = animation.frames[frames[-1]].t
-    hold = [f for f in frames if animation.frames[f].t >= animation.frames[frames[0]].t + 0.6 * (end_t - animation.frames[frames[0]].t)]
-    if not last_sit:
-        hold = [f for f in hold if animation.frames[f].t <= end_t - 0.35]
-    values = [measure(f) for f in hold] if hold else [measure(frames[-1])]
+    hold = [
+        f
+        for f, p in enumerate(animation.frames)
+        if index <= p.segment < until and p.t >= start + max(down, 0.3)
+    ]
+    values = [measure(f) for f in hold]
     pelvis = max(v[0] for v in values)
     hocks = max(v[1] for v in values)
-    torso_values = [v[2] for v in values]
-    planted = all(v[3] for v in values)
-    seated = pelvis <= 0.35 and hocks <= 0.15
     return SitMeasures(
         pelvis=pelvis,
         hocks=hocks,
-        torso=float(np.median(torso_values)),
-        forefeet_planted=planted,
-        seated_to_end=seated and (not last_sit or hold[-1] == len(animation.frames) - 1),
+        torso=float(np.median([v[2] for v in values])),
+        forefeet_planted=all(v[3] for v in values),
+        seated_to_end=bool(
+            pelvis <= 0.35
+            and hocks <= 0.15
+            and (until < len(segments) or hold[-1] == len(animation.frames) - 1)
+        ),
     )
 
 

@@ -228,15 +228,37 @@ def test_sit_lowers_the_pelvis_and_keeps_the_forelegs() -> None:
     cat = make_cat()
     animation = animate(cat, MOTIONS["sit"][:1])
     joints = np.array([p.joints for p in animation.frames])
-    root_drop = joints[-1, JOINT_INDEX["root"], 1] - cat.joint("root")[1]
-    assert root_drop > 0.3 * (cat.ground_y - cat.joint("root")[1])
-    assert np.allclose(
-        joints[:, JOINT_INDEX["fore_near_toe"]], cat.joint("fore_near_toe"), atol=0.5
-    )
-    assert all(all(p.contacts.values()) for p in animation.frames)
-    # Not the last motion: it stands up again.
-    again = animate(cat, MOTIONS["sit"])
-    assert np.allclose(again.frames[-1].joints[STILL], cat.joints[STILL], atol=1.0)
+    root_height = cat.ground_y - joints[-1, JOINT_INDEX["root"], 1]
+    assert root_height <= 0.35 * (cat.ground_y - cat.joint("root")[1])
+    for side in ("near", "far"):
+        assert np.allclose(
+            joints[:, JOINT_INDEX[f"fore_{side}_toe"]], cat.joint(f"fore_{side}_toe"), atol=0.5
+        )
+        assert all(p.contacts[f"fore_{side}"] for p in animation.frames)
+    # The hind feet step forward under the body, then stay planted.
+    assert not all(p.contacts["rear_near"] for p in animation.frames)
+    assert all(animation.frames[-1].contacts.values())
+    toe = joints[:, JOINT_INDEX["rear_near_toe"], 0]
+    assert toe[-1] > cat.joint("rear_near_toe")[0] + 0.1 * cat.torso_length
+
+
+def test_a_sit_holds_to_its_end_and_the_next_segment_gets_up() -> None:
+    cat = make_cat()
+    sit = Segment("sit", 0.0, 1.0, 650.0, 650.0)
+    walk = Segment("walk", 1.0, 3.0, 650.0, 1250.0)
+    animation = animate(cat, [sit, walk])
+    rest_root = cat.ground_y - cat.joint("root")[1]
+    height = np.array([cat.ground_y - p.joints[JOINT_INDEX["root"], 1] for p in animation.frames])
+    times = np.array([p.t for p in animation.frames])
+    seated = (times >= 0.7) & (times <= 1.0)
+    assert np.all(height[seated] <= 0.35 * rest_root)
+    # Getting up takes at least 0.3 s of the walk.
+    up = times[np.flatnonzero(height >= 0.95 * rest_root - 2.0)]
+    assert up[up > 0.5].min() >= 1.3
+    # A stand after a sit is the pen held still: the animal keeps sitting.
+    held = animate(cat, MOTIONS["sit"])
+    last = held.frames[-1].joints
+    assert cat.ground_y - last[JOINT_INDEX["root"], 1] <= 0.35 * rest_root
 
 
 def test_moving_left_turns_the_cat_round() -> None:

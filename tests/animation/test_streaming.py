@@ -44,13 +44,12 @@ def test_pose_holds_at_what_is_settled() -> None:
     assert stream.changed_from == 0.0
 
 
-def test_a_last_sit_stands_up_once_more_follows() -> None:
+def test_a_sit_holds_to_its_end_whatever_follows() -> None:
     cat = make_cat()
     sit = Segment("sit", 0.0, 1.5, 650.0, 650.0)
     stream = StreamingAnimator(cat)
     stream.update([sit])
-    down = stream.animation.frames[-1].joints.copy()
-    stream.update([sit, Segment("stand", 1.5, 2.0, 650.0, 650.0)])
-    assert stream.changed_from == 0.0
-    at_end_of_sit = stream.animation.frames[int(1.5 * 60) - 1].joints
-    assert not np.allclose(at_end_of_sit, down)
+    alone = [p.joints.copy() for p in stream.animation.frames]
+    stream.update([sit, Segment("walk", 1.5, 3.0, 650.0, 1000.0)])
+    for before, after in zip(alone[:-1], stream.animation.frames, strict=False):
+        assert np.array_equal(before, after.joints)

@@ -1,51 +1,246 @@
-"""Sit: the hind legs fold and the pelvis lowers while the forelegs stay planted.
+"""Sit: the hind feet step under the body and the rump goes down to the ground.
 
-A key-frame track of how far down the animal is (0 standing, 1 sitting)
-drives the pelvis drop, the tilt of the torso, the tail curling and the
-head staying level; the legs reach their planted feet by inverse
-kinematics. Unless it is the doodle's last motion, the animal stands up
-again at the end so the next controller starts from standing.
+The seated pose (:func:`seated_pose`): the forelegs stay straight and
+planted where they stand, the fore shoulder joints over them; the torso
+pitches nose up about them (34-66 degrees) until the hips are down to
+:data:`PELVIS` of their standing height, or as low as the folded hind legs
+allow. Long legs lower the shoulders a little rather than pitch further (the
+forelegs keep 0.85 of their length); a long body on short legs sits flatter
+rather than put its rump into the ground. Each hind foot steps forward so
+that its metatarsus lies flat on the ground (:attr:`MotionPlan.heel`), the
+thigh forward along the belly and the knee folded beside it. The neck and
+head turn back against the pitch (the head stays level) and the tail turns
+back against it too and lies along the ground.
+
+Sitting down takes :func:`sit_down_time` (0.3-0.7 s); the animal then holds
+the pose to the end of the segment, whatever follows. Getting up is the
+next segment's job: the animator blends from this pose into it over at
+least 0.3 s (:data:`kiosk.animation.animate.GET_UP_TIME`); a ``stand``
+right after a sit keeps sitting (:func:`plan_held`), since a pen held still
+asks for nothing new.
 
 Pure: numpy only.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from kiosk.animation.keyframes import KeyFrames
-from kiosk.animation.plan import MotionPlan, SegmentContext, controller
+from kiosk.animation.plan import MotionPlan, SegmentContext, controller, posed_angles, smoothstep
+from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX
+from kiosk.sketch.model import LEG_NAMES
 
-#: Rest-relative key angles of a folded hind leg (thigh forward, knee and hock folded).
-_FOLD = {"knee": -0.5, "hock": 1.2, "toe": -1.0}
+__all__ = ["PELVIS", "plan_held", "plan_sit", "seated_pose", "sit_down_time"]
+
+#: Lowest hip height when seated, as a fraction of its standing height (the hind legs must
+#: also have room to fold under it).
+PELVIS = 0.2
+#: Torso pitch range when seated, radians nose up.
+PITCH_RANGE = (math.radians(34.0), math.radians(66.0))
+#: Hock height above the ground when seated, in H.
+HOCK = 0.03
+#: Step height of a hind foot moving under the body, in leg lengths.
+STEP_LIFT = 0.08
+
+
+def sit_down_time(duration: float) -> float:
+    """Seconds the animal takes to sit down in a sit of ``duration`` seconds."""
+    return float(np.clip(0.45 * duration, 0.3, 0.7))
+
+
+def seated_pose(context: SegmentContext) -> dict[str, object]:
+    """The seated pose in the local frame: ``body`` (2,), ``pitch``, ``spine_bend``,
+    ``goals`` (4, 2) toe goals and ``heel`` (4,) absolute heel-link angles (NaN: free).
+
+    The pelvis goes as low as :data:`PELVIS` of its standing height, or higher when
+    the hips would then be too low for the hind legs to fold under them.
+    """
+    skeleton = context.skeleton
+    shin = min(float(skeleton.lengths[NODE_INDEX[LEG_CHAINS[leg][1][1]]]) for leg in LEG_NAMES[2:])
+    rest_hip = min(
+        skeleton.ground_y - float(skeleton.node(LEG_CHAINS[leg][0])[1]) for leg in LEG_NAMES[2:]
+    )
+    lowest_hip = max(HOCK * skeleton.standing_height + 0.45 * shin, PELVIS * rest_hip)
+    floor = HOCK * skeleton.standing_height + 0.2 * shin
+    return _seated(context, lowest_hip, floor)
+
+
+def _seated(context: SegmentContext, hip_target: float, hip_floor: float) -> dict[str, object]:
+    """The seated pose with the hips ``hip_target`` above the ground, if the pitch range
+    allows it without putting them lower than ``hip_floor``."""
+    skeleton = context.skeleton
+    height = skeleton.standing_height
+    ground = skeleton.ground_y
+    root = skeleton.node("root")
+    spine_3 = skeleton.node("spine_3")
+    chord_vector = spine_3 - root
+    chord = float(np.hypot(*chord_vector))
+    rest_angle = math.atan2(chord_vector[1], chord_vector[0])
+    # The shoulders stay over the planted forefeet, a little lower (the forelegs straight).
+    shoulder = spine_3.copy()
+    hip_offset = skeleton.node(LEG_CHAINS["rear_near"][0]) - root
+
+    def hip_height(lift: np.ndarray, shoulder_y: float) -> np.ndarray:
+        angle = -lift  # nose up is negative (y down)
+        turn = angle - rest_angle
+        root_y = shoulder_y - chord * np.sin(angle)
+        return ground - (root_y + np.sin(turn) * hip_offset[0] + np.cos(turn) * hip_offset[1])
+
+    # Nose up as far as it takes to bring the hips down to the target, at least
+    # PITCH_RANGE[0] unless that puts them below the floor (a long body on short legs sits
+    # flatter), at most PITCH_RANGE[1] (long legs lower the shoulders instead).
+    lifts = np.radians(np.arange(0.0, math.degrees(PITCH_RANGE[1]) + 0.25, 0.25))
+    heights = hip_height(lifts, float(shoulder[1]))
+    reaching = np.flatnonzero(heights <= hip_target)
+    lifted = float(lifts[reaching[0]] if len(reaching) else lifts[-1])
+    above_floor = np.flatnonzero(heights >= hip_floor)
+    steepest = float(lifts[above_floor[-1]]) if len(above_floor) else 0.0
+    lifted = max(lifted, min(PITCH_RANGE[0], steepest))
+    excess = float(hip_height(np.array([lifted]), float(shoulder[1]))[0]) - hip_target
+    if excess > 0.0:
+        # ... but the forelegs stay nearly straight (at least 0.85 of their length).
+        room = min(
+            skeleton.leg_height(leg) - 0.85 * skeleton.leg_length(leg) for leg in LEG_NAMES[:2]
+        )
+        shoulder[1] += float(np.clip(excess, 0.0, max(room, 0.0)))
+    angle = -lifted
+    pitch = angle - rest_angle
+    lowest = skeleton.lower[NODE_INDEX["root"]]
+    highest = skeleton.upper[NODE_INDEX["root"]]
+    pitch = float(np.clip(rest_angle + pitch, lowest, highest) - rest_angle)
+    angle = rest_angle + pitch
+    drop = float(shoulder[1] - spine_3[1])
+    body = body_for(context, np.array([pitch]), np.array([drop]))[0]
+
+    # Where the hips are in that pose.
+    probe = MotionPlan.standing(_one_frame(context))
+    probe.body[:] = body
+    probe.pitch[:] = pitch
+    angles, roots = posed_angles(skeleton, probe)
+    nodes = skeleton.forward(roots, angles)[0]
+
+    goals = np.array([[context.foot_offset(leg), context.toe_y(leg)] for leg in LEG_NAMES])
+    heel = np.full(len(LEG_NAMES), np.nan)
+    for k, leg in enumerate(LEG_NAMES):
+        if not leg.startswith("rear"):
+            continue
+        base, chain, _, _ = LEG_CHAINS[leg]
+        hip = nodes[NODE_INDEX[base]]
+        thigh, shin, metatarsus = (float(skeleton.lengths[NODE_INDEX[n]]) for n in chain)
+        toe_y = context.toe_y(leg)
+        hock_y = ground - HOCK * height
+        rise = min(max(hock_y - toe_y, 0.0), 0.9 * metatarsus)
+        run = math.sqrt(max(metatarsus**2 - rise**2, 0.0))
+        # The thigh lies forward along the belly, the knee a little below the hip; the shin
+        # comes back down from the knee to the hock.
+        vertical = hock_y - hip[1]
+        # ... and never into the ground: with the hips low the knee rides up by the chest.
+        hip_up = ground - hip[1]
+        knee_drop = min(0.15 * thigh, 0.5 * max(vertical, 0.0), hip_up - 0.08 * height)
+        knee_drop = max(knee_drop, -0.7 * thigh)
+        knee_x = math.sqrt(max(thigh**2 - knee_drop**2, 0.0))
+        shin_run = math.sqrt(max(shin**2 - (vertical - knee_drop) ** 2, 0.0))
+        hock_x = hip[0] + knee_x - shin_run
+        goals[k] = [hock_x + run, toe_y]
+        heel[k] = math.atan2(toe_y - hock_y, run)
+    seated_hip = ground - max(
+        float(nodes[NODE_INDEX[LEG_CHAINS[leg][0]], 1]) for leg in LEG_NAMES[2:]
+    )
+    return {
+        "body": body,
+        "drop": drop,
+        "pitch": pitch,
+        "spine_bend": 0.03,
+        "goals": goals,
+        "heel": heel,
+        "hip_height": seated_hip,
+    }
+
+
+def body_for(context: SegmentContext, pitch: np.ndarray, drop: np.ndarray) -> np.ndarray:
+    """``(F, 2)`` local body centres that keep the fore shoulder joint where it stands,
+    ``drop`` ``(F,)`` pixels lower, with the torso pitched by ``pitch`` ``(F,)``."""
+    skeleton = context.skeleton
+    root = skeleton.node("root")
+    spine_3 = skeleton.node("spine_3")
+    chord_vector = spine_3 - root
+    chord = float(np.hypot(*chord_vector))
+    rest_angle = math.atan2(chord_vector[1], chord_vector[0])
+    offset = skeleton.node(LEG_CHAINS["fore_near"][0]) - spine_3
+    cos_p, sin_p = np.cos(pitch), np.sin(pitch)
+    turned = np.c_[cos_p * offset[0] - sin_p * offset[1], sin_p * offset[0] + cos_p * offset[1]]
+    withers = spine_3 + offset - turned + np.c_[np.zeros_like(drop), drop]
+    angle = rest_angle + pitch
+    body = withers - 0.5 * chord * np.c_[np.cos(angle), np.sin(angle)]
+    body[:, 0] -= skeleton.body_centre[0]  # local x: from the standing body centre
+    return np.asarray(body)
+
+
+def _one_frame(context: SegmentContext) -> SegmentContext:
+    from dataclasses import replace
+
+    return replace(context, times=np.zeros(1))
+
+
+def _plan(context: SegmentContext, down_time: float) -> MotionPlan:
+    """Sitting down over ``down_time`` seconds (0: already seated), then holding."""
+    plan = MotionPlan.standing(context)
+    times = context.times
+    skeleton = context.skeleton
+    seat = seated_pose(context)
+    amount = smoothstep(times / down_time) if down_time > 0.0 else np.ones(len(times))
+    pitch = float(seat["pitch"])  # type: ignore[arg-type]
+    plan.pitch[:] = pitch * amount
+    # The fore shoulder joints stay over the planted forefeet (lowered by ``drop``), the
+    # torso pitching about them; the body centre follows.
+    plan.body[:] = body_for(context, plan.pitch, float(seat["drop"]) * amount)  # type: ignore[arg-type]
+    plan.spine_bend[:] = float(seat["spine_bend"]) * amount  # type: ignore[arg-type]
+
+    goals = np.asarray(seat["goals"])
+    heel = np.asarray(seat["heel"])
+    plan.heel = np.full((len(times), len(LEG_NAMES)), np.nan)
+    plan.heel_weight = np.zeros((len(times), len(LEG_NAMES)))
+    for k, leg in enumerate(LEG_NAMES):
+        if not leg.startswith("rear"):
+            continue
+        # Each hind foot steps forward in the first part of the sit-down (the far one a
+        # moment later), then the hock comes down onto the ground behind it.
+        late = 0.12 if "far" in leg else 0.0
+        if down_time > 0.0:
+            s = np.clip((times / down_time - late) / 0.55, 0.0, 1.0)
+        else:
+            s = np.ones(len(times))
+        step = smoothstep(s)
+        start = plan.goals[:, k].copy()
+        plan.goals[:, k, 0] = start[:, 0] + (goals[k, 0] - start[:, 0]) * step
+        lift = STEP_LIFT * skeleton.leg_length(leg) * np.sin(np.pi * s)
+        plan.goals[:, k, 1] = goals[k, 1] - lift
+        stepping = (s > 0.0) & (s < 1.0)
+        plan.contacts[:, k] = ~stepping
+        plan.toes_flex[:, k] = 0.5 * np.sin(np.pi * s)
+        plan.heel[:, k] = heel[k]
+        plan.heel_weight[:, k] = amount
+
+    # The head stays level, the tail turns back against the pitch and lies on the ground.
+    lifted = plan.pitch
+    plan.add_angle("neck", -0.6 * lifted)
+    plan.add_angle("head", -0.4 * lifted)
+    plan.add_angle("tail_1", -0.9 * lifted + 0.25 * amount)
+    for i, node in enumerate(("tail_2", "tail_3", "tail_4", "tail_end")):
+        plan.add_angle(node, 0.12 * (i + 1) * amount)
+    plan.end_standing = False
+    plan.end_body_x = 0.0
+    plan.notes.update(down_time=down_time)
+    return plan
 
 
 @controller("sit")
 def plan_sit(context: SegmentContext) -> MotionPlan:
-    plan = MotionPlan.standing(context)
-    skeleton = context.skeleton
-    times = context.times
-    duration = max(context.duration, 1e-6)
-    down = min(0.4 * duration, 0.9)
-    keys = [(0.0, 0.0), (down, 1.0)]
-    if context.is_last:
-        keys.append((duration, 1.0))
-    else:
-        keys += [(max(down, duration - down), 1.0), (duration, 0.0)]
-    amount = np.clip(KeyFrames.of(keys).sample(times)[:, 0], 0.0, 1.0)
+    return _plan(context, sit_down_time(context.duration))
 
-    rear_drop = 0.42 * skeleton.leg_height("rear_near")
-    fore_drop = 0.04 * skeleton.leg_height("fore_near")
-    chord = float(np.linalg.norm(skeleton.node("spine_3") - skeleton.node("root")))
-    plan.pitch[:] = -np.arcsin(np.clip((rear_drop - fore_drop) * amount / chord, -1.0, 1.0))
-    plan.body[:, 1] += (rear_drop + fore_drop) / 2.0 * amount
-    plan.spine_bend[:] = -0.04 * amount
-    for side in ("near", "far"):
-        for joint, angle in _FOLD.items():
-            plan.add_angle(f"rear_{side}_{joint}", angle * amount)
-    plan.add_angle("neck", -0.5 * plan.pitch)
-    plan.add_angle("head", -0.4 * plan.pitch)
-    for i, node in enumerate(("tail_2", "tail_3", "tail_4", "tail_end")):
-        plan.add_angle(node, 0.12 * (i + 1) * amount)
-    plan.end_standing = not context.is_last
-    return plan
+
+def plan_held(context: SegmentContext) -> MotionPlan:
+    """A segment played by an animal already sitting: it stays seated throughout."""
+    return _plan(context, 0.0)
