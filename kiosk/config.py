@@ -1,7 +1,7 @@
 """The kiosk's configuration: typed sections, layered files, validation at start.
 
 Layers, later ones winning: the defaults in the section dataclasses (which
-``config/default.toml`` documents, key for key), then the system file
+``kiosk/data/default.toml`` documents, key for key), then the system file
 (``/etc/motion-doodles/config.toml`` when it exists), then ``--config FILE``,
 then command-line flags. Everything is validated before the kiosk starts; a
 problem raises :class:`~kiosk.settings.ConfigError` naming the key (exit 2).
@@ -392,7 +392,7 @@ def _toml_value(value: Any) -> str:
 
 
 def default_toml() -> str:
-    """``config/default.toml``: every section and key with its default and its documentation."""
+    """``kiosk/data/default.toml``: every section and key with its default and its documentation."""
     lines = [
         "# Motion Doodles: every configuration option, with its default.",
         "#",
@@ -424,3 +424,35 @@ def default_toml() -> str:
             lines.append(f"# {comment}".rstrip())
             lines.append(f"{sf.name} = {_toml_value(table[sf.name])}")
     return "\n".join(lines) + "\n"
+
+
+#: The generated file, shipped as package data (``drivers.datafiles.package_data``).
+DEFAULTS_FILE = "default.toml"
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m kiosk.config [--write-defaults]``: print or rewrite ``kiosk/data/default.toml``."""
+    import argparse
+    import sys
+
+    from drivers.datafiles import package_data
+
+    parser = argparse.ArgumentParser(prog="python -m kiosk.config", description=main.__doc__)
+    parser.add_argument(
+        "--write-defaults",
+        action="store_true",
+        help="rewrite kiosk/data/default.toml from the settings schema (else print it)",
+    )
+    args = parser.parse_args(argv)
+    text = default_toml()
+    if args.write_defaults:
+        path = package_data("kiosk", DEFAULTS_FILE)
+        path.write_text(text, encoding="utf-8")
+        print(f"wrote {path}")
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

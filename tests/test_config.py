@@ -1,4 +1,4 @@
-"""The configuration loader: layers, validation naming the key, and config/default.toml."""
+"""The configuration loader: layers, validation naming the key, and kiosk/data/default.toml."""
 
 from __future__ import annotations
 
@@ -95,9 +95,9 @@ def test_bad_override_is_reported() -> None:
 
 
 def test_default_toml_file_matches_the_dataclasses() -> None:
-    path = REPO / "config" / "default.toml"
+    path = REPO / "kiosk" / "data" / "default.toml"
     text = path.read_text(encoding="utf-8")
-    assert text == default_toml(), "regenerate config/default.toml from kiosk.config"
+    assert text == default_toml(), "regenerate: python -m kiosk.config --write-defaults"
     table = tomllib.loads(text)
     defaults = KioskConfig()
     sections = {f.name for f in dataclasses.fields(KioskConfig)}

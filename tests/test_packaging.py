@@ -1,29 +1,59 @@
-"""An installed wheel carries every data file the code looks for (tablet profiles, texts)."""
+"""An installed wheel carries every data file the code looks for (tablet profiles, texts, defaults).
+
+The data live inside the packages (``kiosk/data``, ``drivers/data``) and are read
+through importlib.resources; ``[tool.setuptools.package-data]`` must name every one.
+"""
 
 from __future__ import annotations
 
+import fnmatch
 import tomllib
 from pathlib import Path
 
-from drivers.datafiles import config_directory
+import kiosk
+from drivers.datafiles import TABLET_DIRECTORY, package_data
+from kiosk.app.texts import LOCALE_DIR
 
 REPO = Path(__file__).resolve().parents[1]
+PROJECT = tomllib.loads((REPO / "pyproject.toml").read_text(encoding="utf-8"))
 
 
-def test_every_config_folder_is_shipped_as_data_files() -> None:
-    project = tomllib.loads((REPO / "pyproject.toml").read_text(encoding="utf-8"))
-    shipped = project["tool"]["setuptools"]["data-files"]
-    patterns = {pattern for files in shipped.values() for pattern in files}
-    folders = {p.parent for p in (REPO / "config").rglob("*.toml")}
-    for folder in folders:
-        pattern = f"{folder.relative_to(REPO).as_posix()}/*.toml"
-        assert pattern in patterns or all(
-            f"{p.relative_to(REPO).as_posix()}" in patterns for p in folder.glob("*.toml")
-        ), f"{folder} is not in [tool.setuptools.data-files]"
+def test_every_data_file_is_package_data() -> None:
+    setuptools = PROJECT["tool"]["setuptools"]
+    assert "data-files" not in setuptools  # deprecated; nothing is guessed under sys.prefix
+    shipped = setuptools["package-data"]
+    for package in ("kiosk", "drivers"):
+        root = REPO / package
+        files = [p for p in (root / "data").rglob("*") if p.is_file()]
+        assert files, f"{package}/data is empty"
+        for path in files:
+            relative = path.relative_to(root).as_posix()
+            assert any(fnmatch.fnmatchcase(relative, pattern) for pattern in shipped[package]), (
+                f"{package}/{relative} is not in [tool.setuptools.package-data]"
+            )
 
 
-def test_the_checkout_config_is_found(monkeypatch) -> None:  # type: ignore[no-untyped-def]
-    monkeypatch.delenv("MOTION_DOODLES_CONFIG_DIR", raising=False)
-    assert config_directory() == REPO / "config"
-    monkeypatch.setenv("MOTION_DOODLES_CONFIG_DIR", "/somewhere/else")
-    assert config_directory() == Path("/somewhere/else")
+def test_data_are_found_inside_the_packages() -> None:
+    assert TABLET_DIRECTORY == REPO / "drivers" / "data" / "tablets"
+    assert any(TABLET_DIRECTORY.glob("*/*.toml"))
+    assert LOCALE_DIR == REPO / "kiosk" / "data" / "locale"
+    assert (LOCALE_DIR / "en.toml").is_file()
+    assert package_data("kiosk", "default.toml").is_file()
+
+
+def test_the_version_is_written_once() -> None:
+    assert PROJECT["project"]["dynamic"] == ["version"]
+    assert "version" not in PROJECT["project"]
+    assert PROJECT["tool"]["setuptools"]["dynamic"]["version"] == {"attr": "kiosk.__version__"}
+    assert kiosk.__version__.count(".") == 2
+
+
+def test_the_promised_license_is_there() -> None:
+    assert PROJECT["project"]["license"] == "MIT"
+    assert "MIT License" in (REPO / "LICENSE").read_text(encoding="utf-8")
+
+
+def test_pytest_prints_its_closing_count() -> None:
+    # A doubled -q (addopts plus the command line) hides the "N passed" line.
+    addopts = PROJECT["tool"]["pytest"]["ini_options"]["addopts"].split()
+    assert "-q" not in addopts and "-qq" not in addopts

@@ -4,7 +4,7 @@ Modules: :mod:`~drivers.hid.descriptor` (report descriptor parser),
 :mod:`~drivers.hid.usages` (usage tables, data), :mod:`~drivers.hid.digitizer`
 (standard HID pens and touch), :mod:`~drivers.hid.wacom` and
 :mod:`~drivers.hid.uclogic` (vendor report formats), :mod:`~drivers.hid.profiles`
-(``config/tablets`` files), :mod:`~drivers.hid.parsers` (the parser registry)
+(``drivers/data/tablets`` files), :mod:`~drivers.hid.parsers` (the parser registry)
 and :mod:`~drivers.hid.device` (live tablets through hidapi). Nothing here
 imports the application.
 """

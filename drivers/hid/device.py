@@ -1,6 +1,6 @@
 """Live HID tablets through hidapi: discovery, initialisation and the reader thread.
 
-What it is for: finding HID tablets (a profile in ``config/tablets`` or a
+What it is for: finding HID tablets (a profile in ``drivers/data/tablets`` or a
 standard digitizer descriptor), opening one, sending its initialisation
 reports, and reading it on a thread that timestamps every report at read
 (``time.monotonic()``), decodes it and hands a :class:`~drivers.sample.PenSample`

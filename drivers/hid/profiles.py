@@ -2,7 +2,8 @@
 
 What it is for: a HID tablet whose reports need a vendor parser (or an
 initialisation to switch it into its full mode) is described by
-``config/tablets/<vendor>/<model>.toml``; this module loads and validates
+``drivers/data/tablets/<vendor>/<model>.toml`` (package
+data, found through :mod:`drivers.datafiles`); this module loads and validates
 those files. It must not open devices or decode reports.
 
 Keys of a profile (all required unless a default is given)::
@@ -42,7 +43,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from drivers.datafiles import config_directory
+from drivers.datafiles import TABLET_DIRECTORY
 from drivers.raw import AxisRanges
 
 __all__ = [
@@ -55,8 +56,8 @@ __all__ = [
     "load_profiles",
 ]
 
-#: ``config/tablets`` of this checkout.
-PROFILE_DIRECTORY = config_directory() / "tablets"
+#: ``drivers/data/tablets`` of the installed package (or this checkout).
+PROFILE_DIRECTORY = TABLET_DIRECTORY
 
 
 class ProfileError(ValueError):

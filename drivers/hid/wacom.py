@@ -3,7 +3,7 @@
 What it is for: Wacom's USB tablets describe their pen interface as a vendor
 page (0xFF0D / 0xFF00) block of opaque bytes, so the generic digitizer parser
 cannot read them; these decoders know the byte layouts. They must not open
-devices; the ranges come from the tablet's profile (``config/tablets/wacom``).
+devices; the ranges come from the tablet's profile (``drivers/data/tablets/wacom``).
 
 Layouts, as the Linux kernel's ``drivers/hid/wacom_wac.c`` reads them
 (``wacom_bpt_pen`` and ``wacom_intuos_inout`` / ``wacom_intuos_general``),

@@ -83,7 +83,7 @@ class InputPlan:
     #: Where pointer samples go (None: straight into the loop's queue).
     pointer_sink: SampleSink | None = None
     #: Notices for the screen (a tablet unplugged or connected), as text keys
-    #: of ``config/locale`` with their values; filled by reader threads.
+    #: of ``kiosk/data/locale`` with their values; filled by reader threads.
     notices: deque[tuple[str, dict[str, str]]] = field(default_factory=lambda: deque(maxlen=8))
 
     def drain_notices(self) -> list[tuple[str, dict[str, str]]]:

@@ -1,4 +1,4 @@
-"""On-screen texts in the configured language, from ``config/locale/<language>.toml``.
+"""On-screen texts in the configured language, from ``kiosk/data/locale/<language>.toml``.
 
 Keys are ``section.name`` (``draw.counter``); values may hold ``{placeholders}``
 filled by :meth:`Texts.get`. A key missing in a language falls back to English,
@@ -14,13 +14,13 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
-from drivers.datafiles import config_directory
+from drivers.datafiles import package_data
 from kiosk.settings import ConfigError
 
 __all__ = ["LOCALE_DIR", "Texts", "load_texts"]
 
-#: ``config/locale``, wherever the project's data files are (see ``drivers.datafiles``).
-LOCALE_DIR = config_directory() / "locale"
+#: ``kiosk/data/locale`` of the installed package (see ``drivers.datafiles``).
+LOCALE_DIR = package_data("kiosk", "locale")
 
 
 def _flatten(table: dict[str, Any], prefix: str = "") -> dict[str, str]:

@@ -349,7 +349,7 @@ class KioskApp:
             self.quit_requested = True
 
     def show_notice(self, key: str, **values: str) -> None:
-        """Show the text ``key`` of ``config/locale`` for a few seconds; the visit goes on."""
+        """Show the text ``key`` of ``kiosk/data/locale`` for a few seconds; the visit goes on."""
         self.notice = self.texts.get(key, **values)
         self.notice_until = self.now + NOTICE_SECONDS
 

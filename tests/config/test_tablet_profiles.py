@@ -1,4 +1,4 @@
-"""Every tablet profile under config/tablets: valid, unique, and true to its recording."""
+"""Every tablet profile under drivers/data/tablets: valid, unique, and true to its recording."""
 
 from __future__ import annotations
 
