@@ -1,15 +1,18 @@
 """Where the project's data files are found: inside the installed packages, via importlib.resources.
 
-The data travel as package data, so a source checkout, an editable install and
-an installed wheel all find them the same way:
+The files live in the repository's top-level ``config/`` folder:
 
-- ``drivers/data/tablets/<vendor>/<model>.toml``: the tablet profiles
+- ``config/tablets/<vendor>/<model>.toml``: the tablet profiles
   (:data:`TABLET_DIRECTORY`, read by :mod:`drivers.hid.profiles`);
-- ``kiosk/data/locale/<language>.toml``: the on-screen texts;
-- ``kiosk/data/default.toml``: every configuration option with its default,
+- ``config/locale/<language>.toml``: the on-screen texts;
+- ``config/default.toml``: every configuration option with its default,
   generated from the settings schema (``python -m kiosk.config --write-defaults``).
 
-``pyproject.toml`` ships them with ``[tool.setuptools.package-data]``. Packages
+``kiosk/data`` and ``drivers/data`` are symbolic links to ``../config``, so each
+package finds them as its own package data, and a source checkout, an editable
+install and an installed wheel (the build copies the files behind the links)
+all find them the same way. ``pyproject.toml`` ships them with
+``[tool.setuptools.package-data]``. Packages
 are installed as plain directories (a wheel is unpacked), so each folder is a
 real :class:`~pathlib.Path` that can be globbed.
 """

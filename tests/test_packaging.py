@@ -1,7 +1,8 @@
 """An installed wheel carries every data file the code looks for (tablet profiles, texts, defaults).
 
-The data live inside the packages (``kiosk/data``, ``drivers/data``) and are read
-through importlib.resources; ``[tool.setuptools.package-data]`` must name every one.
+The data live in ``config/``; ``kiosk/data`` and ``drivers/data`` are links to it, so each
+package reads them through importlib.resources, and ``[tool.setuptools.package-data]``
+must ship every file through one of the two.
 """
 
 from __future__ import annotations
@@ -23,20 +24,22 @@ def test_every_data_file_is_package_data() -> None:
     assert "data-files" not in setuptools  # deprecated; nothing is guessed under sys.prefix
     shipped = setuptools["package-data"]
     for package in ("kiosk", "drivers"):
-        root = REPO / package
-        files = [p for p in (root / "data").rglob("*") if p.is_file()]
-        assert files, f"{package}/data is empty"
-        for path in files:
-            relative = path.relative_to(root).as_posix()
-            assert any(fnmatch.fnmatchcase(relative, pattern) for pattern in shipped[package]), (
-                f"{package}/{relative} is not in [tool.setuptools.package-data]"
-            )
+        assert (REPO / package / "data").resolve() == REPO / "config"
+    files = [p for p in (REPO / "config").rglob("*") if p.is_file()]
+    assert len(files) > 20
+    for path in files:
+        relative = "data/" + path.relative_to(REPO / "config").as_posix()
+        assert any(
+            fnmatch.fnmatchcase(relative, pattern)
+            for package in ("kiosk", "drivers")
+            for pattern in shipped[package]
+        ), f"config/{relative[5:]} is not in [tool.setuptools.package-data]"
 
 
 def test_data_are_found_inside_the_packages() -> None:
-    assert TABLET_DIRECTORY == REPO / "drivers" / "data" / "tablets"
+    assert TABLET_DIRECTORY.resolve() == REPO / "config" / "tablets"
     assert any(TABLET_DIRECTORY.glob("*/*.toml"))
-    assert LOCALE_DIR == REPO / "kiosk" / "data" / "locale"
+    assert LOCALE_DIR.resolve() == REPO / "config" / "locale"
     assert (LOCALE_DIR / "en.toml").is_file()
     assert package_data("kiosk", "default.toml").is_file()
 
