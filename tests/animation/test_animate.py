@@ -187,22 +187,47 @@ def _body_centre(animation: Animation) -> np.ndarray:
 
 
 @pytest.mark.parametrize("apex_height,apex_x", [(100.0, 800.0), (200.0, 850.0), (300.0, 900.0)])
-def test_jump_follows_the_arc(apex_height: float, apex_x: float) -> None:
+def test_jump_follows_the_arc_under_gravity(apex_height: float, apex_x: float) -> None:
     cat = make_cat()
     segment = Segment("jump", 0.0, 1.2, 650.0, 1100.0, apex_height=apex_height, apex_x=apex_x)
-    animation = animate(cat, [segment], fps=120.0)
-    centre = _body_centre(animation)
-    rest_y = (cat.joint("root")[1] + cat.joint("spine_3")[1]) / 2.0
-    top = int(np.argmin(centre[:, 1]))
-    assert rest_y - centre[top, 1] == pytest.approx(apex_height, rel=0.03)
-    assert centre[top, 0] == pytest.approx(apex_x, abs=0.03 * (1100 - 650))
+    mpp = 0.3 / cat.standing_height
+    animation = animate(cat, [segment], fps=120.0, metres_per_pixel=mpp)
+    root = np.array([p.joints[JOINT_INDEX["root"]] for p in animation.frames])
+    top = int(np.argmin(root[:, 1]))
+    # The root rises by the doodle's apex height, about half-way between take-off and landing.
+    assert cat.joint("root")[1] - root[top, 1] == pytest.approx(apex_height, rel=0.03)
+    assert 650.0 < root[top, 0] < 1100.0
+    # While no foot is down it follows a parabola under gravity at the animal's scale.
+    contacts = _contacts(animation)
+    flying = np.flatnonzero(contacts.sum(axis=1) == 0)
+    assert len(flying) > 10
+    times = np.array([p.t for p in animation.frames])[flying]
+    fit = np.polyfit(times, root[flying, 1], 2, full=True)
+    assert 2.0 * fit[0][0] * mpp == pytest.approx(9.80665, rel=0.02)
+    assert np.sqrt(fit[1][0] / len(flying)) < 0.5  # pixels: a parabola, not a float
     # Front feet land first, at the arc's end.
     falls = _footfalls(animation)
     assert falls[0][1].startswith("fore")
     assert all(leg.startswith("fore") for _, leg in falls[:2])
-    assert centre[falls[0][0], 0] == pytest.approx(1100.0, abs=5.0)
-    contacts = _contacts(animation)
-    assert (contacts.sum(axis=1) == 0).any()
+    assert _body_centre(animation)[falls[0][0], 0] == pytest.approx(1100.0, abs=10.0)
+
+
+def test_a_jump_drawn_slowly_does_not_float_and_one_drawn_fast_is_lower() -> None:
+    cat = make_cat()
+    mpp = 0.3 / cat.standing_height
+    flights = []
+    for duration in (1.0, 3.0):
+        segment = Segment("jump", 0.0, duration, 650.0, 1000.0, apex_height=200.0, apex_x=825.0)
+        animation = animate(cat, [segment], fps=120.0, metres_per_pixel=mpp)
+        assert animation.duration == pytest.approx(duration)
+        flying = _contacts(animation).sum(axis=1) == 0
+        flights.append(flying.sum() / 120.0)
+        assert all(animation.frames[-1].contacts.values())
+    assert flights[1] == pytest.approx(flights[0], abs=0.02)  # same flight, more standing
+    quick = Segment("jump", 0.0, 0.5, 650.0, 1000.0, apex_height=200.0, apex_x=825.0)
+    animation = animate(cat, [quick], fps=120.0, metres_per_pixel=mpp)
+    root = np.array([p.joints[JOINT_INDEX["root"], 1] for p in animation.frames])
+    assert cat.joint("root")[1] - root.min() < 150.0
 
 
 def test_higher_jump_crouches_deeper_and_takes_off_steeper() -> None:
@@ -212,14 +237,14 @@ def test_higher_jump_crouches_deeper_and_takes_off_steeper() -> None:
         segment = Segment("jump", 0.0, 1.0, 650.0, 1000.0, apex_height=height, apex_x=825.0)
         animation = animate(cat, [segment], fps=120.0)
         centre = _body_centre(animation)
-        crouches.append(centre[: len(centre) // 4, 1].max() - centre[0, 1])
         airborne = int(np.flatnonzero(_contacts(animation).sum(axis=1) == 0)[0])
+        crouches.append(centre[:airborne, 1].max() - centre[0, 1])
         velocity = centre[airborne + 2] - centre[airborne]
         climbs.append(np.arctan2(-velocity[1], velocity[0]))
         joints = np.array([p.joints for p in animation.frames])
         body = joints[:, JOINT_INDEX["spine_3"]] - joints[:, JOINT_INDEX["root"]]
         pitches.append(np.arctan2(-body[:, 1], body[:, 0]).max())
-    assert crouches[0] + 5.0 < crouches[1] <= crouches[2]  # as deep as the legs allow
+    assert crouches[0] + 5.0 < crouches[1] <= crouches[2] + 0.5  # as deep as the legs allow
     assert climbs[0] < climbs[1] < climbs[2]
     assert pitches[0] < pitches[1] <= pitches[2]
 

@@ -1,34 +1,173 @@
-"""Jump: anticipation crouch, take-off, flight, front feet first on landing, follow-through.
+"""Jump: anticipation crouch, push-off, a flight under gravity, landing, follow-through.
 
-Phases (fractions of the segment): the body crouches with all feet planted,
-deeper for a higher jump (inverse kinematics holds the feet); the forelegs
-lift, then the hind legs push off at an angle that is steeper for a higher
-jump; in flight the body centre follows two half-parabolas that meet at the
-doodle's apex, ``apex_height`` above its standing height at ``apex_x``,
-pitched along its path, the legs tucking and reaching from key frames; the
-front feet land first at the arc's end and are pinned; the hind feet land
-close behind them (inverse kinematics: the legs are the visitor's own); the
-constraint moves to the hind feet while the forelegs step forward and the
-body rises back to standing.
+Timing. The flight is ballistic at the animal's scale (``context.gravity``,
+pixels/s^2): from the take-off height to the doodle's apex (``apex_height``
+above the standing body) and down to the landing height it takes
+``sqrt(2 rise / g) + sqrt(2 fall / g)``. The rest of the drawn time goes to
+the crouch (0.15-0.45 s), the push-off (the hind legs extend, as long as it
+takes to reach the take-off speed from the crouch), the landing (the body
+goes on down for 5-6 frames' worth of time, 0.083-0.1 s, while the
+forelegs absorb it) and the follow-through (the hind feet land, the
+forelegs step forward, the body rises back; 0.25-0.45 s). The flight's top
+comes when the pen reached the top of the drawn arc where it can.
+
+Drawn slower than that (more time than the jump needs), the jump is not
+stretched into a float: it keeps its physical length and the animal stands
+still for the rest of the segment, before the crouch and after the
+follow-through, so the segment still ends when it was drawn to and the
+next segment starts on time. Drawn faster than gravity allows for its
+height (the flight would not fit), the jump is lower: the apex comes down
+until the flight fits the drawn time, so the flight is never faster than
+gravity.
+
+Shape. The root (the pelvis end of the spine) follows the parabola exactly
+while no foot is down: the body centre is placed from it and the body's
+pitch, which turns nose up at take-off and nose down for the landing, still
+at both ends of the flight. Horizontal speed is constant in flight and
+eases in during the push-off and out after landing. The forelegs lift
+first and tuck, then reach forward and down for the landing over the second
+half of the flight; the hind legs push, tuck under the body and land close
+behind the forefeet. The tail counterbalances the pitch.
 
 Pure: numpy only.
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Callable
+
 import numpy as np
 
 from kiosk.animation.gait import _lower_to_reach
 from kiosk.animation.keyframes import KeyFrames
-from kiosk.animation.plan import MotionPlan, SegmentContext, controller, smoothstep
+from kiosk.animation.plan import MotionPlan, SegmentContext, controller, posed_angles, smoothstep
 from kiosk.sketch.model import LEG_NAMES
+
+__all__ = ["JumpTiming", "plan_jump", "timing"]
 
 #: Fraction of the fore-to-hind foot distance by which the hind feet land closer to the
 #: front feet than they stand (at most ``GATHER_REACH`` leg lengths: short legs gather less).
 GATHER = 0.4
-GATHER_REACH = 0.7
+GATHER_REACH = 0.35
 #: Deepest crouch and landing dip, in leg heights.
 DEEPEST = 0.3
+#: Seconds of the crouch, the landing absorption and the follow-through: (shortest, longest).
+CROUCH = (0.15, 0.45)
+ABSORB = (0.083, 0.1)
+FOLLOW = (0.25, 0.45)
+#: Height the body centre rises above standing as the legs extend at take-off, in H.
+EXTENSION = 0.08
+
+
+class JumpTiming:
+    """When each phase starts (playback seconds from the segment's start) and the flight."""
+
+    def __init__(self, **values: float) -> None:
+        self.crouch_start = values["crouch_start"]
+        self.push_start = values["push_start"]
+        self.takeoff = values["takeoff"]
+        self.landing = values["landing"]
+        self.absorbed = values["absorbed"]
+        self.settled = values["settled"]
+        self.apex_height = values["apex_height"]
+        self.rise = values["rise"]
+        self.fall = values["fall"]
+
+    @property
+    def flight(self) -> float:
+        return self.landing - self.takeoff
+
+
+def _drawn_apex_time(context: SegmentContext) -> float | None:
+    """Playback seconds from the segment's start at which the pen reached the arc's top."""
+    path, times = context.path, context.path_times
+    if len(path) < 3 or len(times) != len(path):
+        return None
+    return float(times[int(np.argmin(path[:, 1]))])
+
+
+def timing(
+    context: SegmentContext,
+    crouch: float,
+    rise_fall: Callable[[float], tuple[float, float]],
+) -> JumpTiming:
+    """The phases of the jump (see the module docstring); ``crouch`` is its depth in pixels,
+    ``rise_fall(apex)`` how far the root rises from take-off to the top and falls from the top
+    to the landing for an apex that high (pixels)."""
+    skeleton = context.skeleton
+    height = skeleton.standing_height
+    duration = max(context.duration, 1e-6)
+    gravity = context.gravity
+    drawn = context.segment.apex_height
+    apex_height = max(float(drawn) if drawn is not None else 0.5 * height, 0.0)
+    extension = EXTENSION * height
+
+    def flight_of(apex: float) -> tuple[float, float, float]:
+        rise, fall = rise_fall(apex)
+        return math.sqrt(2.0 * rise / gravity) + math.sqrt(2.0 * fall / gravity), rise, fall
+
+    shortest = CROUCH[0] + 0.05 + ABSORB[0] + FOLLOW[0]
+    flight, rise, fall = flight_of(apex_height)
+    room = duration - shortest
+    if flight > room:
+        # Drawn faster than gravity allows: a lower jump that fits.
+        low, high = 0.0, apex_height
+        for _ in range(40):
+            middle = (low + high) / 2.0
+            if flight_of(middle)[0] <= max(room, 0.0):
+                low = middle
+            else:
+                high = middle
+        apex_height = low
+        flight, rise, fall = flight_of(apex_height)
+    up_speed = math.sqrt(2.0 * gravity * rise)
+    push = float(np.clip(2.0 * (crouch + extension) / max(up_speed, 1e-6), 0.05, 0.25))
+    spare = max(duration - flight - push, 0.0)
+    crouch_time = float(np.clip(0.4 * spare, CROUCH[0], CROUCH[1]))
+    absorb = float(np.clip(0.1 * spare, ABSORB[0], ABSORB[1]))
+    follow = float(np.clip(0.5 * spare, FOLLOW[0], FOLLOW[1]))
+    total = crouch_time + push + flight + absorb + follow
+    if total > duration:
+        # Too short even for the shortest phases: squeeze them in proportion.
+        scale = max(duration - flight, 0.0) / max(total - flight, 1e-9)
+        crouch_time, push, absorb, follow = (v * scale for v in (crouch_time, push, absorb, follow))
+        total = duration
+    # Put the top of the flight where the pen's top was, if the phases fit around it.
+    earliest = crouch_time + push
+    latest = duration - flight - absorb - follow
+    apex_at = _drawn_apex_time(context)
+    if apex_at is None:
+        takeoff = (earliest + latest) / 2.0
+    else:
+        up_time = math.sqrt(2.0 * rise / gravity)
+        takeoff = float(np.clip(apex_at - up_time, earliest, max(latest, earliest)))
+    return JumpTiming(
+        crouch_start=takeoff - push - crouch_time,
+        push_start=takeoff - push,
+        takeoff=takeoff,
+        landing=takeoff + flight,
+        absorbed=takeoff + flight + absorb,
+        settled=takeoff + flight + absorb + follow,
+        apex_height=apex_height,
+        rise=rise,
+        fall=fall,
+    )
+
+
+def _hermite(
+    t: np.ndarray, t0: float, t1: float, p0: float, p1: float, v0: float, v1: float
+) -> np.ndarray:
+    """The cubic from ``p0`` (velocity ``v0``) at ``t0`` to ``p1`` (``v1``) at ``t1``."""
+    span = max(t1 - t0, 1e-9)
+    s = np.clip((t - t0) / span, 0.0, 1.0)
+    s2, s3 = s * s, s * s * s
+    return (
+        (2 * s3 - 3 * s2 + 1) * p0
+        + (s3 - 2 * s2 + s) * span * v0
+        + (-2 * s3 + 3 * s2) * p1
+        + (s3 - s2) * span * v1
+    )
 
 
 @controller("jump")
@@ -36,191 +175,263 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
     plan = MotionPlan.standing(context)
     skeleton = context.skeleton
     times = context.times
-    duration = max(context.duration, 1e-6)
     height = skeleton.standing_height
     rest_y = float(skeleton.body_centre[1])
-    apex_height = float(
-        context.segment.apex_height if context.segment.apex_height is not None else 0.5 * height
-    )
-    apex_height = max(apex_height, 0.0)
     distance = context.distance
     body_length = skeleton.body_length
-
-    t_crouch = 0.2 * duration
-    t_fore_off = 0.23 * duration
-    t_takeoff = 0.3 * duration
-    t_fore_land = 0.62 * duration
-    t_rear_land = 0.7 * duration
-    t_step = 0.78 * duration
-    t_stepped = 0.93 * duration
+    gravity = context.gravity
 
     legs = min(skeleton.leg_height(leg) for leg in LEG_NAMES)
     reach = min(skeleton.leg_length(leg) for leg in LEG_NAMES)
     deepest = DEEPEST * legs
-    crouch = float(np.clip(0.06 * height + 0.22 * apex_height, 0.2 * deepest, deepest))
-    absorb = float(np.clip(0.06 * height + 0.1 * apex_height, 0.2 * deepest, 0.75 * deepest))
-    takeoff_x = 0.04 * body_length
-    landing_x = max(distance, takeoff_x)
-    if context.apex is not None and landing_x - takeoff_x > 1e-6:
-        apex_x = float(
-            np.clip(
-                context.apex,
-                takeoff_x + 0.1 * (landing_x - takeoff_x),
-                landing_x - 0.1 * (landing_x - takeoff_x),
-            )
-        )
-    else:
-        apex_x = (takeoff_x + landing_x) / 2.0
+    drawn = context.segment.apex_height
+    wanted = max(float(drawn) if drawn is not None else 0.5 * height, 0.0)
+    crouch = float(np.clip(0.06 * height + 0.22 * wanted, 0.2 * deepest, deepest))
     gather = min(GATHER * body_length, GATHER_REACH * reach)
-    gathered_x = landing_x + gather / 2.0
+    landing_x = max(distance, 0.1 * body_length)
     final_x = landing_x + gather
+    extension = EXTENSION * height
+    takeoff_y = rest_y - extension
+    chord_vector = skeleton.node("spine_3") - skeleton.node("root")
+    half_chord = 0.5 * float(np.hypot(*chord_vector))
+    rest_angle = math.atan2(chord_vector[1], chord_vector[0])
 
-    # Flight: constant horizontal speed, two half-parabolas in time meeting at the apex.
-    rise_fraction = (apex_x - takeoff_x) / max(landing_x - takeoff_x, 1e-6)
-    t_apex = t_takeoff + rise_fraction * (t_fore_land - t_takeoff)
-    apex_y = rest_y - apex_height
-    rise_slope = np.arctan2(2.0 * apex_height, max(apex_x - takeoff_x, 1e-6))
-    fall_slope = np.arctan2(2.0 * apex_height, max(landing_x - apex_x, 1e-6))
-    takeoff_pitch = -float(np.clip(0.35 * rise_slope, 0.0, 0.4))
-    landing_pitch = float(np.clip(0.3 * fall_slope, 0.0, 0.3))
-    # Pitching turns the body about its centre: lift it so the planted end keeps its height.
-    half = 0.5 * skeleton.torso_length
-    takeoff_y = rest_y - abs(np.sin(takeoff_pitch)) * half
-    landing_y = rest_y - abs(np.sin(landing_pitch)) * half * 0.8
+    hind_reach = min(skeleton.leg_length(leg) for leg in LEG_NAMES[2:])
 
-    before = KeyFrames.of(
-        [
-            (0.0, [0.0, rest_y, 0.0, 0.0]),
-            (t_crouch, [0.0, rest_y + crouch, 0.0, 0.06]),
-            # The body tilts up only once the forelegs are off the ground.
-            (t_fore_off + 0.01 * duration, [0.0, rest_y + crouch, 0.0, 0.06]),
-            (t_takeoff, [takeoff_x, takeoff_y, takeoff_pitch, -0.08]),
-        ]
+    def root_below_centre(pitch: float) -> float:
+        return -half_chord * math.sin(rest_angle + pitch)
+
+    def pitches(apex: float) -> tuple[float, float]:
+        """Nose up for the take-off (steeper for a higher, shorter jump), nose down to land."""
+        rise_slope = math.atan2(2.0 * max(apex - extension, 0.0), landing_x / 2.0)
+        fall_slope = math.atan2(2.0 * apex, landing_x / 2.0)
+        # Landing nose down lifts the hips: no more than the hind legs can still reach down.
+        steepest = math.asin(min(1.0, 0.25 * hind_reach / max(half_chord, 1e-6)))
+        return (
+            -float(np.clip(0.35 * rise_slope, 0.0, 0.4)),
+            float(np.clip(0.3 * fall_slope, 0.0, min(0.3, steepest))),
+        )
+
+    def landing_height(pitch: float) -> float:
+        """Body centre y when the forefeet touch down, the legs reaching but not locked
+        straight (0.87 of their length), so that they can start to fold at once."""
+        y = rest_y
+        cos_l, sin_l = math.cos(pitch), math.sin(pitch)
+        for leg, spot in (("fore_near", landing_x), ("fore_far", landing_x - 0.04 * body_length)):
+            base = context.base_offset(leg)
+            length = 0.87 * skeleton.leg_length(leg)
+            across = (
+                spot + context.foot_offset(leg) - (landing_x + cos_l * base[0] - sin_l * base[1])
+            )
+            down = math.sqrt(max(length**2 - across**2, 0.0))
+            y = max(y, context.toe_y(leg) - down - (sin_l * base[0] + cos_l * base[1]))
+        return y
+
+    def rise_fall(apex: float) -> tuple[float, float]:
+        up, down = pitches(apex)
+        top = rest_y + root_below_centre(0.0) - apex
+        start = takeoff_y + root_below_centre(up)
+        end = landing_height(down) + root_below_centre(down)
+        return max(start - top, 0.0), max(end - top, 0.0)
+
+    phases = timing(context, crouch, rise_fall)
+    apex_height = phases.apex_height
+    t_crouch, t_push, t_off = phases.crouch_start, phases.push_start, phases.takeoff
+    t_land, t_absorbed, t_settled = phases.landing, phases.absorbed, phases.settled
+    flight = max(phases.flight, 1e-6)
+    push = max(t_off - t_push, 1e-6)
+    # Constant speed in flight; the push accelerates the body to it from the crouch.
+    speed = landing_x / (flight + 0.5 * push)
+    takeoff_x = 0.5 * push * speed
+    takeoff_pitch, landing_pitch = pitches(apex_height)
+    landing_y = landing_height(landing_pitch)
+    pitch = np.zeros(len(times))
+    pushing = (times > t_push) & (times <= t_off)
+    pitch = np.where(pushing, takeoff_pitch * smoothstep((times - t_push) / push), pitch)
+    flying = (times > t_off) & (times < t_land)
+    in_flight = (times - t_off) / flight
+    pitch = np.where(
+        flying, takeoff_pitch + (landing_pitch - takeoff_pitch) * smoothstep(in_flight), pitch
     )
-    after = KeyFrames.of(
-        [
-            (t_fore_land, [landing_x, landing_y, landing_pitch, 0.0]),
-            (t_rear_land, [gathered_x, rest_y + absorb, 0.05, 0.08]),
-            (t_step, [gathered_x, rest_y + 0.6 * absorb, 0.0, 0.04]),
-            (t_stepped, [final_x, rest_y, 0.0, 0.0]),
-            (duration, [final_x, rest_y, 0.0, 0.0]),
-        ]
+    after = times >= t_land
+    # Level again by the time the hind feet come down.
+    level_at = t_land + 0.5 * (phases.absorbed - t_land) + 0.25 * (t_settled - phases.absorbed)
+    pitch = np.where(
+        after,
+        landing_pitch * (1.0 - smoothstep((times - t_land) / max(level_at - t_land, 1e-6))),
+        pitch,
     )
-    flying = (times > t_takeoff) & (times < t_fore_land)
-    track = np.where((times <= t_takeoff)[:, None], before.sample(times), after.sample(times))
-    flight_s = (times - t_takeoff) / max(t_fore_land - t_takeoff, 1e-6)
-    flight_x = takeoff_x + (landing_x - takeoff_x) * flight_s
-    rise = (times - t_takeoff) / max(t_apex - t_takeoff, 1e-6)
-    fall = (t_fore_land - times) / max(t_fore_land - t_apex, 1e-6)
-    flight_y = np.where(
-        times <= t_apex,
-        apex_y + (takeoff_y - apex_y) * (1.0 - rise) ** 2,
-        apex_y + (landing_y - apex_y) * (1.0 - fall) ** 2,
+    plan.pitch[:] = pitch
+    bend = np.where(
+        flying, -0.08 * np.sin(np.pi * np.clip(in_flight, 0.0, 1.0)), 0.0
+    ) + 0.06 * np.where(
+        times <= t_off, smoothstep((times - t_crouch) / max(t_push - t_crouch, 1e-6)), 0.0
+    ) * (1.0 - smoothstep((times - t_push) / push))
+    plan.spine_bend[:] = bend
+
+    # Vertical: crouch, push (accelerating up to the take-off speed), flight, absorb, settle.
+    up_speed = math.sqrt(2.0 * gravity * phases.rise)
+    down_speed = math.sqrt(2.0 * gravity * phases.fall)
+    crouch_y = rest_y + crouch
+    absorb_time = max(t_absorbed - t_land, 1e-6)
+    # The forelegs give, but keep 0.72 of their length (they fold no further in their limits).
+    give = 0.15 * min(skeleton.leg_length(leg) for leg in LEG_NAMES[:2])
+    lowest_y = min(landing_y + 0.5 * down_speed * absorb_time, rest_y + deepest, landing_y + give)
+    y = np.full(len(times), rest_y)
+    x = np.zeros(len(times))
+    crouching = (times > t_crouch) & (times <= t_push)
+    y = np.where(
+        crouching, rest_y + crouch * smoothstep((times - t_crouch) / (t_push - t_crouch)), y
     )
-    flight_pitch = np.where(
-        times <= t_apex,
-        takeoff_pitch * (1.0 - smoothstep(rise)),
-        landing_pitch * (1.0 - smoothstep(fall)),
+    y = np.where(pushing, _hermite(times, t_push, t_off, crouch_y, takeoff_y, 0.0, -up_speed), y)
+    x = np.where(pushing, _hermite(times, t_push, t_off, 0.0, takeoff_x, 0.0, speed), x)
+    x = np.where(flying, takeoff_x + speed * (times - t_off), x)
+    absorbing = (times >= t_land) & (times < t_absorbed)
+    y = np.where(
+        absorbing,
+        _hermite(times, t_land, t_absorbed, landing_y, lowest_y, down_speed, 0.0),
+        y,
     )
-    track[flying, 0] = flight_x[flying]
-    track[flying, 1] = flight_y[flying]
-    track[flying, 2] = flight_pitch[flying]
-    track[flying, 3] = -0.08 * (1.0 - smoothstep(flight_s[flying] * 2.0))
-    plan.body[:, 0] = track[:, 0]
-    plan.body[:, 1] = track[:, 1]
-    plan.pitch[:] = track[:, 2]
-    plan.spine_bend[:] = track[:, 3]
+    settling = times >= t_absorbed
+    y = np.where(
+        settling,
+        lowest_y
+        + (rest_y - lowest_y) * smoothstep((times - t_absorbed) / (t_settled - t_absorbed)),
+        y,
+    )
+    # After landing the body slows from its flight speed to a stop at the gathered stance:
+    # x = landing + d (1 - (1 - s)^k) starts at that speed and never overshoots.
+    follow_time = max(t_settled - t_land, 1e-6)
+    power = max(speed * follow_time / max(final_x - landing_x, 1e-6), 2.0)
+    s_after = np.clip((times - t_land) / follow_time, 0.0, 1.0)
+    x = np.where(after, landing_x + (final_x - landing_x) * (1.0 - (1.0 - s_after) ** power), x)
+    plan.body[:, 0] = x
+    plan.body[:, 1] = y
+
+    # In flight the root follows the parabola under gravity: place the body centre from it.
+    offset = _root_offset(context, plan)  # (F, 2) root minus body centre
+    root_start = takeoff_y + float(np.interp(t_off, times, offset[:, 1])) if len(times) else 0.0
+    root_end = landing_y + float(np.interp(t_land, times, offset[:, 1])) if len(times) else 0.0
+    tau = times - t_off
+    v0 = (root_end - root_start - 0.5 * gravity * flight**2) / flight
+    root_y = root_start + v0 * tau + 0.5 * gravity * tau**2
+    plan.body[flying, 1] = root_y[flying] - offset[flying, 1]
 
     # Feet: where each lands, and a tuck-and-reach in the body's frame while it flies.
     fore_land = {
         "fore_near": landing_x + context.foot_offset("fore_near"),
         "fore_far": landing_x + context.foot_offset("fore_far") - 0.04 * body_length,
     }
-    # Both hind feet land where they will stand when the animal has finished the jump:
-    # ``gather`` closer to the front feet than standing.
     rear_land = {leg: final_x + context.foot_offset(leg) for leg in ("rear_near", "rear_far")}
-    # The far feet leave a moment before the near ones (so no planted foot is dragged into
-    # the flight) and land a moment after.
-    lead = 0.015 * duration
+    lead = 0.2 * push
+    t_rear_land = t_land + 0.5 * (t_absorbed - t_land) + 0.25 * (t_settled - t_absorbed)
     schedules = {
-        "fore_near": (t_fore_off, t_fore_land, fore_land["fore_near"]),
-        "fore_far": (t_fore_off - lead, t_fore_land + lead, fore_land["fore_far"]),
-        "rear_near": (t_takeoff, t_rear_land, rear_land["rear_near"]),
-        "rear_far": (t_takeoff - lead, t_rear_land + lead, rear_land["rear_far"]),
+        "fore_near": (t_push, t_land, fore_land["fore_near"]),
+        "fore_far": (t_push - lead, t_land + 0.3 * absorb_time, fore_land["fore_far"]),
+        "rear_near": (t_off, t_rear_land, rear_land["rear_near"]),
+        "rear_far": (t_off - 0.3 * lead, t_rear_land + 0.3 * absorb_time, rear_land["rear_far"]),
     }
     for k, leg in enumerate(LEG_NAMES):
         lift_t, land_t, land_x = schedules[leg]
         rest_x = context.foot_offset(leg)
         toe_y = context.toe_y(leg)
-        reach = skeleton.leg_length(leg)
+        length = skeleton.leg_length(leg)
         base = context.base_offset(leg)
         fore = leg.startswith("fore")
-        # Key frames of the foot relative to its shoulder or hip (body frame), in leg lengths.
-        tuck = KeyFrames.of(
-            [
-                (lift_t, [0.0, 1.0]),
-                (lift_t + 0.3 * (land_t - lift_t), [0.25, 0.55] if fore else [-0.35, 0.75]),
-                (lift_t + 0.65 * (land_t - lift_t), [0.2, 0.6] if fore else [0.25, 0.55]),
-                (land_t, [0.3, 0.85] if fore else [0.3, 0.8]),
-            ]
+        span = max(land_t - lift_t, 1e-6)
+        # The foot relative to its shoulder or hip (body frame), in leg lengths: forelegs
+        # tuck, then reach forward and down over the second half of the flight; hind legs
+        # push back, then tuck under the body and come forward to land.
+        keys = (
+            [(0.0, [0.0, 0.95]), (0.3, [0.15, 0.74]), (0.5, [0.25, 0.76]), (1.0, [0.4, 0.86])]
+            if fore
+            else [(0.0, [0.0, 0.95]), (0.25, [-0.25, 0.85]), (0.6, [0.15, 0.72]), (1.0, [0.3, 0.8])]
         )
-        air = (times > lift_t) & (times < land_t)
-        offsets = tuck.sample(times) * reach * np.array([1.0, 0.97])
         cos_p, sin_p = np.cos(plan.pitch), np.sin(plan.pitch)
         base_x = plan.body[:, 0] + cos_p * base[0] - sin_p * base[1]
         base_y = plan.body[:, 1] + sin_p * base[0] + cos_p * base[1]
+        # The swing starts from where the foot is in the body's frame when it lifts, so it
+        # goes with the body from the first frame (a foot left behind by a fast take-off
+        # would stretch the leg and then snap it up).
+        at = float(np.clip(lift_t, times[0], times[-1])) if len(times) else 0.0
+        bx, by = (float(np.interp(at, times, v)) for v in (base_x, base_y))
+        angle = float(np.interp(at, times, plan.pitch))
+        dx, dy = rest_x - bx, toe_y - by
+        lift_from = [
+            (math.cos(angle) * dx + math.sin(angle) * dy) / length,
+            (-math.sin(angle) * dx + math.cos(angle) * dy) / length / 0.97,
+        ]
+        keys[0] = (0.0, lift_from)
+        tuck = KeyFrames.of([(lift_t + s * span, value) for s, value in keys])
+        air = (times > lift_t) & (times < land_t)
+        offsets = tuck.sample(times) * length * np.array([1.0, 0.97])
         air_x = base_x + cos_p * offsets[:, 0] - sin_p * offsets[:, 1]
         air_y = base_y + sin_p * offsets[:, 0] + cos_p * offsets[:, 1]
-        # Blend into the landing spot over the last part of the flight.
-        window = 0.12 * duration
+        # Blend into the landing spot over the last part of the swing.
+        window = 0.3 * span
         blend = smoothstep((times - (land_t - window)) / window)
         air_x = air_x + (land_x - air_x) * blend
         air_y = air_y + (toe_y - air_y) * blend
-        # ... and out of the take-off spot at its start.
-        leave = smoothstep((times - lift_t) / (0.06 * duration))
-        air_x = rest_x + (air_x - rest_x) * leave
-        air_y = toe_y + (air_y - toe_y) * leave
         planted_x = np.where(times <= lift_t, rest_x, land_x)
+        # A foot reaching for a landing spot still out of reach stretches toward it, never
+        # further than 0.92 of the leg.
+        dx, dy = air_x - base_x, air_y - base_y
+        far = np.hypot(dx, dy)
+        shrink = np.minimum(1.0, 0.92 * skeleton.leg_length(leg) / np.maximum(far, 1e-9))
+        air_x, air_y = base_x + dx * shrink, base_y + dy * shrink
         plan.goals[:, k, 0] = np.where(air, air_x, planted_x)
         plan.goals[:, k, 1] = np.where(air, np.minimum(air_y, toe_y), toe_y)
         plan.contacts[:, k] = ~air
         plan.toes_flex[:, k] = np.where(
-            air, 0.9 * np.sin(np.pi * np.clip((times - lift_t) / (land_t - lift_t), 0.0, 1.0)), 0.0
+            air, 0.9 * np.sin(np.pi * np.clip((times - lift_t) / span, 0.0, 1.0)), 0.0
         )
 
     # Follow-through: the forelegs step forward to stand over the gathered hind feet.
+    step_start = t_rear_land + 0.3 * absorb_time
+    step_end = max(t_settled - 0.02, step_start + 0.1)
     for k, leg in enumerate(LEG_NAMES[:2]):
-        start = t_step + (0.03 * duration if "far" in leg else 0.0)
-        end = t_stepped - (0.0 if "far" in leg else 0.03 * duration)
+        start = step_start + (0.2 * (step_end - step_start) if "far" in leg else 0.0)
+        end = step_end - (0.0 if "far" in leg else 0.2 * (step_end - step_start))
         stepping = (times > start) & (times < end)
         s = np.clip((times - start) / (end - start), 0.0, 1.0)
         target = final_x + context.foot_offset(leg)
         landed = fore_land[leg]
-        x = landed + (target - landed) * smoothstep(s)
-        lift = 0.1 * skeleton.leg_length(leg) * np.sin(np.pi * s)
+        step_x = landed + (target - landed) * smoothstep(s)
+        lift = max(0.1 * skeleton.leg_length(leg), 0.04 * height) * np.sin(np.pi * s)
         late = times >= end
-        plan.goals[stepping, k, 0] = x[stepping]
+        plan.goals[stepping, k, 0] = step_x[stepping]
         plan.goals[stepping, k, 1] = context.toe_y(leg) - lift[stepping]
         plan.goals[late, k, 0] = target
         plan.contacts[stepping, k] = False
-        plan.toes_flex[stepping, k] = 0.7 * np.sin(np.pi * s[stepping])
+        plan.toes_flex[stepping, k] = 0.4 * np.sin(np.pi * s[stepping])
 
     grounded = ~flying
     lowered = plan.body[:, 1].copy()
     _lower_to_reach(context, plan, only=plan.contacts)
     plan.body[flying, 1] = lowered[flying]
-    plan.body[grounded, 1] = plan.body[grounded, 1]
+    del grounded
 
+    # The head stays on the target; the tail swings against the pitch.
     fade = np.clip(plan.pitch, -1.0, 1.0)
     plan.add_angle("neck", -0.5 * fade)
     plan.add_angle("head", -0.3 * fade)
+    plan.add_angle("tail_1", -0.5 * fade)
     plan.end_body_x = final_x
     plan.notes.update(
-        apex_time=float(t_apex),
-        apex_x=apex_x,
+        apex_time=float(t_off + math.sqrt(2.0 * phases.rise / gravity)),
+        apex_height=apex_height,
         landing_x=landing_x,
         crouch=crouch,
-        fore_land_time=float(t_fore_land),
+        takeoff_time=float(t_off),
+        fore_land_time=float(t_land),
         rear_land_time=float(t_rear_land),
+        flight_time=float(flight),
     )
     return plan
+
+
+def _root_offset(context: SegmentContext, plan: MotionPlan) -> np.ndarray:
+    """``(F, 2)`` where the root is from the body centre, given the plan's pitch and bend."""
+    angles, roots = posed_angles(context.skeleton, plan)
+    del angles
+    return np.asarray(roots - plan.body)
