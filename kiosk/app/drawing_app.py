@@ -1,7 +1,7 @@
 """A simple :class:`~kiosk.app.application.Application`: a canvas to draw on.
 
-The kiosk runs this when the full kiosk application (``kiosk.app.visit``)
-is not installed, and tests and benchmarks use it to exercise the loop: pen
+Not the kiosk (that is ``kiosk.app.visit.KioskApp``): tests and benchmarks
+use it to exercise the loop without the recogniser and the screens: pen
 samples become strokes on a :class:`~kiosk.app.canvas.Canvas`, a ring shows
 where a hovering pen is, ``command("motion")`` switches to the doodle ink,
 ``command("play")`` ends the run shortly after, ``command("reset")`` clears.

@@ -1,26 +1,24 @@
 """Putting the kiosk together for ``run`` and ``replay``: pygame, display, queue, loop.
 
 :func:`start_pygame` (headless means SDL's dummy driver, set before pygame
-starts), :func:`load_kiosk_config` and :func:`service_notifier` (the
-configuration loader and systemd notifier, when those modules are part of the
-build), and :func:`run_application`, which opens the display, builds the
+starts) and :func:`run_application`, which opens the display, builds the
 application through :func:`kiosk.app.factory.make_application`, starts the
 input and runs the :class:`~kiosk.app.loop.FixedRateLoop` until it stops.
+The configuration comes from :func:`kiosk.config.load_config` and the
+service manager's notifier is :class:`kiosk.service.Notifier`; there is no
+second loader or notifier here.
 
 The command-line modules stay thin shells over this.
 """
 
 from __future__ import annotations
 
-import importlib
 import logging
 import os
-import socket
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import pygame
 
@@ -40,14 +38,9 @@ from kiosk.app.loop import (
 )
 from kiosk.config import KioskConfig
 from kiosk.errors import UnusableInput
+from kiosk.service import Notifier
 
-__all__ = [
-    "RunOptions",
-    "load_kiosk_config",
-    "run_application",
-    "service_notifier",
-    "start_pygame",
-]
+__all__ = ["RunOptions", "run_application", "start_pygame"]
 
 log = logging.getLogger(__name__)
 
@@ -63,70 +56,6 @@ def start_pygame(headless: bool) -> None:
     except pygame.error as error:
         hint = "" if headless else " (try --headless or --windowed)"
         raise UnusableInput(f"cannot open the display: {error}{hint}") from error
-
-
-def load_kiosk_config(path: Path | None, overrides: Mapping[str, Any]) -> KioskConfig:
-    """The configuration: ``kiosk.config.load_config`` when the build has it, else defaults."""
-    config_module = importlib.import_module("kiosk.config")
-    loader = getattr(config_module, "load_config", None)
-    if loader is None:
-        if path is not None:
-            raise UnusableInput(f"--config {path}: this build cannot read configuration files")
-        return _apply_overrides(KioskConfig(), overrides)
-    config: KioskConfig = loader(path, dict(overrides))
-    return config
-
-
-def _apply_overrides(config: KioskConfig, overrides: Mapping[str, Any]) -> KioskConfig:
-    from dataclasses import replace
-
-    for key, value in overrides.items():
-        section_name, _, name = key.partition(".")
-        section = getattr(config, section_name)
-        config = replace(config, **{section_name: replace(section, **{name: value})})
-    return config
-
-
-class _InlineNotifier:
-    """sd_notify for builds without ``kiosk.service``: READY=1 and WATCHDOG=1, nothing more."""
-
-    def __init__(self) -> None:
-        self.address = os.environ.get("NOTIFY_SOCKET") or None
-        usec = os.environ.get("WATCHDOG_USEC", "")
-        self.watchdog_interval = int(usec) / 1e6 if usec.isdigit() and int(usec) > 0 else None
-        self._last_ping: float | None = None
-
-    def _send(self, message: str) -> None:
-        if self.address is None:
-            return
-        target = "\0" + self.address[1:] if self.address.startswith("@") else self.address
-        try:
-            with socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM) as sock:
-                sock.sendto(message.encode(), target)
-        except OSError as error:
-            log.debug("sd_notify failed: %s", error)
-
-    def ready(self) -> None:
-        self._send("READY=1")
-
-    def watchdog(self, now: float | None = None) -> bool:
-        if self.watchdog_interval is None:
-            return False
-        moment = time.monotonic() if now is None else now
-        if self._last_ping is not None and moment - self._last_ping < self.watchdog_interval / 2:
-            return False
-        self._last_ping = moment
-        self._send("WATCHDOG=1")
-        return True
-
-
-def service_notifier() -> Any:
-    """``kiosk.service.Notifier.from_environment()`` when the build has it, else a minimal one."""
-    try:
-        service = importlib.import_module("kiosk.service")
-        return service.Notifier.from_environment()
-    except (ImportError, AttributeError):
-        return _InlineNotifier()
 
 
 @dataclass
@@ -149,7 +78,7 @@ def run_application(
     *,
     wrap: Callable[[Application], Application] | None = None,
     before_tick: Callable[[float, SampleQueue], object] | None = None,
-    notifier: Any = None,
+    notifier: Notifier | None = None,
     application: Callable[[KioskConfig, tuple[int, int], float], Application] | None = None,
 ) -> LoopResult:
     """Run the kiosk loop until it stops; the :class:`~kiosk.app.loop.LoopResult`.
@@ -186,9 +115,14 @@ def run_application(
 
     hooks = LoopHooks()
     if notifier is not None:
-        hooks.on_first_frame = notifier.ready
-        # The watchdog wants a real clock even when the loop runs on a simulated one.
-        hooks.on_iteration = lambda _now: notifier.watchdog(time.monotonic())
+        watched = notifier
+        hooks.on_first_frame = watched.ready
+
+        def ping_watchdog(_now: float) -> None:
+            # The watchdog wants a real clock even when the loop runs on a simulated one.
+            watched.watchdog(time.monotonic())
+
+        hooks.on_iteration = ping_watchdog
     if before_tick is not None:
         hooks.before_tick = lambda now: before_tick(now, queue)
 

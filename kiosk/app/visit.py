@@ -27,39 +27,42 @@ from __future__ import annotations
 
 import contextlib
 import logging
-import os
 import shutil
 import traceback
-from enum import Enum
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TypeVar
 
 import numpy as np
 import pygame
 
 from drivers.sample import PenSample
 from kiosk.animation.model import Animation, Pose
-from kiosk.app.pipeline import Pipeline, Progress, SessionRecorder, StrokeFeeder
-from kiosk.app.screens.layout import Layout
+from kiosk.animation.skinning import Skin
+from kiosk.app import screens
+from kiosk.app.cursor import Cursor
+from kiosk.app.keypad import Keypad
+from kiosk.app.layout import Layout
+from kiosk.app.pipeline import Pipeline, SessionRecorder, Stages, StrokeFeeder
+from kiosk.app.recorder import GifRecorder
+from kiosk.app.render import stage_view
+from kiosk.app.screens.common import Painter
+from kiosk.app.state import PenTarget, Phase, StageView, VisitView
 from kiosk.app.texts import Texts, load_texts
 from kiosk.app.widgets import Button, button_at
 from kiosk.config import KioskConfig
 from kiosk.doodle.model import Segment
 from kiosk.errors import MotionDoodlesError, NotInterpretable
-from kiosk.gallery import Gallery, GalleryFrames
-from kiosk.lockdown import (
-    CornerGesture,
-    PinOutcome,
-    PinPad,
-    cursor_visible,
-    event_requests_quit,
-)
-from kiosk.logs import JournalFormatter, configure_logging
+from kiosk.gallery import Gallery
+from kiosk.lockdown import CornerGesture, event_requests_quit
 from kiosk.service import Notifier
 from kiosk.sketch.model import PART_NAMES, Character
+from kiosk.sketch.progress import SketchProgress
 from kiosk.strokes import Stroke
 
 __all__ = ["KioskApp", "Phase"]
+
+_T = TypeVar("_T")
 
 log = logging.getLogger(__name__)
 
@@ -67,28 +70,14 @@ log = logging.getLogger(__name__)
 STROKE_SETTLE = 0.15
 #: Seconds between re-reading an unfinished doodle to colour it.
 PARTIAL_INTERVAL = 0.1
-#: Most GIF frames kept for the gallery (memory stays bounded on a long doodle).
-MAX_GIF_FRAMES = 150
-
-
 #: Seconds a device notice stays on screen.
 NOTICE_SECONDS = 4.0
+#: The view of an animation that fits the stage as drawn.
+IDENTITY_VIEW: StageView = (1.0, (0.0, 0.0))
 
 
-class Phase(Enum):
-    ATTRACT = "attract"
-    DRAW = "draw"
-    DECORATE = "decorate"
-    MOTION = "motion"
-    PLAY = "play"
-
-
-def _journal_logging() -> None:
-    """Under systemd with stderr on the journal: one structured line per record, once."""
-    root = logging.getLogger()
-    if any(isinstance(h.formatter, JournalFormatter) for h in root.handlers):
-        return
-    configure_logging(root.level if root.level != logging.NOTSET else logging.INFO)
+def _no_progress() -> SketchProgress:
+    return SketchProgress(labels=(), links=0, missing=PART_NAMES, hint=None)
 
 
 def _open_gallery(config: KioskConfig) -> Gallery | None:
@@ -110,10 +99,16 @@ class KioskApp:
     configuration names, or none when that cannot be opened; pass
     ``use_gallery=False`` for none at all); ``session_dir`` overrides where
     recordings in progress are written.
-    ``pipeline`` replaces the real stages (tests); ``source`` names the pen
-    device (for the recording and the cursor); ``kiosk_mode`` defaults to
-    ``display.fullscreen``; with ``finish_after_play`` :attr:`finished`
-    becomes true once an animation has played through (replays).
+    ``pipeline`` replaces the real stages (tests: any :class:`~kiosk.app.pipeline.Stages`);
+    ``source`` names the pen device (for the recording and the cursor);
+    ``kiosk_mode`` defaults to ``display.fullscreen``; with
+    ``finish_after_play`` :attr:`finished` becomes true once an animation
+    has played through (replays).
+
+    The app owns what serves the screens: its :class:`~kiosk.app.screens.common.Painter`
+    (text and ink caches), a :class:`~kiosk.app.recorder.GifRecorder` for the
+    gallery, the :class:`~kiosk.app.keypad.Keypad` and the :class:`~kiosk.app.cursor.Cursor`.
+    It sets up no logging: that is the command line's job.
     """
 
     def __init__(
@@ -125,17 +120,14 @@ class KioskApp:
         notifier: Notifier | None = None,
         gallery: Gallery | None = None,
         session_dir: Path | None = None,
-        pipeline: Pipeline | None = None,
+        pipeline: Stages | None = None,
         texts: Texts | None = None,
         source: str = "",
         kiosk_mode: bool | None = None,
         finish_after_play: bool = False,
         use_gallery: bool = True,
-        preload: bool = True,
     ) -> None:
         self.config = config
-        if os.environ.get("JOURNAL_STREAM"):
-            _journal_logging()
         if gallery is None and use_gallery:
             gallery = _open_gallery(config)
         self.size = surface_size
@@ -143,13 +135,16 @@ class KioskApp:
         self.notifier = notifier if notifier is not None else Notifier(None)
         self.gallery = gallery
         self.session_dir = session_dir
-        self.pipeline = pipeline if pipeline is not None else Pipeline()
+        self.pipeline: Stages = pipeline if pipeline is not None else Pipeline()
         self.texts = texts if texts is not None else load_texts(config.display.language)
         self.source = source
         self.kiosk_mode = config.display.fullscreen if kiosk_mode is None else kiosk_mode
         self.finish_after_play = finish_after_play
-        self.preload = preload
         self.gesture = CornerGesture.from_settings(config.lockdown)
+        self.painter = Painter(self.layout)
+        self.gif = GifRecorder(config.gallery.gif_width, config.gallery.gif_fps)
+        self.keypad = Keypad(config.lockdown, self.texts)
+        self.cursor = Cursor(config.lockdown.hide_cursor, self.kiosk_mode)
 
         self.now = now
         self.phase = Phase.ATTRACT
@@ -163,8 +158,6 @@ class KioskApp:
         self.notice: str | None = None
         self.notice_until = 0.0
         self.message_until = 0.0
-        self.keypad: PinPad | None = None
-        self.keypad_message: str | None = None
         self.rendered_frames = 0
         self.ink_version = 0  # bumped whenever the strokes on screen change
         self.attract_gallery_ok = True
@@ -173,7 +166,9 @@ class KioskApp:
         self._segmenter: StrokeFeeder = self.pipeline.make_segmenter()
         self._segmenter_pending = False
         self._pen_down = False
-        self._target: str | None = None  # "canvas", "corner", "button:NAME", "swallow"
+        self._target: PenTarget | None = None
+        #: The button a :attr:`PenTarget.BUTTON` stroke started on.
+        self._target_button: str | None = None
         self._down_at = (0.0, 0.0)
         self._last_pen = (0.0, 0.0)
         self._pen_up_since: float | None = None
@@ -189,9 +184,9 @@ class KioskApp:
     def _wipe(self) -> None:
         """Forget everything the visitor drew (screen and memory)."""
         self.strokes: list[Stroke] = []
-        self.progress = Progress(parts=[], count=0, missing=list(PART_NAMES))
+        self.progress = _no_progress()
         self.character: Character | None = None
-        self.skin: Any = None
+        self.skin: Skin | None = None
         self.hint: str | None = None
         self.doodle: list[Stroke] = []
         self.segments: list[Segment] = []
@@ -199,19 +194,16 @@ class KioskApp:
         self._partial_at = 0.0
         self.play_at: float | None = None
         self.animation: Animation | None = None
+        self.stage: StageView = IDENTITY_VIEW
         self.play_started = 0.0
         self.played_through = False
         self._saved_this_animation = False
-        self._gif_frames: list[bytes] = []
-        self._gif_size = (0, 0)
-        self._last_capture = -1e9
+        self.gif.clear()
         self.live = []
         self._recorder: SessionRecorder | None = None
         self.recording: Path | None = None
         self.ink_version += 1
-        painter = getattr(self, "_painter", None)
-        if painter is not None:
-            painter.forget()
+        self.painter.forget()
         # A stroke half-held by the segmenter is part of the drawing too.
         self._segmenter = self.pipeline.make_segmenter()
         self._segmenter_pending = False
@@ -231,7 +223,7 @@ class KioskApp:
                 Phase.PLAY: "play",
             }.get(phase)
             if recorder_phase is not None:
-                self._guard("recording", self._recorder.phase, recorder_phase)
+                self._guard("recording", self._recorder.phase, recorder_phase, None)
 
     def _start_visit(self) -> None:
         self._wipe()
@@ -282,12 +274,12 @@ class KioskApp:
     def reset(self) -> None:
         """Back to attract, the drawing wiped."""
         self._end_visit()
-        self.keypad = None
+        self.keypad.close()
         self._set_phase(Phase.ATTRACT)
 
     # --- guarded entry points -----------------------------------------------------------
 
-    def _guard(self, where: str, function: Any, *args: Any) -> Any:
+    def _guard(self, where: str, function: Callable[..., _T], *args: object) -> _T | None:
         try:
             return function(*args)
         except Exception as error:
@@ -324,8 +316,8 @@ class KioskApp:
         if self.phase is Phase.ATTRACT:
             self.attract_gallery_ok = False  # the gallery is the likely cause; show the demo
         self._set_phase(Phase.ATTRACT)
-        self._target = "swallow" if self._pen_down else None
-        self.keypad = None
+        self._target = PenTarget.SWALLOW if self._pen_down else None
+        self.keypad.close()
         self.message = self.texts.get("error.sorry")
         self.message_until = self.now + self.config.idle.message_time
 
@@ -364,37 +356,50 @@ class KioskApp:
         self._guard("update", self._update, now)
 
     def render(self, surface: pygame.Surface) -> None:
-        from kiosk.app import screens
-
         try:
-            screens.render(surface, self)
+            screens.render(surface, self.view(), self.painter)
             self._capture(surface)
         except Exception as error:
             self._fail("render", error)
             try:
-                screens.render_fallback(surface, self)
+                screens.render_fallback(surface, self.texts.get("error.sorry"), self.painter)
             except Exception:
                 surface.fill((250, 248, 240))
         self.rendered_frames += 1
-        if self.rendered_frames == 1 and self.preload:
-            # After the first frame, so start-up is not slowed: nobody waits at stroke twelve.
-            self.pipeline.start_preload()
-        self._show_cursor()
+        self.cursor.follow(self.source)
 
-    def _show_cursor(self) -> None:
-        """Hide the pointer while a pen draws (and in kiosk mode); only on a real display."""
-        visible = cursor_visible(self.source, self.config.lockdown.hide_cursor, self.kiosk_mode)
-        if visible == self._cursor_visible or not pygame.display.get_init():
-            return
-        if pygame.display.get_surface() is None:
-            return
-        try:
-            pygame.mouse.set_visible(visible)
-            self._cursor_visible = visible
-        except pygame.error:
-            pass
-
-    _cursor_visible: bool | None = None
+    def view(self) -> VisitView:
+        """A frozen snapshot of what the screens show now."""
+        return VisitView(
+            phase=self.phase,
+            now=self.now,
+            attract_since=self.attract_since,
+            config=self.config,
+            layout=self.layout,
+            texts=self.texts,
+            buttons=tuple(self.buttons()),
+            pressed=self.pressed_button(),
+            strokes=tuple(self.strokes),
+            progress=self.progress,
+            character=self.character,
+            skin=self.skin,
+            hint=self.hint,
+            doodle=tuple(self.doodle),
+            segments=tuple(self.segments),
+            partial_segments=tuple(self.partial_segments),
+            live=tuple(self.live),
+            playing_soon=self.play_at is not None,
+            animation=self.animation,
+            pose=self.current_pose(),
+            stage=self.stage,
+            ink_version=self.ink_version,
+            notice=self.notice,
+            message=self.message,
+            countdown=self.countdown_left(),
+            keypad=self.keypad.view(),
+            gallery=self.gallery,
+            show_gallery=self.attract_gallery_ok,
+        )
 
     # --- commands -----------------------------------------------------------------------
 
@@ -438,21 +443,21 @@ class KioskApp:
             self._last_pen = (x, y)
         if self._recorder is not None:
             self._recorder.sample(sample)
-        if self._target == "canvas" or self._segmenter_pending:
-            if sample.tip_down and self._target == "canvas":
+        if self._target is PenTarget.CANVAS or self._segmenter_pending:
+            if sample.tip_down and self._target is PenTarget.CANVAS:
                 self.live.append((x, y, sample.pressure, sample.time))
             stroke = self._segmenter.feed(sample)
             self._segmenter_pending = True
             if stroke is not None:
                 self._segmenter_pending = False
                 self._on_stroke(stroke)
-        elif sample.tip_down and self._target and self._target.startswith("button:"):
-            name = self._target.split(":", 1)[1]
-            self._pressed = name if self._button_named(name, x, y) else None
+        elif sample.tip_down and self._target is PenTarget.BUTTON:
+            name = self._target_button
+            self._pressed = name if name and self._button_named(name, x, y) else None
 
     def buttons(self) -> list[Button]:
         """The buttons of the current screen (what the screens draw and the pen can hit)."""
-        if self.keypad is not None:
+        if self.keypad.is_open:
             return self.layout.keypad_buttons()
         if self.phase is Phase.DRAW:
             return self.layout.draw_buttons(bool(self.strokes))
@@ -472,7 +477,7 @@ class KioskApp:
 
     def countdown_left(self) -> float | None:
         """Seconds until the idle reset while the countdown shows, else ``None``."""
-        if self.phase is Phase.ATTRACT or self.keypad is not None:
+        if self.phase is Phase.ATTRACT or self.keypad.is_open:
             return None
         idle = self.config.idle
         limit = idle.play_warning_after if self.phase is Phase.PLAY else idle.warning_after
@@ -484,57 +489,60 @@ class KioskApp:
     def _on_pen_down(self, x: float, y: float) -> None:
         self._down_at = (x, y)
         self._pressed = None
-        if self._segmenter_pending and self._target == "canvas-up":
-            self._target = "canvas"
+        if self._segmenter_pending and self._target is PenTarget.CANVAS_UP:
+            self._target = PenTarget.CANVAS
             return  # the tip chattered: the segmenter decides whether this is the same stroke
         if self._segmenter_pending:
             self._flush_stroke()
-        if self.keypad is not None:
-            self._target = "swallow"
+        self._target_button = None
+        if self.keypad.is_open:
+            self._target = PenTarget.SWALLOW
             button = button_at(self.layout.keypad_buttons(), x, y)
-            if button is not None:
-                self._press_key(button.name.split(":", 1)[1])
+            if button is not None and self.keypad.press(button.name.split(":", 1)[1], self.now):
+                self.quit_requested = True
             return
         if self.countdown_left() is not None:
-            self._target = "swallow"  # "still here": the touch only cancels the countdown
+            self._target = PenTarget.SWALLOW  # "still here": the touch only cancels the countdown
             return
         if self.message is not None:
             self.message = None
         if self.gesture.in_corner(x, y):
-            self._target = "corner"
+            self._target = PenTarget.CORNER
             return
         button = button_at(self.buttons(), x, y)
         if button is not None:
-            self._target = f"button:{button.name}"
+            self._target = PenTarget.BUTTON
+            self._target_button = button.name
             self._pressed = button.name
             return
         if self.phase is Phase.PLAY:
-            self._target = "swallow"
+            self._target = PenTarget.SWALLOW
             return
         if self.phase is Phase.ATTRACT:
             self._start_visit()
         if self.phase is Phase.MOTION:
             self.play_at = None  # the visitor goes on drawing: play waits
-        self._target = "canvas"
+        self._target = PenTarget.CANVAS
         self.live = []
 
     def _on_pen_up(self, x: float, y: float) -> None:
         target = self._target
-        if target == "corner":
+        if target is PenTarget.CORNER:
             self._target = None
             moved = np.hypot(x - self._down_at[0], y - self._down_at[1])
             if moved < self.gesture.corner_size and self.gesture.tap(x, y, self.now):
-                self._open_keypad()
-        elif target is not None and target.startswith("button:"):
+                self.keypad.open(self.now)
+        elif target is PenTarget.BUTTON:
             self._target = None
             self._pressed = None
-            name = target.split(":", 1)[1]
-            if self._button_named(name, x, y):
+            name = self._target_button
+            self._target_button = None
+            if name is not None and self._button_named(name, x, y):
                 self._press(name)
-        elif target == "swallow":
+        elif target is PenTarget.SWALLOW:
             self._target = None
-        elif target == "canvas":
-            self._target = "canvas-up"  # the segmenter still gets samples until it settles
+        elif target is PenTarget.CANVAS:
+            self._target = PenTarget.CANVAS_UP  # the segmenter gets samples until it settles
 
     def _flush_stroke(self) -> None:
         if not self._segmenter_pending:
@@ -579,29 +587,6 @@ class KioskApp:
         elif name == "play_again" and self.animation is not None:
             self.play_started = self.now
             self.played_through = False
-
-    def _open_keypad(self) -> None:
-        if not self.config.lockdown.pin:
-            return  # no PIN configured: the kiosk cannot be quit from the screen
-        self.keypad = PinPad(
-            self.config.lockdown.pin, self.now, self.config.lockdown.keypad_timeout
-        )
-        self.keypad_message = None
-
-    def _press_key(self, key: str) -> None:
-        if self.keypad is None:
-            return
-        outcome = self.keypad.press(key, self.now)
-        if outcome is PinOutcome.ACCEPTED:
-            log.info("quit with the PIN from the screen")
-            self.keypad = None
-            self.quit_requested = True
-        elif outcome is PinOutcome.WRONG:
-            self.keypad_message = self.texts.get("lockdown.wrong")
-        elif outcome is PinOutcome.CANCELLED:
-            self.keypad = None
-        else:
-            self.keypad_message = None
 
     # --- drawing the animal -------------------------------------------------------------
 
@@ -648,6 +633,7 @@ class KioskApp:
         self.partial_segments = []
         self.play_at = None
         self.animation = None
+        self.stage = IDENTITY_VIEW
         self.hint = None
         self.ink_version += 1
         self._set_phase(Phase.MOTION)
@@ -685,12 +671,20 @@ class KioskApp:
         self.animation = self.pipeline.animate(
             self.character, self.segments, animation.fps, animation.speed
         )
+        self.stage = self._stage_view(self.animation)
         self.play_started = self.now
         self.played_through = False
         self._saved_this_animation = False
-        self._gif_frames = []
-        self._last_capture = -1e9
+        self.gif.clear()
         self._set_phase(Phase.PLAY)
+
+    def _stage_view(self, animation: Animation) -> StageView:
+        """How to show ``animation`` so the animal stays on the stage (identity if it does)."""
+        if self.character is None or self.skin is None or not animation.frames:
+            return IDENTITY_VIEW
+        canvas = self.layout.canvas
+        stage = (canvas.left, canvas.top, canvas.width, canvas.height)
+        return stage_view(self.character, self.skin, animation, stage)
 
     def current_pose(self) -> Pose | None:
         """The animation's pose now (the last one once it has played ``loops`` times)."""
@@ -722,32 +716,22 @@ class KioskApp:
     def _capture(self, surface: pygame.Surface) -> None:
         """Keep a small copy of the stage for the gallery GIF during the first play-through."""
         if (
-            self.phase is not Phase.PLAY
-            or self._saved_this_animation
-            or self.gallery is None
-            or not self.gallery.keeps_animations
-            or len(self._gif_frames) >= MAX_GIF_FRAMES
-            or self.now - self._last_capture < 1.0 / self.config.gallery.gif_fps - 1e-9
+            self.phase is Phase.PLAY
+            and not self._saved_this_animation
+            and self.gallery is not None
+            and self.gallery.keeps_animations
         ):
-            return
-        self._last_capture = self.now
-        stage = surface.subsurface(self.layout.canvas.clip(surface.get_rect()))
-        width = self.config.gallery.gif_width
-        height = max(1, round(stage.get_height() * width / stage.get_width()))
-        small = pygame.transform.smoothscale(stage, (width, height))
-        self._gif_size = (width, height)
-        self._gif_frames.append(pygame.image.tobytes(small, "RGB"))
+            self.gif.capture(surface, self.layout.canvas, self.now)
 
     def _save_to_gallery(self) -> None:
         if self.gallery is None or not self.gallery.keeps_animations:
-            self._gif_frames = []
+            self.gif.clear()
             return
         copy: Path | None = None
         if self.recording is not None and self.recording.exists():
             copy = self.recording.with_name(self.recording.stem + "-kept.jsonl")
             shutil.copyfile(self.recording, copy)
-        frames = GalleryFrames(self._gif_size, self.config.gallery.gif_fps, self._gif_frames)
-        self._gif_frames = []
+        frames = self.gif.take()
         if frames.frames:
             self.gallery.save_async(frames, copy)
         elif copy is not None:
@@ -766,8 +750,7 @@ class KioskApp:
             and now - self._pen_up_since >= STROKE_SETTLE
         ):
             self._flush_stroke()
-        if self.keypad is not None and self.keypad.expired(now):
-            self.keypad = None
+        self.keypad.expire(now)
         if self.message is not None and now >= self.message_until:
             self.message = None
         if self.notice is not None and now >= self.notice_until:
@@ -780,7 +763,7 @@ class KioskApp:
         if self.phase is Phase.MOTION:
             if (
                 self._pen_down
-                and self._target == "canvas"
+                and self._target is PenTarget.CANVAS
                 and now - self._partial_at >= PARTIAL_INTERVAL
             ):
                 self._partial_at = now

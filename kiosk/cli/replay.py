@@ -17,8 +17,8 @@ from typing import Any
 from kiosk.app.application import Application
 from kiosk.app.factory import make_application
 from kiosk.app.replay import ReplayDirector, ReplayFeed, load_parts, load_samples
-from kiosk.app.runner import RunOptions, load_kiosk_config, run_application
-from kiosk.config import KioskConfig
+from kiosk.app.runner import RunOptions, run_application
+from kiosk.config import KioskConfig, load_config
 
 _CLOCK_NOTE = {
     True: " (simulated clock: latency and frame intervals are this machine's processing time)"
@@ -68,7 +68,7 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    config = load_kiosk_config(args.config, {"display.fullscreen": False})
+    config = load_config(args.config, {"display.fullscreen": False})
     if args.doodle is not None:
         parts = [load_samples(args.cat), load_samples(args.doodle)]
     else:

@@ -9,12 +9,17 @@ loop's latency and frame figures when it stops). A thin shell over
 from __future__ import annotations
 
 import argparse
+import logging
+import os
 from pathlib import Path
 from typing import Any
 
 from kiosk.app.inputs import open_input, parse_source
-from kiosk.app.runner import RunOptions, load_kiosk_config, run_application, service_notifier
+from kiosk.app.runner import RunOptions, run_application
+from kiosk.config import load_config
 from kiosk.errors import UnusableInput
+from kiosk.logs import configure_logging
+from kiosk.service import Notifier
 
 
 def _seconds(text: str) -> float:
@@ -49,14 +54,23 @@ def register(sub: Any) -> None:
     parser.set_defaults(handler=run)
 
 
+def journal_logging() -> bool:
+    """Under systemd with stderr on the journal: one structured line per record; whether so."""
+    if not os.environ.get("JOURNAL_STREAM"):
+        return False
+    configure_logging(logging.getLogger().level or logging.INFO)
+    return True
+
+
 def run(args: argparse.Namespace) -> int:
+    journal_logging()
     overrides: dict[str, Any] = {}
     if args.windowed:
         overrides["display.fullscreen"] = False
     if args.input is not None:
         parse_source(args.input)  # a bad --input is exit 2 before anything opens
         overrides["input.source"] = args.input
-    config = load_kiosk_config(args.config, overrides)
+    config = load_config(args.config, overrides)
     surface_size = (config.display.width, config.display.height)
     source = args.input or config.input.source
     options = RunOptions(
@@ -68,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
     if args.frames_out is not None and args.frames_out.exists() and not args.frames_out.is_dir():
         raise UnusableInput(f"--frames-out {args.frames_out}: not a directory")
     plan = open_input(source, config, surface_size)
-    result = run_application(config, options, plan, notifier=service_notifier())
+    result = run_application(config, options, plan, notifier=Notifier.from_environment())
     if args.stats:
         print(result.stats.format())
         print(f"stopped: {result.reason}")

@@ -40,7 +40,7 @@ def test_every_screen_looks_different(
     shots["draw6"] = frame(visitor, surface, tmp_path, "draw6")
     visitor.stroke(visitor.cat.strokes[6].points)
     shots["draw7"] = frame(visitor, surface, tmp_path, "draw7")
-    assert app.phase is Phase.DRAW and app.progress.count == 7
+    assert app.phase is Phase.DRAW and app.progress.links == 7
     for stroke in visitor.cat.strokes[7:]:
         visitor.stroke(stroke.points)
     shots["decorate"] = frame(visitor, surface, tmp_path, "decorate")
@@ -123,7 +123,7 @@ def test_overlays(gallery: Gallery, surface: pygame.Surface, tmp_path: Path) -> 
     plain = frame(visitor, surface, tmp_path, "plain")
     for _ in range(3):
         visitor.tap(10, 10)
-    assert app.keypad is not None
+    assert app.keypad.is_open
     keypad = frame(visitor, surface, tmp_path, "keypad")
     panel = app.layout.keypad_panel
     assert differs(region(plain, panel), region(keypad, panel), 0.2)

@@ -33,11 +33,11 @@ def test_whole_visit(visitor: Visitor, gallery: Gallery) -> None:
     visitor.stroke(first.points)
     visitor.wait(0.2)
     assert app.phase is Phase.DRAW
-    assert len(app.strokes) == 1 and app.progress.count == 1
+    assert len(app.strokes) == 1 and app.progress.links == 1
     for stroke in visitor.cat.strokes[1:7]:
         visitor.stroke(stroke.points)
     visitor.wait(0.2)
-    assert app.progress.count == 7 and app.progress.total == 12
+    assert app.progress.links == 7 and app.progress.total == 12
     for stroke in visitor.cat.strokes[7:]:
         visitor.stroke(stroke.points)
     visitor.wait(0.2)
@@ -116,7 +116,7 @@ def test_undo_and_start_over(visitor: Visitor) -> None:
     assert app.phase is Phase.DECORATE
     visitor.press("undo")
     assert app.phase is Phase.DRAW and len(app.strokes) == 11 and app.character is None
-    assert app.progress.count == 11
+    assert app.progress.links == 11
     visitor.stroke(visitor.cat.strokes[11].points)
     visitor.wait(0.2)
     assert app.phase is Phase.DECORATE
@@ -169,9 +169,6 @@ def test_real_recogniser_in_the_visit(gallery: Gallery) -> None:
     app = make_app(gallery, pipeline=Pipeline())
     visitor = visitor_for(app)
     visitor.draw_cat()
-    if "recognize" in app.pipeline.missing:
-        assert app.phase is Phase.DRAW and app.hint == "Recognition is not available yet."
-        return
     assert app.phase is Phase.DECORATE and app.character is not None
     assert app.character.facing == "right"
     visitor.press("start_over")
@@ -241,16 +238,20 @@ class _BrokenRecogniser(CatPipeline):
         raise ZeroDivisionError("recogniser bug")
 
 
-class _BrokenRenderer(CatPipeline):
-    def render_character(self, *args, **kwargs):  # type: ignore[no-untyped-def]
-        raise ValueError("renderer bug")
+def _broken_renderer(*args: object, **kwargs: object) -> None:
+    raise ValueError("renderer bug")
 
 
-@pytest.mark.parametrize("pipeline", [_BrokenRecogniser, _BrokenRenderer])
+@pytest.mark.parametrize("broken", ["recogniser", "renderer"])
 def test_any_failure_is_survived(
-    gallery: Gallery, surface: pygame.Surface, pipeline: type[CatPipeline]
+    gallery: Gallery, surface: pygame.Surface, broken: str, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    app = make_app(gallery, pipeline=pipeline(CAT_SCALE, CAT_OFFSET))
+    pipeline = CatPipeline(CAT_SCALE, CAT_OFFSET)
+    if broken == "recogniser":
+        pipeline = _BrokenRecogniser(CAT_SCALE, CAT_OFFSET)
+    else:
+        monkeypatch.setattr("kiosk.app.screens.common.render_frame", _broken_renderer)
+    app = make_app(gallery, pipeline=pipeline)
     visitor = visitor_for(app, surface)
     visitor.draw_cat()
     if app.phase is Phase.DECORATE:
@@ -300,11 +301,11 @@ def test_hidden_gesture_and_pin_quit(gallery: Gallery) -> None:
     app = make_app(gallery, small_config(lockdown={"pin": "4711"}))
     visitor = visitor_for(app)
     corner_taps(visitor)
-    assert app.keypad is not None and app.phase is Phase.ATTRACT  # the taps drew nothing
+    assert app.keypad.is_open and app.phase is Phase.ATTRACT  # the taps drew nothing
     for key in "4712":
         visitor.press(f"key:{key}")
     visitor.press("key:ok")
-    assert app.keypad is not None and not app.finished and app.keypad_message
+    assert app.keypad.is_open and not app.finished and app.keypad.message
     for key in "4711":
         visitor.press(f"key:{key}")
     visitor.press("key:ok")
@@ -315,13 +316,13 @@ def test_keypad_closes_by_itself_and_without_pin_never_opens(gallery: Gallery) -
     app = make_app(gallery, small_config(lockdown={"pin": "1"}))
     visitor = visitor_for(app)
     corner_taps(visitor)
-    assert app.keypad is not None
+    assert app.keypad.is_open
     visitor.wait(app.config.lockdown.keypad_timeout + 0.5)
-    assert app.keypad is None and not app.finished
+    assert not app.keypad.is_open and not app.finished
     no_pin = make_app(gallery)
     visitor = visitor_for(no_pin)
     corner_taps(visitor, 6)
-    assert no_pin.keypad is None
+    assert not no_pin.keypad.is_open
 
 
 def test_no_key_or_window_close_quits_in_kiosk_mode(gallery: Gallery) -> None:
@@ -385,8 +386,10 @@ def test_ready_after_the_first_frame_and_watchdog(tmp_path: Path, surface: pygam
 
 
 def test_under_the_journal_logs_are_structured(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The app leaves logging alone; ``run`` sets up one structured journal handler."""
     import logging
 
+    from kiosk.cli.run import journal_logging
     from kiosk.logs import JournalFormatter
 
     root = logging.getLogger()
@@ -394,9 +397,12 @@ def test_under_the_journal_logs_are_structured(monkeypatch: pytest.MonkeyPatch) 
     monkeypatch.setenv("JOURNAL_STREAM", "8:1234")
     try:
         make_app(None, use_gallery=False)
-        make_app(None, use_gallery=False)  # configured once, not twice
+        assert root.handlers == saved
+        assert journal_logging() and journal_logging()  # configured once, not twice
         journal = [h for h in root.handlers if isinstance(h.formatter, JournalFormatter)]
         assert len(journal) == 1 and journal[0].formatter.journal_prefix  # type: ignore[union-attr]
+        monkeypatch.delenv("JOURNAL_STREAM")
+        assert not journal_logging()
     finally:
         root.handlers[:] = saved
         root.setLevel(level)
@@ -422,7 +428,7 @@ def test_no_pen_input_ever_stops_the_kiosk(
     """Whatever the pen does (taps, scribbles, off-screen, long pauses), the kiosk stays up."""
     from drivers.sample import PenSample
 
-    app = make_app(None, use_gallery=False, preload=False)
+    app = make_app(None, use_gallery=False)
     surface = pygame.Surface((64, 64))
     now = 0.0
     for index, (x, y, down, pressure, pause) in enumerate(stream):

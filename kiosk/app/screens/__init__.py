@@ -1,44 +1,37 @@
-"""The kiosk's screens: each draws one phase of the visit from the :class:`KioskApp` state.
+"""The kiosk's screens: each draws one phase of the visit from a frozen view of it.
 
-:func:`render` picks the screen for the visit's phase and draws the overlays
-(idle countdown, friendly error message, PIN keypad) on top. Screens only
-read the visit's state; they never change it. They draw on any
+:func:`render` picks the screen for the visit's phase and draws the
+overlays (idle countdown, friendly error message, PIN keypad) on top.
+Screens only read the frozen :class:`~kiosk.app.state.VisitView`; they
+cannot change the visit. They draw on any
 ``pygame.Surface`` and need no display.
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import pygame
 
 from kiosk.app.screens import attract, drawing, motion, overlays, play
 from kiosk.app.screens.common import BACKGROUND, Painter
-
-if TYPE_CHECKING:
-    from kiosk.app.visit import KioskApp
+from kiosk.app.state import Phase, VisitView
 
 __all__ = ["render", "render_fallback"]
 
 
-def render(surface: pygame.Surface, app: KioskApp) -> None:
+def render(surface: pygame.Surface, view: VisitView, painter: Painter) -> None:
     """The whole frame for the visit's current state."""
-    from kiosk.app.visit import Phase
-
-    painter = Painter.of(app)
-    if app.phase is Phase.ATTRACT:
-        attract.render(surface, app, painter)
-    elif app.phase in (Phase.DRAW, Phase.DECORATE):
-        drawing.render(surface, app, painter)
-    elif app.phase is Phase.MOTION:
-        motion.render(surface, app, painter)
+    if view.phase is Phase.ATTRACT:
+        attract.render(surface, view, painter)
+    elif view.phase in (Phase.DRAW, Phase.DECORATE):
+        drawing.render(surface, view, painter)
+    elif view.phase is Phase.MOTION:
+        motion.render(surface, view, painter)
     else:
-        play.render(surface, app, painter)
-    overlays.render(surface, app, painter)
+        play.render(surface, view, painter)
+    overlays.render(surface, view, painter)
 
 
-def render_fallback(surface: pygame.Surface, app: KioskApp) -> None:
-    """A plain frame with the friendly message, for when a screen itself failed."""
+def render_fallback(surface: pygame.Surface, text: str, painter: Painter) -> None:
+    """A plain frame with the friendly ``text``, for when a screen itself failed."""
     surface.fill(BACKGROUND)
-    painter = Painter.of(app)
-    overlays.message(surface, app, painter, app.texts.get("error.sorry"))
+    overlays.message(surface, painter, text)

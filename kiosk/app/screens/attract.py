@@ -10,17 +10,15 @@ from __future__ import annotations
 import math
 from functools import lru_cache
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 import pygame
 
 from kiosk.app.draw import draw_stroke
 from kiosk.app.screens.common import BACKGROUND, BAR, GROUND, INK, LIVE_INK, MOTION_COLORS, Painter
+from kiosk.app.state import VisitView
+from kiosk.gallery import Gallery
 from kiosk.sketch.model import PART_NAMES
-
-if TYPE_CHECKING:
-    from kiosk.app.visit import KioskApp
 
 #: Seconds per part in the demonstration, and the pause after the twelfth.
 PART_SECONDS = 0.45
@@ -109,7 +107,7 @@ def _demo_doodle(box: pygame.Rect, ground_y: float, height: float) -> np.ndarray
 
 
 def _draw_demo(
-    surface: pygame.Surface, app: KioskApp, painter: Painter, box: pygame.Rect, t: float
+    surface: pygame.Surface, view: VisitView, painter: Painter, box: pygame.Rect, t: float
 ) -> None:
     strokes = demo_strokes()
     scale, origin = _demo_placement(box)
@@ -117,7 +115,7 @@ def _draw_demo(
     pygame.draw.line(surface, GROUND, (box.left, ground_y), (box.right, ground_y), painter.px(3))
     parts_time = PART_SECONDS * len(DEMO_ORDER)
     shown = min(len(DEMO_ORDER), int(t / PART_SECONDS) + 1)
-    width = max(3.0, app.config.display.stroke_width * 0.8)
+    width = max(3.0, view.config.display.stroke_width * 0.8)
     drawing = t < parts_time
     finished = shown - 1 if drawing else shown
     # The finished parts come from a cached layer; only the part being drawn is drawn anew.
@@ -131,7 +129,7 @@ def _draw_demo(
         draw_stroke(surface, points, None, INK, width)
     if t < parts_time:
         part = DEMO_ORDER[shown - 1]
-        label = f"{shown}. {app.texts.part(part)}"
+        label = f"{shown}. {view.texts.part(part)}"
         painter.texts.blit_centered(
             surface,
             label,
@@ -140,13 +138,13 @@ def _draw_demo(
             (box.centerx, box.bottom - painter.px(10)),
             bold=True,
         )
-        caption = app.texts.get("attract.demo")
+        caption = view.texts.get("attract.demo")
     else:
         doodle = _demo_doodle(box, ground_y, 0.3 * scale)
         fraction = min(1.0, (t - parts_time) / DOODLE_SECONDS)
         count = max(2, int(len(doodle) * fraction))
         draw_stroke(surface, doodle[:count], None, MOTION_COLORS["walk"], width)
-        caption = app.texts.get("attract.demo_motion")
+        caption = view.texts.get("attract.demo_motion")
     painter.texts.blit_centered(
         surface, caption, painter.px(38), INK, (box.centerx, box.top - painter.px(10))
     )
@@ -156,8 +154,7 @@ def _demo_layer(
     painter: Painter, box: pygame.Rect, size: tuple[int, int], count: int, width: float
 ) -> pygame.Surface:
     """The first ``count`` demonstration parts drawn in ``box`` (cached per count)."""
-    cache: dict[tuple[tuple[int, ...], int], pygame.Surface] = getattr(painter, "_demo_layers", {})
-    painter._demo_layers = cache  # type: ignore[attr-defined]
+    cache = painter.demo_layers
     key = (tuple(box), count)
     layer = cache.get(key)
     if layer is None:
@@ -181,46 +178,39 @@ def demo_duration() -> float:
     return PART_SECONDS * len(DEMO_ORDER) + DOODLE_SECONDS + HOLD_SECONDS
 
 
-class _GalleryFrames:
-    """Gallery animations as pygame surfaces, a few at a time (memory stays bounded)."""
-
-    def __init__(self) -> None:
-        self.cache: dict[Path, list[pygame.Surface]] = {}
-
-    def frames(self, app: KioskApp, entry: Path) -> list[pygame.Surface]:
-        if entry not in self.cache:
-            assert app.gallery is not None
-            loaded = app.gallery.load(entry)
-            surfaces = []
-            if loaded is not None:
-                surfaces = [pygame.image.frombytes(f, loaded.size, "RGB") for f in loaded.frames]
-            while len(self.cache) >= 3:
-                self.cache.pop(next(iter(self.cache)))
-            self.cache[entry] = surfaces
-        return self.cache[entry]
+def _gallery_frames(painter: Painter, gallery: Gallery, entry: Path) -> list[pygame.Surface]:
+    """A gallery animation as pygame surfaces; a few are cached (memory stays bounded)."""
+    cache = painter.gallery_frames
+    if entry not in cache:
+        loaded = gallery.load(entry)
+        surfaces = []
+        if loaded is not None:
+            surfaces = [pygame.image.frombytes(f, loaded.size, "RGB") for f in loaded.frames]
+        while len(cache) >= 3:
+            cache.pop(next(iter(cache)))
+        cache[entry] = surfaces
+    return cache[entry]
 
 
 def _draw_gallery(
-    surface: pygame.Surface, app: KioskApp, painter: Painter, box: pygame.Rect, t: float
+    surface: pygame.Surface, view: VisitView, painter: Painter, box: pygame.Rect, t: float
 ) -> bool:
-    gallery = app.gallery
-    if gallery is None or not app.attract_gallery_ok:
+    gallery = view.gallery
+    if gallery is None or not view.show_gallery:
         return False
-    cached: tuple[int, list[Path]] | None = getattr(painter, "_gallery_entries", None)
+    cached = painter.gallery_entries
     if cached is None or cached[0] != gallery.version:
         cached = (gallery.version, gallery.entries()[:12])
-        painter._gallery_entries = cached  # type: ignore[attr-defined]
+        painter.gallery_entries = cached
     entries = cached[1]
     if not entries:
         return False
-    loader: _GalleryFrames = getattr(painter, "_gallery_frames", None) or _GalleryFrames()
-    painter._gallery_frames = loader  # type: ignore[attr-defined]
-    seconds = app.config.gallery.attract_seconds
+    seconds = view.config.gallery.attract_seconds
     entry = entries[int(t / seconds) % len(entries)]
-    frames = loader.frames(app, entry)
+    frames = _gallery_frames(painter, gallery, entry)
     if not frames:
         return False
-    frame = frames[int(t * app.config.gallery.gif_fps) % len(frames)]
+    frame = frames[int(t * view.config.gallery.gif_fps) % len(frames)]
     scale = min(box.width / frame.get_width(), box.height / frame.get_height())
     size = (max(1, int(frame.get_width() * scale)), max(1, int(frame.get_height() * scale)))
     shown = pygame.transform.scale(frame, size)
@@ -229,7 +219,7 @@ def _draw_gallery(
     pygame.draw.rect(surface, BAR, rect.inflate(6, 6), 3)
     painter.texts.blit_centered(
         surface,
-        app.texts.get("attract.gallery"),
+        view.texts.get("attract.gallery"),
         painter.px(34),
         INK,
         (box.centerx, box.top - painter.px(10)),
@@ -237,11 +227,11 @@ def _draw_gallery(
     return True
 
 
-def render(surface: pygame.Surface, app: KioskApp, painter: Painter) -> None:
-    layout = app.layout
+def render(surface: pygame.Surface, view: VisitView, painter: Painter) -> None:
+    layout = view.layout
     surface.fill(BACKGROUND)
-    t = app.now - app.attract_since
-    painter.title_bar(surface, app.texts.get("attract.title"))
+    t = view.now - view.attract_since
+    painter.title_bar(surface, view.texts.get("attract.title"))
     canvas = layout.canvas
     margin = painter.px(60)
     half = pygame.Rect(
@@ -251,18 +241,18 @@ def render(surface: pygame.Surface, app: KioskApp, painter: Painter) -> None:
         canvas.height - 3 * margin,
     )
     right = half.move(canvas.width // 2, 0)
-    if not _draw_gallery(surface, app, painter, right, t):
+    if not _draw_gallery(surface, view, painter, right, t):
         half = pygame.Rect(
             canvas.left + canvas.width // 4, half.top, canvas.width // 2, half.height
         )
-    _draw_demo(surface, app, painter, half, t % demo_duration())
+    _draw_demo(surface, view, painter, half, t % demo_duration())
     # The invitation, gently pulsing, over the whole bottom.
     bar = layout.bottom_bar
     pygame.draw.rect(surface, BAR, bar)
     pulse = 0.5 + 0.5 * math.sin(t * 2 * math.pi / 2.0)
     # One cached rendering, faded in and out (a new colour each frame would re-render the text).
     text = painter.texts.render(
-        app.texts.get("attract.invitation"), painter.px(56), (255, 230, 170), True
+        view.texts.get("attract.invitation"), painter.px(56), (255, 230, 170), True
     )
     text.set_alpha(int(150 + 105 * pulse))
     surface.blit(text, text.get_rect(center=bar.center))

@@ -1,19 +1,24 @@
-"""What the screens share: colours, the text cache, bars, the ink layer, lines and labels."""
+"""What the screens share: colours, and the :class:`Painter` with its caches.
+
+The painter belongs to the :class:`~kiosk.app.visit.KioskApp` (one per app,
+made with its layout); the screens draw through it from a
+:class:`~kiosk.app.state.VisitView`.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from pathlib import Path
 
 import numpy as np
 import pygame
 
 from kiosk.app.draw import draw_stroke
+from kiosk.app.layout import Layout
+from kiosk.app.render import render_frame
+from kiosk.app.state import VisitView
 from kiosk.app.widgets import TextCache, draw_button
 from kiosk.strokes import Stroke
-
-if TYPE_CHECKING:
-    from kiosk.app.visit import KioskApp
 
 Color = tuple[int, int, int]
 
@@ -44,22 +49,20 @@ _KEY: Color = (BACKGROUND[0], BACKGROUND[1], BACKGROUND[2] + 1)
 
 
 class Painter:
-    """Per-app drawing helpers with their caches (text surfaces, the ink layer)."""
+    """Drawing helpers with their caches: text surfaces, the ink layer, attract's layers."""
 
-    def __init__(self, app: KioskApp) -> None:
+    def __init__(self, layout: Layout) -> None:
         self.texts = TextCache()
-        self.layout = app.layout
+        self.layout = layout
         self._ink: pygame.Surface | None = None
         self._ink_key: tuple[int, str] | None = None
         self._ink_area: pygame.Rect | None = None
-
-    @classmethod
-    def of(cls, app: KioskApp) -> Painter:
-        painter = getattr(app, "_painter", None)
-        if painter is None:
-            painter = cls(app)
-            app._painter = painter  # type: ignore[attr-defined]
-        return painter
+        #: Attract mode's demonstration cat, part by part, by (box, parts shown).
+        self.demo_layers: dict[tuple[tuple[int, ...], int], pygame.Surface] = {}
+        #: Attract mode's gallery: (gallery version, its newest entries).
+        self.gallery_entries: tuple[int, list[Path]] | None = None
+        #: Attract mode's gallery animations as surfaces, a few at a time.
+        self.gallery_frames: dict[Path, list[pygame.Surface]] = {}
 
     def px(self, value: float) -> int:
         return self.layout.px(value)
@@ -80,24 +83,27 @@ class Painter:
     def bottom_bar(self, surface: pygame.Surface) -> None:
         pygame.draw.rect(surface, (225, 222, 212), self.layout.bottom_bar)
 
-    def buttons(self, surface: pygame.Surface, app: KioskApp) -> None:
-        pressed = app.pressed_button()
-        for button in app.buttons():
+    def buttons(self, surface: pygame.Surface, view: VisitView) -> None:
+        for button in view.buttons:
             draw_button(
-                surface, button, app.texts.get(button.text), self.texts, button.name == pressed
+                surface,
+                button,
+                view.texts.get(button.text),
+                self.texts,
+                button.name == view.pressed,
             )
 
     def ink_layer(
-        self, surface: pygame.Surface, app: KioskApp, strokes: Sequence[Stroke], tag: str
+        self, surface: pygame.Surface, view: VisitView, strokes: Sequence[Stroke], tag: str
     ) -> None:
         """The strokes, drawn once into a cached layer and blitted every frame."""
-        key = (app.ink_version, tag)
+        key = (view.ink_version, tag)
         if self._ink is None or self._ink.get_size() != surface.get_size() or self._ink_key != key:
             if self._ink is None or self._ink.get_size() != surface.get_size():
                 self._ink = pygame.Surface(surface.get_size())
                 self._ink.set_colorkey(_KEY)
             self._ink.fill(_KEY)
-            width = app.config.display.stroke_width
+            width = view.config.display.stroke_width
             for stroke in strokes:
                 draw_stroke(self._ink, stroke.points, stroke.pressure, INK, width)
             self._ink_key = key
@@ -106,13 +112,35 @@ class Painter:
         if self._ink_area is not None:
             surface.blit(self._ink, self._ink_area.topleft, self._ink_area)
 
-    def live_ink(self, surface: pygame.Surface, app: KioskApp, color: Color = LIVE_INK) -> None:
-        if not app.live:
+    def live_ink(self, surface: pygame.Surface, view: VisitView, color: Color = LIVE_INK) -> None:
+        if not view.live:
             return
-        live = np.array(app.live)
+        live = np.array(view.live)
         points = live[:, :2]
         pressure = np.maximum(live[:, 2], 0.5)
-        draw_stroke(surface, points, pressure, color, app.config.display.stroke_width)
+        draw_stroke(surface, points, pressure, color, view.config.display.stroke_width)
+
+    def animal(self, surface: pygame.Surface, view: VisitView) -> None:
+        """The drawing riding on the animation's pose now, placed by the view's stage."""
+        character = view.character
+        if character is None:
+            return
+        if view.skin is None or view.pose is None:
+            self.ink_layer(surface, view, character.strokes, "character")
+            return
+        # The screens draw their own ground line; the paper-filled body hides the far legs.
+        scale, offset = view.stage
+        render_frame(
+            surface,
+            character,
+            view.skin,
+            view.pose,
+            width=view.config.display.stroke_width,
+            ground_line=False,
+            body_fill=BACKGROUND,
+            scale=scale,
+            offset=offset,
+        )
 
     def dashed_line(
         self, surface: pygame.Surface, color: Color, y: float, x0: int, x1: int, width: int = 3

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import pygame
 
 from kiosk.app.screens.common import (
@@ -16,26 +14,22 @@ from kiosk.app.screens.common import (
     PANEL,
     Painter,
 )
+from kiosk.app.state import Phase, VisitView
 from kiosk.sketch.model import JOINT_NAMES, PART_NAMES
 
-if TYPE_CHECKING:
-    from kiosk.app.visit import KioskApp
 
-
-def render(surface: pygame.Surface, app: KioskApp, painter: Painter) -> None:
-    from kiosk.app.visit import Phase
-
-    layout = app.layout
-    texts = app.texts
+def render(surface: pygame.Surface, view: VisitView, painter: Painter) -> None:
+    layout = view.layout
+    texts = view.texts
     surface.fill(BACKGROUND)
-    decorating = app.phase is Phase.DECORATE
+    decorating = view.phase is Phase.DECORATE
     painter.title_bar(surface, texts.get("decorate.title" if decorating else "draw.title"))
     panel = layout.panel
     canvas = layout.canvas
 
     # The ground line: the recognised one, or where we suggest standing the animal.
-    if app.character is not None:
-        ground_y = app.character.ground_y
+    if view.character is not None:
+        ground_y = view.character.ground_y
         pygame.draw.line(surface, GROUND, (0, ground_y), (panel.left, ground_y), painter.px(4))
     else:
         ground_y = layout.guide_ground_y
@@ -44,16 +38,16 @@ def render(surface: pygame.Surface, app: KioskApp, painter: Painter) -> None:
 
     # The checklist panel.
     pygame.draw.rect(surface, PANEL, panel)
-    progress = app.progress
+    progress = view.progress
     x = panel.left + painter.px(24)
     y = panel.top + painter.px(20)
-    counter = texts.get("draw.counter", count=progress.count, total=progress.total)
+    counter = texts.get("draw.counter", count=progress.links, total=progress.total)
     rendered = painter.texts.render(
-        counter, painter.px(84), GOOD if progress.count >= 12 else INK, True
+        counter, painter.px(84), GOOD if progress.links >= 12 else INK, True
     )
     surface.blit(rendered, (x, y))
     y += rendered.get_height() + painter.px(10)
-    if progress.count >= progress.total:
+    if progress.links >= progress.total:
         y = painter.wrapped(
             surface,
             texts.get("draw.all_there"),
@@ -74,45 +68,45 @@ def render(surface: pygame.Surface, app: KioskApp, painter: Painter) -> None:
             surface.blit(line, (x + painter.px(8), y))
             y += size + painter.px(3)
     y += painter.px(14)
-    if progress.parts and len(progress.parts) == len(app.strokes):
-        last = progress.parts[-1]
-        decoration = bool(progress.annotations and progress.annotations[-1])
+    if progress.labels and len(progress.labels) == len(view.strokes):
+        last = progress.labels[-1]
+        decoration = len(view.strokes) - 1 in progress.annotations
         said = None
         if last:
             said = texts.get("draw.probable", part=texts.part(last))
-        elif decoration or len(app.strokes) > progress.total:
+        elif decoration or len(view.strokes) > progress.total:
             said = texts.get("draw.annotation")
         if said:
             width = panel.width - painter.px(40)
             y = painter.wrapped(surface, said, painter.px(30), INK, pygame.Rect(x, y, width, 200))
-    if app.hint:
+    if view.hint:
         # Before twelve strokes a hint is guidance; after, it says what is wrong.
         painter.wrapped(
             surface,
-            app.hint,
+            view.hint,
             painter.px(30),
-            HINT if len(app.strokes) >= progress.total else INK,
+            HINT if len(view.strokes) >= progress.total else INK,
             pygame.Rect(x, y + painter.px(10), panel.width - painter.px(40), canvas.bottom - y),
         )
 
-    painter.ink_layer(surface, app, app.strokes, "drawing")
-    if app.character is not None:
-        _skeleton(surface, app, painter)
-    painter.live_ink(surface, app)
+    painter.ink_layer(surface, view, view.strokes, "drawing")
+    if view.character is not None:
+        _skeleton(surface, view, painter)
+    painter.live_ink(surface, view)
     painter.bottom_bar(surface)
-    painter.buttons(surface, app)
+    painter.buttons(surface, view)
 
 
 SKELETON = (240, 120, 40)
 
 
-def _skeleton(surface: pygame.Surface, app: KioskApp, painter: Painter) -> None:
+def _skeleton(surface: pygame.Surface, view: VisitView, painter: Painter) -> None:
     """The recognised skeleton over the drawing, thin: the visitor sees it was understood."""
-    assert app.character is not None
-    joints = app.character.joints
+    assert view.character is not None
+    joints = view.character.joints
     index = {name: i for i, name in enumerate(JOINT_NAMES)}
     width = max(1, painter.px(3))
-    for parent, child in app.character.bones:
+    for parent, child in view.character.bones:
         a, b = joints[index[parent]], joints[index[child]]
         pygame.draw.line(
             surface, SKELETON, (float(a[0]), float(a[1])), (float(b[0]), float(b[1])), width

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
 
 import numpy as np
 import pygame
@@ -19,17 +18,15 @@ from kiosk.app.screens.common import (
     MOTION_COLORS,
     Painter,
 )
+from kiosk.app.state import VisitView
 from kiosk.doodle.model import Segment
-
-if TYPE_CHECKING:
-    from kiosk.app.visit import KioskApp
 
 
 def draw_segments(
-    surface: pygame.Surface, app: KioskApp, painter: Painter, segments: Sequence[Segment]
+    surface: pygame.Surface, view: VisitView, painter: Painter, segments: Sequence[Segment]
 ) -> None:
     """Each segment's part of the doodle in its motion's colour, with a small label."""
-    width = app.config.display.stroke_width + 2
+    width = view.config.display.stroke_width + 2
     for segment in segments:
         color = MOTION_COLORS.get(segment.type, INK)
         path = segment.path
@@ -38,40 +35,40 @@ def draw_segments(
             top = path[int(np.argmin(path[:, 1]))]
             anchor = (int(np.mean(path[:, 0])), int(top[1]) - painter.px(28))
         else:
-            y = app.character.ground_y if app.character is not None else 0.0
+            y = view.character.ground_y if view.character is not None else 0.0
             anchor = (int((segment.x_start + segment.x_end) / 2), int(y) + painter.px(30))
         painter.texts.blit_centered(
-            surface, app.texts.motion(segment.type), painter.px(30), color, anchor, bold=True
+            surface, view.texts.motion(segment.type), painter.px(30), color, anchor, bold=True
         )
 
 
-def render(surface: pygame.Surface, app: KioskApp, painter: Painter) -> None:
-    texts = app.texts
-    layout = app.layout
+def render(surface: pygame.Surface, view: VisitView, painter: Painter) -> None:
+    texts = view.texts
+    layout = view.layout
     surface.fill(BACKGROUND)
     painter.title_bar(surface, texts.get("motion.title"))
-    character = app.character
+    character = view.character
     if character is not None:
         ground_y = character.ground_y
-        jump_y = app.config.doodle.jump_line_factor
+        jump_y = view.config.doodle.jump_line_factor
         jump_y = ground_y - jump_y * character.standing_height
         pygame.draw.line(surface, GROUND, (0, ground_y), (layout.width, ground_y), painter.px(4))
         painter.line_label(surface, texts.get("motion.ground"), GROUND, ground_y)
         painter.dashed_line(surface, JUMP_LINE, jump_y, 0, layout.width, painter.px(3))
         painter.line_label(surface, texts.get("motion.jump_line"), JUMP_LINE, jump_y)
-        painter.ink_layer(surface, app, character.strokes, "character")
-    for stroke in app.doodle:
-        draw_stroke(surface, stroke.points, None, FAINT, app.config.display.stroke_width)
-    draw_segments(surface, app, painter, app.segments)
-    if app.live:
-        painter.live_ink(surface, app)
-        draw_segments(surface, app, painter, app.partial_segments)
+        painter.ink_layer(surface, view, character.strokes, "character")
+    for stroke in view.doodle:
+        draw_stroke(surface, stroke.points, None, FAINT, view.config.display.stroke_width)
+    draw_segments(surface, view, painter, view.segments)
+    if view.live:
+        painter.live_ink(surface, view)
+        draw_segments(surface, view, painter, view.partial_segments)
     canvas = layout.canvas
-    message = app.hint or (texts.get("motion.soon") if app.play_at is not None else None)
-    if message is None and not app.doodle and not app.live:
+    message = view.hint or (texts.get("motion.soon") if view.playing_soon else None)
+    if message is None and not view.doodle and not view.live:
         message = texts.get("motion.hint")
     if message:
-        color = HINT if app.hint else INK
+        color = HINT if view.hint else INK
         painter.wrapped(
             surface,
             message,
@@ -86,4 +83,4 @@ def render(surface: pygame.Surface, app: KioskApp, painter: Painter) -> None:
             center=True,
         )
     painter.bottom_bar(surface)
-    painter.buttons(surface, app)
+    painter.buttons(surface, view)

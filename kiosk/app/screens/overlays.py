@@ -3,15 +3,12 @@
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
 
 import pygame
 
 from kiosk.app.screens.common import BAR, HINT, INK, Painter
+from kiosk.app.state import VisitView
 from kiosk.app.widgets import draw_button
-
-if TYPE_CHECKING:
-    from kiosk.app.visit import KioskApp
 
 
 def _dim(surface: pygame.Surface) -> None:
@@ -28,43 +25,45 @@ def _box(surface: pygame.Surface, painter: Painter, width: int, height: int) -> 
     return rect
 
 
-def message(surface: pygame.Surface, app: KioskApp, painter: Painter, text: str) -> None:
+def message(surface: pygame.Surface, painter: Painter, text: str) -> None:
     rect = _box(surface, painter, min(surface.get_width() - 40, painter.px(1100)), painter.px(260))
     inner = rect.inflate(-painter.px(60), -painter.px(60))
     painter.wrapped(surface, text, painter.px(50), INK, inner, center=True)
 
 
-def countdown(surface: pygame.Surface, app: KioskApp, painter: Painter, left: float) -> None:
+def countdown(surface: pygame.Surface, view: VisitView, painter: Painter, left: float) -> None:
+    """The idle warning: still there? and the seconds ``left`` before the reset."""
     _dim(surface)
     rect = _box(surface, painter, min(surface.get_width() - 40, painter.px(1100)), painter.px(380))
     inner = rect.inflate(-painter.px(60), -painter.px(60))
     y = painter.wrapped(
-        surface, app.texts.get("idle.still_there"), painter.px(50), INK, inner, center=True
+        surface, view.texts.get("idle.still_there"), painter.px(50), INK, inner, center=True
     )
     seconds = max(0, math.ceil(left))
-    text = app.texts.get("idle.countdown", seconds=seconds)
+    text = view.texts.get("idle.countdown", seconds=seconds)
     painter.texts.blit_centered(
         surface, text, painter.px(64), HINT, (rect.centerx, y + painter.px(70)), bold=True
     )
 
 
-def keypad(surface: pygame.Surface, app: KioskApp, painter: Painter) -> None:
-    assert app.keypad is not None
+def keypad(surface: pygame.Surface, view: VisitView, painter: Painter) -> None:
+    keypad = view.keypad
+    assert keypad is not None
     _dim(surface)
-    panel = app.layout.keypad_panel
+    panel = view.layout.keypad_panel
     pygame.draw.rect(surface, (255, 255, 255), panel, border_radius=painter.px(18))
     pygame.draw.rect(surface, BAR, panel, painter.px(4), border_radius=painter.px(18))
-    title = app.keypad_message or app.texts.get("lockdown.title")
-    color = HINT if app.keypad_message else INK
+    title = keypad.message or view.texts.get("lockdown.title")
+    color = HINT if keypad.message else INK
     painter.texts.blit_centered(
         surface, title, painter.px(34), color, (panel.centerx, panel.top + painter.px(34))
     )
-    dots = "*" * len(app.keypad.entered)
+    dots = "*" * keypad.entered
     painter.texts.blit_centered(
         surface, dots or " ", painter.px(50), INK, (panel.centerx, panel.top + painter.px(82))
     )
-    for button in app.layout.keypad_buttons():
-        draw_button(surface, button, app.texts.get(button.text), painter.texts)
+    for button in view.layout.keypad_buttons():
+        draw_button(surface, button, view.texts.get(button.text), painter.texts)
 
 
 def notice(surface: pygame.Surface, painter: Painter, text: str) -> None:
@@ -77,13 +76,12 @@ def notice(surface: pygame.Surface, painter: Painter, text: str) -> None:
     painter.wrapped(surface, text, font_size, (255, 255, 255), rect.inflate(-20, -16), center=True)
 
 
-def render(surface: pygame.Surface, app: KioskApp, painter: Painter) -> None:
-    if app.notice is not None:
-        notice(surface, painter, app.notice)
-    left = app.countdown_left()
-    if left is not None:
-        countdown(surface, app, painter, left)
-    if app.message is not None:
-        message(surface, app, painter, app.message)
-    if app.keypad is not None:
-        keypad(surface, app, painter)
+def render(surface: pygame.Surface, view: VisitView, painter: Painter) -> None:
+    if view.notice is not None:
+        notice(surface, painter, view.notice)
+    if view.countdown is not None:
+        countdown(surface, view, painter, view.countdown)
+    if view.message is not None:
+        message(surface, painter, view.message)
+    if view.keypad is not None:
+        keypad(surface, view, painter)
