@@ -1,7 +1,7 @@
 """The kiosk's configuration: typed sections, layered files, validation at start.
 
 Layers, later ones winning: the defaults in the section dataclasses (which
-``kiosk/data/default.toml`` documents, key for key), then the system file
+``config/default.toml`` documents, key for key), then the system file
 (``/etc/motion-doodles/config.toml`` when it exists), then ``--config FILE``,
 then command-line flags. Everything is validated before the kiosk starts; a
 problem raises :class:`~kiosk.settings.ConfigError` naming the key (exit 2).
@@ -392,7 +392,7 @@ def _toml_value(value: Any) -> str:
 
 
 def default_toml() -> str:
-    """``kiosk/data/default.toml``: every section and key with its default and its documentation."""
+    """``config/default.toml``: every section and key with its default and its documentation."""
     lines = [
         "# Motion Doodles: every configuration option, with its default.",
         "#",
@@ -431,7 +431,7 @@ DEFAULTS_FILE = "default.toml"
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m kiosk.config [--write-defaults]``: print or rewrite ``kiosk/data/default.toml``."""
+    """``python -m kiosk.config [--write-defaults]``: print or rewrite ``config/default.toml``."""
     import argparse
     import sys
 
@@ -441,7 +441,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--write-defaults",
         action="store_true",
-        help="rewrite kiosk/data/default.toml from the settings schema (else print it)",
+        help="rewrite config/default.toml from the settings schema (else print it)",
     )
     args = parser.parse_args(argv)
     text = default_toml()

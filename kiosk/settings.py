@@ -1,7 +1,7 @@
 """Typed, documented settings sections, and their validation from plain TOML tables.
 
 A settings section is a frozen dataclass whose fields carry ``metadata`` with
-``doc`` (one line for ``kiosk/data/default.toml``) and either ``range`` (inclusive
+``doc`` (one line for ``config/default.toml``) and either ``range`` (inclusive
 ``(low, high)`` for numbers) or ``choices`` (allowed values). Pure modules
 define their own sections (``DoodleSettings`` in ``kiosk.doodle.model`` ...);
 ``kiosk.config`` gathers them into the kiosk's configuration.

@@ -1,4 +1,4 @@
-"""The configuration loader: layers, validation naming the key, and kiosk/data/default.toml."""
+"""The configuration loader: layers, validation naming the key, and config/default.toml."""
 
 from __future__ import annotations
 
