@@ -31,6 +31,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from kiosk.animation import controllers as _controllers  # noqa: F401  (registers them)
+from kiosk.animation.body import DEFAULT_BODY, BodyPlan
 from kiosk.animation.ik import solve_ccd
 from kiosk.animation.model import Animation, Pose
 from kiosk.animation.plan import (
@@ -65,12 +66,14 @@ def animate(
     fps: float = 60.0,
     speed: float = 1.0,
     metres_per_pixel: float | None = None,
+    body: BodyPlan | None = None,
 ) -> Animation:
     """The animation of ``segments`` played by ``character`` at ``fps`` frames per second.
 
-    ``metres_per_pixel`` is the animal's scale (gravity in a jump, stride
-    timing); ``None`` takes a cat's typical standing height
-    (:data:`~kiosk.animation.plan.DEFAULT_STANDING_HEIGHT_M`) over the drawn one.
+    ``body`` is the species' body plan (:mod:`kiosk.animation.body`; default
+    a cat). ``metres_per_pixel`` is the animal's scale (gravity in a jump,
+    stride timing); ``None`` takes the body plan's typical standing height
+    over the drawn one.
 
     Frames are at ``k / fps`` seconds for ``k = 0 .. floor(duration * fps)``;
     ``duration`` is the sum of the segments' durations divided by ``speed``.
@@ -85,9 +88,10 @@ def animate(
     for segment in segments:
         if segment.type not in CONTROLLERS:
             raise UnusableInput(f"no controller plays a {segment.type!r} segment")
-    skeleton = Skeleton.from_character(character)
+    body = DEFAULT_BODY if body is None else body
+    skeleton = Skeleton.from_character(character, limits=body.joint_limits)
     if metres_per_pixel is None:
-        metres_per_pixel = DEFAULT_STANDING_HEIGHT_M / max(skeleton.standing_height, 1e-6)
+        metres_per_pixel = body.standing_height_m / max(skeleton.standing_height, 1e-6)
     if not (math.isfinite(metres_per_pixel) and metres_per_pixel > 0.0):
         raise UnusableInput(f"metres per pixel must be positive, got {metres_per_pixel}")
     durations = np.array([max(0.0, float(s.duration)) / speed for s in segments])
@@ -123,6 +127,7 @@ def animate(
             speed,
             index == len(segments) - 1,
             metres_per_pixel,
+            body,
         )
         plan = CONTROLLERS[segment.type](context)
         plans.append(plan)
@@ -140,6 +145,7 @@ def animate(
             1.0,
             True,
             metres_per_pixel,
+            body,
         )
         plans.append(CONTROLLERS["stand"](context))
         placements.append((body_x, facing))
@@ -177,7 +183,8 @@ def _context(
     direction: float,
     speed: float,
     is_last: bool,
-    metres_per_pixel: float,
+    metres_per_pixel: float = DEFAULT_STANDING_HEIGHT_M / 100.0,
+    body: BodyPlan = DEFAULT_BODY,
 ) -> SegmentContext:
     """The segment seen from its local frame: x from where it starts, toward its direction."""
     moving = segment.type in _MOVING
@@ -203,6 +210,7 @@ def _context(
         path_times=path_times,
         is_last=is_last,
         metres_per_pixel=metres_per_pixel,
+        body=body,
     )
 
 
@@ -221,6 +229,12 @@ def _concatenate(plans: list[MotionPlan]) -> MotionPlan:
         toes_flex=np.concatenate([p.toes_flex for p in plans]),
         end_body_x=plans[-1].end_body_x,
         end_standing=plans[-1].end_standing,
+        locked=np.concatenate(
+            [
+                p.locked if p.locked is not None else np.zeros_like(p.contacts, dtype=bool)
+                for p in plans
+            ]
+        ),
     )
 
 
@@ -310,8 +324,25 @@ def _solve_legs(
         seed = np.c_[
             wrap_angle(first - base_angle), wrap_angle(second - first), wrap_angle(heel - second)
         ]
-        lower = skeleton.lower[chain_i]
-        upper = skeleton.upper[chain_i]
+        lower = np.tile(skeleton.lower[chain_i], (len(rows), 1))
+        upper = np.tile(skeleton.upper[chain_i], (len(rows), 1))
+        if plan.locked is not None and plan.locked[rows, k].any():
+            # A locked carpus: the cannon stays in line with the forearm as drawn, and the
+            # leg is a two-link chain from the shoulder to the toe.
+            lock = plan.locked[rows, k]
+            straight = skeleton.rest_angles[chain_i[2]]
+            lower[lock, 2] = straight - 0.02
+            upper[lock, 2] = straight + 0.02
+            seed[lock] = _locked_seed(
+                base[lock],
+                base_angle[lock],
+                goal[lock],
+                upper_len,
+                lower_len,
+                heel_len,
+                straight,
+                side,
+            )
         # Limits are ranges about the rest angle: bring each seed angle to its nearest turn.
         middle = (lower + upper) / 2.0
         seed = middle + wrap_angle(seed - middle)
@@ -330,6 +361,44 @@ def _solve_legs(
         angles[np.ix_(rows, chain_i)] = solved
         errors[rows, k] = error
     return errors
+
+
+def _locked_seed(
+    base: np.ndarray,
+    base_angle: np.ndarray,
+    goal: np.ndarray,
+    upper_len: float,
+    lower_len: float,
+    heel_len: float,
+    straight: float,
+    side: float,
+) -> np.ndarray:
+    """``(M, 3)`` leg angles reaching ``goal`` with the third joint held at ``straight``.
+
+    Forearm and cannon make one rigid link from the elbow to the toe joint; the
+    law of cosines places the elbow.
+    """
+    rigid = np.array([lower_len + heel_len * np.cos(straight), heel_len * np.sin(straight)])
+    rigid_len = float(np.hypot(*rigid))
+    bend = float(np.arctan2(rigid[1], rigid[0]))  # rigid link's angle from the forearm
+    to_goal = goal - base
+    reach = np.clip(
+        np.hypot(to_goal[:, 0], to_goal[:, 1]),
+        abs(upper_len - rigid_len) + 1e-3,
+        upper_len + rigid_len - 1e-3,
+    )
+    cos_at_base = (upper_len**2 + reach**2 - rigid_len**2) / (2.0 * upper_len * reach)
+    first = np.arctan2(to_goal[:, 1], to_goal[:, 0]) + side * np.arccos(
+        np.clip(cos_at_base, -1.0, 1.0)
+    )
+    elbow = base + upper_len * np.c_[np.cos(first), np.sin(first)]
+    link = np.arctan2(goal[:, 1] - elbow[:, 1], goal[:, 0] - elbow[:, 0])
+    forearm = link - bend
+    return np.c_[
+        wrap_angle(first - base_angle),
+        wrap_angle(forearm - first),
+        np.full(len(goal), straight),
+    ]
 
 
 def _place_toes(skeleton: Skeleton, plan: MotionPlan, angles: np.ndarray) -> None:

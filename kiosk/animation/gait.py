@@ -19,39 +19,25 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 
-from kiosk.animation.plan import MotionPlan, SegmentContext, ease, posed_angles, smoothstep
+from kiosk.animation.body import Gait
+from kiosk.animation.plan import (
+    GRAVITY,
+    MotionPlan,
+    SegmentContext,
+    ease,
+    posed_angles,
+    smoothstep,
+)
 from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX
 from kiosk.sketch.model import LEG_NAMES
 
-__all__ = ["Gait", "plan_gait", "stride_limits"]
+__all__ = ["Gait", "gait_for", "plan_gait", "predicted_frequency", "stride_limits"]
 
 #: Fraction of a leg's full length a foot may be from its shoulder or hip.
 REACH = 0.95
-
-
-@dataclass(frozen=True)
-class Gait:
-    """One gait. Phases are fractions of a cycle; lengths are fractions of a leg or of H."""
-
-    footfall: dict[str, float]  # phase at which each foot lands
-    duty: float  # fraction of the cycle each foot is on the ground
-    lift: float  # swing height, in leg lengths
-    bob: float  # body dip at each footfall pair, in H
-    bobs_per_cycle: int
-    hop: float = 0.0  # body rise in the suspension, in H
-    pitch_swing: float = 0.0  # radians
-    spine_swing: float = 0.0  # radians per spine joint
-    head_nod: float = 0.03  # radians
-    tail_sway: float = 0.08  # radians per tail joint
-    toes_flex: float = 0.9  # radians the toes fold while the foot swings
-    min_period: float = 0.3  # seconds: a cycle is never faster than this
-    preferred_stride: float = 1.0  # leg lengths per cycle
-    lead: str = "fore_near"  # the foot a doodle's foothold is for
-    touches_per_cycle: int = 1  # 2: the footholds alternate between the two fore feet
 
 
 def stride_limits(context: SegmentContext, gait: Gait) -> tuple[float, float]:
@@ -75,40 +61,157 @@ def count_arcs(context: SegmentContext) -> int:
 
 
 #: Largest horizontal distance of a foot goal from its shoulder or hip, in leg lengths,
-#: before the planner takes more, shorter steps.
+#: before the planner takes more, shorter steps (a gait may allow more: ``Gait.reach``).
 COMFORTABLE_REACH = 0.5
+#: Shortest gallop or canter stride, in hip heights: a gallop reaches out whatever its speed.
+GALLOP_STRIDE = 2.1
+#: Longest gallop stride over dynamic similarity's prediction.
+GALLOP_STRETCH = 1.5
+#: Fraction of a cycle the planner leaves standing at each end of a segment.
+PAD = 0.06
 
 
-def plan_gait(context: SegmentContext, gait: Gait, cycles: int) -> MotionPlan:
+def predicted_frequency(context: SegmentContext) -> float:
+    """Stride frequency (Hz) dynamic similarity predicts for the segment's speed and body size.
+
+    Alexander & Jayes (1983): ``f = Fr**0.2 * sqrt(g / h) / 2.3`` with
+    ``Fr = v**2 / (g h)``, ``h`` the hip height in metres
+    (:attr:`SegmentContext.hip_height_m`) and ``v`` the segment's mean speed.
+    """
+    froude = max(context.froude, 1e-6)
+    return float(froude**0.2 * math.sqrt(GRAVITY / context.hip_height_m) / 2.3)
+
+
+def predicted_stride(context: SegmentContext, gait: Gait, gallop: bool = False) -> float:
+    """The stride (pixels per cycle) the body takes at the segment's speed in ``gait``.
+
+    Dynamic similarity's ``lambda / h = 2.3 * Fr**0.3`` times the gait's
+    ``stride_scale``; a gallop or canter (``gallop``) strides at least
+    :data:`GALLOP_STRIDE` hip heights, as long as that is no more than
+    :data:`GALLOP_STRETCH` times dynamic similarity's stride (a gallop drawn
+    very slowly for the body's size strides shorter rather than in slow
+    motion).
+    """
+    h_px = context.hip_height_m / context.metres_per_pixel
+    froude = max(context.froude, 1e-6)
+    similar = 2.3 * froude**0.3 * h_px
+    stride = gait.stride_scale * similar
+    if gallop:
+        stride = max(stride, min(GALLOP_STRIDE * h_px, GALLOP_STRETCH * similar))
+    return float(stride)
+
+
+#: How much the first and the last cycle squeeze the feet's lift-offs together: an animal
+#: setting off from standing (or coming to a stop) steps with all four feet within about
+#: half a cycle, so that no foot is left planted far behind while the others move on.
+SQUEEZE = 0.5
+
+
+def _liftoffs(gait: Gait) -> np.ndarray:
+    """``(4,)`` lift-off phases, shifted so that the first foot lifts at phase 0."""
+    liftoff = np.array([(gait.footfall[leg] - (1.0 - gait.duty)) % 1.0 for leg in LEG_NAMES])
+    return liftoff - liftoff.min()
+
+
+def _lift_span(gait: Gait) -> float:
+    """Cycles from the first foot's lift-off to the last foot's landing in the last cycle."""
+    return SQUEEZE * float(_liftoffs(gait).max()) + (1.0 - gait.duty)
+
+
+def period_of(duration: float, gait: Gait, cycles: int) -> float:
+    """The cycle period of ``cycles`` cycles of ``gait`` laid over ``duration`` seconds."""
+    return duration / (max(1, cycles) - 1 + _lift_span(gait) + 2.0 * PAD)
+
+
+def _lift_times(gait: Gait, cycles: int, period: float) -> np.ndarray:
+    """``(4, cycles)`` lift-off times: the gait's phases, squeezed in the first and last cycle."""
+    liftoff = _liftoffs(gait)
+    squeeze = np.ones(cycles)
+    squeeze[0] = squeeze[-1] = SQUEEZE
+    return PAD * period + (np.arange(cycles)[None, :] + liftoff[:, None] * squeeze) * period
+
+
+def timed_cycles(context: SegmentContext, gait: Gait, gallop: bool = False) -> int:
+    """How many cycles the body takes over the segment.
+
+    Every foot steps once per cycle, so ``n`` cycles make strides of
+    ``distance / n``; the first foot lifts at the start and the last lands at
+    the end, so they take ``n - 1`` periods plus one cycle's footfall span.
+    The count is the one whose stride and period are together nearest (in
+    ratio) to the stride the body takes at that speed
+    (:func:`predicted_stride`) and the period that stride gives; never
+    quicker than the gait's ``min_period`` when a slower count exists.
+    """
+    if context.distance <= 1e-6 or context.duration <= 1e-6:
+        return 1
+    speed = context.distance / context.duration
+    stride = predicted_stride(context, gait, gallop)
+    period = stride / max(speed, 1e-6)
+    best, best_error = 1, math.inf
+    for cycles in range(1, max(2, math.ceil(3.0 * context.distance / stride) + 3)):
+        planned = period_of(context.duration, gait, cycles)
+        if planned < gait.min_period and cycles > 1:
+            break
+        error = abs(math.log(planned / period)) + abs(
+            math.log(context.distance / cycles / stride)
+        )
+        if error < best_error:
+            best, best_error = cycles, error
+    return best
+
+
+def gait_for(context: SegmentContext, name: str) -> tuple[Gait, str]:
+    """The body plan's gait for a ``walk``, ``trot`` or ``gallop`` segment, and its name.
+
+    A gallop slower than the plan's ``canter_below_froude`` is its canter.
+    """
+    body = context.body
+    if name == "gallop" and "canter" in body.gaits and context.froude < body.canter_below_froude:
+        name = "canter"
+    return body.gait(name), name
+
+
+def plan_gait(
+    context: SegmentContext, gait: Gait, cycles: int | None = None, *, gallop: bool = False
+) -> MotionPlan:
     """The plan of ``cycles`` cycles of ``gait`` over the segment (see the module docstring).
 
-    When a foot would have to reach further than :data:`COMFORTABLE_REACH`
-    from its shoulder or hip, the segment is replanned with more, shorter
-    cycles (a short segment with a long way to go gets quick steps).
+    ``cycles`` ``None`` takes the count the body's size and speed ask for
+    (:func:`timed_cycles`; ``gallop`` for a gallop or canter). When a foot would have to reach further than the
+    gait's ``reach`` from its shoulder or hip, the segment is replanned with
+    more, shorter cycles (a short segment with a long way to go gets quick
+    steps).
     """
-    cycles = max(1, int(cycles))
+    cycles = timed_cycles(context, gait, gallop) if cycles is None else max(1, int(cycles))
     most = max(cycles, math.ceil(context.duration / 0.15))
-    plan = _plan_cycles(context, gait, cycles)
+    limit = max(gait.reach, COMFORTABLE_REACH)
+    plan = _plan_cycles(context, gait, cycles, gallop)
     best, best_reach = plan, _worst_reach(context, plan)
-    while best_reach > COMFORTABLE_REACH and cycles < most:
+    while best_reach > limit and cycles < most:
         cycles += 1
-        plan = _plan_cycles(context, gait, cycles)
+        plan = _plan_cycles(context, gait, cycles, gallop)
         reach = _worst_reach(context, plan)
         if reach < best_reach:
             best, best_reach = plan, reach
+    best.notes.update(predicted_frequency=predicted_frequency(context), froude=context.froude)
     return best
 
 
 def _worst_reach(context: SegmentContext, plan: MotionPlan) -> float:
     worst = 0.0
     for k, leg in enumerate(LEG_NAMES):
-        base_x = plan.body[:, 0] + context.base_offset(leg)[0]
-        reach = np.abs(plan.goals[:, k, 0] - base_x) / context.skeleton.leg_length(leg)
+        # Measured from where the foot stands under its shoulder or hip in the drawing (a
+        # walking pose may stand with its feet well fore or aft).
+        planted = plan.contacts[:, k]
+        base_x = plan.body[planted, 0] + context.foot_offset(leg)
+        reach = np.abs(plan.goals[planted, k, 0] - base_x) / context.skeleton.leg_length(leg)
         worst = max(worst, float(reach.max(initial=0.0)))
     return worst
 
 
-def _plan_cycles(context: SegmentContext, gait: Gait, cycles: int) -> MotionPlan:
+def _plan_cycles(
+    context: SegmentContext, gait: Gait, cycles: int, gallop: bool = False
+) -> MotionPlan:
     plan = MotionPlan.standing(context)
     skeleton = context.skeleton
     times = context.times
@@ -118,13 +221,10 @@ def _plan_cycles(context: SegmentContext, gait: Gait, cycles: int) -> MotionPlan
     legs = len(LEG_NAMES)
 
     # Lift-off phases, shifted so that the first foot lifts at phase 0.
-    liftoff = np.array([(gait.footfall[leg] - (1.0 - gait.duty)) % 1.0 for leg in LEG_NAMES])
-    liftoff -= liftoff.min()
     swing = 1.0 - gait.duty
-    pad = 0.06
-    period = duration / (cycles - 1 + float(liftoff.max()) + swing + 2.0 * pad)
-    start_time = pad * period
-    starts = start_time + (np.arange(cycles)[None, :] + liftoff[:, None]) * period  # (4, n)
+    period = period_of(duration, gait, cycles)
+    start_time = PAD * period
+    starts = _lift_times(gait, cycles, period)  # (4, n)
     ends = starts + swing * period
 
     grid = np.linspace(0.0, duration, 257)
@@ -154,7 +254,7 @@ def _plan_cycles(context: SegmentContext, gait: Gait, cycles: int) -> MotionPlan
         feet = np.stack(
             [_foot_x(grid, starts[k], ends[k], footholds[k]) - offsets[k] for k in range(legs)]
         )
-        body_grid = _smooth(feet.mean(axis=0), grid, period)
+        body_grid = _smooth(feet.mean(axis=0), grid, 0.75 * period)
         # Smoothing pulls the ends in: put them back where the feet stand at rest.
         weight = grid / duration
         body_grid = body_grid - body_grid[0] * (1.0 - weight)
@@ -179,13 +279,21 @@ def _plan_cycles(context: SegmentContext, gait: Gait, cycles: int) -> MotionPlan
         before = footholds[k, safe]
         after = footholds[k, safe + 1]
         planted = np.where(started, after, footholds[k, 0])
-        plan.goals[:, k, 0] = np.where(in_swing, before + (after - before) * smoothstep(s), planted)
+        # A galloping fore foot reaches out ahead of its landing late in the swing and
+        # comes back to it; a hind foot stays stretched back a while after it lifts.
+        if k < 2:
+            reach_out = gait.retraction * leg_lengths[k] * np.sin(np.pi * s) ** 2 * s
+        else:
+            reach_out = -gait.retraction * leg_lengths[k] * np.sin(np.pi * s) ** 2 * (1.0 - s)
+        swung = before + (after - before) * smoothstep(s) + reach_out
+        plan.goals[:, k, 0] = np.where(in_swing, swung, planted)
         plan.goals[:, k, 1] = toe_y[k] - np.where(in_swing, lift[k] * np.sin(np.pi * s), 0.0)
         plan.contacts[:, k] = ~in_swing
         plan.toes_flex[:, k] = np.where(in_swing, gait.toes_flex * np.sin(np.pi * s), 0.0)
         swing_phase[:, k] = s
 
     # The body: dips and hops, pitch and spine waves, all faded in and out with the gait.
+    body = context.body
     phase = (times - start_time) / period
     fade = smoothstep(times / (0.5 * period)) * smoothstep((duration - times) / (0.5 * period))
     height = skeleton.standing_height
@@ -195,20 +303,71 @@ def _plan_cycles(context: SegmentContext, gait: Gait, cycles: int) -> MotionPlan
         quiet = _suspension_phase(gait)
         rise = gait.hop * height * np.maximum(0.0, np.cos(2.0 * np.pi * (phase - quiet))) ** 3
     plan.pitch[:] = gait.pitch_swing * np.sin(2.0 * np.pi * phase) * fade
-    plan.spine_bend[:] = gait.spine_swing * np.sin(2.0 * np.pi * (phase + 0.25)) * fade
-    crouch = _crouch_needed(context, plan, gait, grid, body_x_of, period)
+    plan.spine_bend[:] = _spine_wave(plan, offsets, gait.spine_swing * (1.0 - body.spine_stiffness))
+    plan.spine_bend *= fade
+    crouch = 0.0 * _crouch_needed(context, plan, gait, grid, body_x_of, period)
     body_y = skeleton.body_centre[1] + (crouch + dip - rise) * fade
     plan.body[:, 0] = progress
     plan.body[:, 1] = body_y
     _lower_to_reach(context, plan)
 
     plan.add_angle("neck", gait.head_nod * np.sin(2.0 * np.pi * gait.bobs_per_cycle * phase) * fade)
+    plan.add_angle("neck", body.head_carriage * fade)
     plan.add_angle("head", -plan.pitch * 0.6)
+    if gallop:
+        _steady_head(context, plan, body.head_steadiness, period, fade)
+    plan.add_angle("tail_1", body.tail_carriage * fade)
     for i, node in enumerate(("tail_2", "tail_3", "tail_4", "tail_end")):
-        plan.add_angle(node, gait.tail_sway * np.sin(2.0 * np.pi * phase - 0.6 * i) * fade)
+        sway = gait.tail_sway * body.tail_sway
+        plan.add_angle(node, sway * np.sin(2.0 * np.pi * phase - 0.6 * i) * fade)
+    if body.locks_carpus:
+        plan.locked = plan.contacts.copy()
+        plan.locked[:, 2:] = False
     plan.end_body_x = float(body_x_of(np.array([duration]))[0])
     plan.notes.update(period=period, stride=distance / cycles, cycles=float(cycles))
     return plan
+
+
+def _spine_wave(plan: MotionPlan, offsets: np.ndarray, amplitude: float) -> np.ndarray:
+    """``(F,)`` spine bend that flexes (arches) the back as the feet gather under the body
+    and extends it as they reach out: minus the fore-to-hind foot spread about its rest
+    value, scaled so the spread's usual extremes give ``amplitude``."""
+    if amplitude <= 0.0:
+        return np.zeros(len(plan.body))
+    spread = plan.goals[:, :2, 0].mean(axis=1) - plan.goals[:, 2:, 0].mean(axis=1)
+    rest = float(offsets[:2].mean() - offsets[2:].mean())
+    deviation = spread - rest
+    scale = float(np.percentile(np.abs(deviation), 95)) if len(deviation) else 0.0
+    if scale <= 1e-6:
+        return np.zeros(len(plan.body))
+    return amplitude * np.clip(-deviation / scale, -1.0, 1.0)
+
+
+def _steady_head(
+    context: SegmentContext, plan: MotionPlan, amount: float, period: float, fade: np.ndarray
+) -> None:
+    """Turn the neck about the withers so the head joint cancels ``amount`` of its bob.
+
+    The bob is the head's height minus its average over a cycle; the head
+    keeps its own angle to the ground.
+    """
+    if amount <= 0.0 or len(plan.body) < 3:
+        return
+    skeleton = context.skeleton
+    head, withers = NODE_INDEX["head"], NODE_INDEX["spine_3"]
+    dt = max(float(context.times[1] - context.times[0]), 1e-6)
+    for _ in range(2):
+        angles, roots = posed_angles(skeleton, plan)
+        nodes = skeleton.forward(roots, angles)
+        y = nodes[:, head, 1]
+        width = max(1, round(period / dt))
+        padded = np.pad(y, (width, width), mode="edge")
+        target = np.convolve(padded, np.ones(width) / width, mode="same")[width:-width]
+        lever = nodes[:, head, 0] - nodes[:, withers, 0]
+        lever = np.where(np.abs(lever) < 1e-3, 1e-3, lever)
+        turn = np.clip(-amount * (y - target) / lever, -0.3, 0.3) * fade
+        plan.add_angle("neck", turn)
+        plan.add_angle("head_end", -turn)
 
 
 def _anchors(
@@ -222,25 +381,66 @@ def _anchors(
     rest distance from the body centre. Each foothold takes the landing
     planned nearest to it (``planned`` ``(4, n + 1)``: each landing's x minus
     the foot's rest offset); the last landing of each foot, which brings the
-    animal back to standing, takes none.
+    animal back to standing, takes none. A foothold further than the gait's
+    ``anchor_shift`` (in strides) from every free landing is left to the
+    body's own timing (a horse takes fewer strides than a cat drew touches).
     """
     if len(context.footholds) == 0:
         return {}
+    stride = context.distance / max(1, ends.shape[1])
     leads = [gait.lead]
     if gait.touches_per_cycle == 2:
         leads.append("fore_far" if gait.lead == "fore_near" else "fore_near")
-    free = [(LEG_NAMES.index(leg), j) for leg in leads for j in range(ends.shape[1] - 1)]
-    out: dict[tuple[int, int], float] = {}
+    candidates = sorted(
+        (
+            (float(planned[LEG_NAMES.index(leg), j + 1]), LEG_NAMES.index(leg), j)
+            for leg in leads
+            for j in range(ends.shape[1] - 1)
+        ),
+    )
     offsets = np.array([context.foot_offset(leg) for leg in LEG_NAMES])
-    for foothold in np.sort(context.footholds):
-        if not free:
-            break
-        lead, j = min(free, key=lambda kj: abs(planned[kj[0], kj[1] + 1] - foothold))
-        free.remove((lead, j))
+    limit = gait.anchor_shift * stride
+    out: dict[tuple[int, int], float] = {}
+    for foothold, (_, lead, j) in _match_in_order(np.sort(context.footholds), candidates, limit):
         for k, leg in enumerate(LEG_NAMES):
             if abs(gait.footfall[leg] - gait.footfall[LEG_NAMES[lead]]) < 1e-9:
                 out[(k, j)] = float(foothold) + offsets[k]
     return out
+
+
+def _match_in_order(
+    footholds: np.ndarray, candidates: list[tuple[float, int, int]], limit: float
+) -> list[tuple[float, tuple[float, int, int]]]:
+    """Footholds paired with landings in the same order along the way, each landing at most
+    ``limit`` from its foothold: as many pairs as possible, then the least total move."""
+    m, n = len(footholds), len(candidates)
+    miss = 1e9  # a foothold left out costs more than any move
+    cost = np.full((m + 1, n + 1), np.inf)
+    cost[0, :] = 0.0
+    choice = np.zeros((m + 1, n + 1), dtype=np.int8)  # 0 skip landing, 1 skip foothold, 2 pair
+    for i in range(1, m + 1):
+        cost[i, 0] = cost[i - 1, 0] + miss
+        choice[i, 0] = 1
+        for p in range(1, n + 1):
+            best, how = cost[i, p - 1], 0
+            if cost[i - 1, p] + miss < best:
+                best, how = cost[i - 1, p] + miss, 1
+            move = abs(candidates[p - 1][0] - footholds[i - 1])
+            if move <= limit and cost[i - 1, p - 1] + move < best:
+                best, how = cost[i - 1, p - 1] + move, 2
+            cost[i, p], choice[i, p] = best, how
+    pairs = []
+    i, p = m, n
+    while i > 0:
+        how = choice[i, p]
+        if how == 2:
+            pairs.append((float(footholds[i - 1]), candidates[p - 1]))
+            i, p = i - 1, p - 1
+        elif how == 1 or p == 0:
+            i -= 1
+        else:
+            p -= 1
+    return pairs[::-1]
 
 
 def _drawn_progress(context: SegmentContext, grid: np.ndarray) -> np.ndarray | None:

@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from kiosk.animation.body import DEFAULT_BODY, BodyPlan
 from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX, Skeleton
 from kiosk.doodle.model import Segment
 from kiosk.sketch.model import LEG_NAMES
@@ -61,6 +62,8 @@ class SegmentContext:
     ``is_last`` says no segment follows (a sitting cat then stays down).
     ``metres_per_pixel`` is the scale the animation assumes (the body plan's
     typical standing height over the drawn one); :attr:`gravity` follows from it.
+    ``body`` is the species' body plan (gaits, stiffness, carriage; see
+    :mod:`kiosk.animation.body`).
     """
 
     skeleton: Skeleton
@@ -75,11 +78,28 @@ class SegmentContext:
     path_times: np.ndarray
     is_last: bool
     metres_per_pixel: float = DEFAULT_STANDING_HEIGHT_M / 100.0
+    body: BodyPlan = DEFAULT_BODY
 
     @property
     def gravity(self) -> float:
         """Standard gravity in pixels per second squared at this animal's scale."""
         return GRAVITY / self.metres_per_pixel
+
+    @property
+    def hip_height_m(self) -> float:
+        """The drawn hip height (rear hip to ground) in metres at this animal's scale."""
+        hip = self.skeleton.node(LEG_CHAINS["rear_near"][0])
+        return max(float(self.skeleton.ground_y - hip[1]), 1e-6) * self.metres_per_pixel
+
+    @property
+    def speed_m(self) -> float:
+        """The segment's mean speed along its path in metres per second."""
+        return self.distance * self.metres_per_pixel / max(self.duration, 1e-6)
+
+    @property
+    def froude(self) -> float:
+        """Froude number ``v^2 / (g h)`` of the segment (speed, hip height)."""
+        return self.speed_m**2 / (GRAVITY * self.hip_height_m)
 
     @property
     def rest_body(self) -> np.ndarray:
@@ -114,7 +134,8 @@ class MotionPlan:
     radians added to the toes link of a lifted foot. ``end_body_x`` is where
     the body centre stands at the segment's end (the next segment starts
     there); ``end_standing`` is False when the segment ends in a pose other
-    than standing (a last sit).
+    than standing (a last sit). ``locked`` ``(F, 4) bool`` (or ``None``): legs
+    whose middle joint (the fore carpus) stays straight at its rest angle.
     """
 
     body: np.ndarray
@@ -128,6 +149,7 @@ class MotionPlan:
     end_body_x: float
     end_standing: bool = True
     notes: dict[str, float] = field(default_factory=dict)
+    locked: np.ndarray | None = None
 
     @classmethod
     def standing(cls, context: SegmentContext) -> MotionPlan:

@@ -18,6 +18,7 @@ of frames at once.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -142,7 +143,11 @@ class Skeleton:
     torso_length: float
 
     @classmethod
-    def from_character(cls, character: Character) -> Skeleton:
+    def from_character(
+        cls, character: Character, limits: Mapping[str, tuple[float, float]] | None = None
+    ) -> Skeleton:
+        """The skeleton of ``character``; ``limits`` overrides joint ranges (degrees about the
+        rest angle) by joint key (``fore_toe``, ``spine_1``, ...; see ``_LIMITS_DEGREES``)."""
         mirror = 1.0 if character.facing == "right" else -1.0
         rest = np.vstack([character.joints, character.ends]).astype(np.float64)
         rest[:, 0] *= mirror
@@ -164,9 +169,10 @@ class Skeleton:
         relative = absolute.copy()
         has_parent = parents >= 0
         relative[has_parent] = wrap_angle(absolute[has_parent] - absolute[parents[has_parent]])
-        limits = np.radians(np.array([_LIMITS_DEGREES[_limit_key(n)] for n in NODE_NAMES]))
-        lower = relative + limits[:, 0]
-        upper = relative + limits[:, 1]
+        table = {**_LIMITS_DEGREES, **(limits or {})}
+        ranges = np.radians(np.array([table[_limit_key(n)] for n in NODE_NAMES]))
+        lower = relative + ranges[:, 0]
+        upper = relative + ranges[:, 1]
         ancestors = np.zeros((len(NODE_NAMES), len(NODE_NAMES)))
         for i in range(len(NODE_NAMES)):
             j = i

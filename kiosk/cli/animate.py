@@ -5,7 +5,11 @@ interprets the doodle and animates it. With ``--json`` prints the contract's
 object (``fps``, ``duration``, ``ground_y``, ``bones`` and every frame's
 ``t``, ``segment``, 26 ``joints`` and four ``contacts``); otherwise one line
 per segment and a summary. ``--config FILE`` lays that file's ``[doodle]``
-table over the defaults. Exit codes as the contract says.
+table over the defaults. The animal moves as the species the drawing looks
+like (:mod:`kiosk.bodyplans`), or as ``--species NAME`` (a species or a form:
+``cat``, ``kitten``, ``dog``, ``dachshund``, ``horse``), or as a blend,
+``--mix cat:0.3,horse:0.7``; the JSON then adds ``species`` (the name, or
+the mix's weights) and ``metres_per_pixel``. Exit codes as the contract says.
 """
 
 from __future__ import annotations
@@ -16,6 +20,7 @@ import math
 import os
 from typing import Any
 
+from kiosk.animation.body import BodyPlan
 from kiosk.animation.model import Animation
 from kiosk.errors import UnusableInput
 from kiosk.sketch.model import Character
@@ -47,6 +52,40 @@ def add_inputs(parser: argparse.ArgumentParser, fps: float) -> None:
     parser.add_argument(
         "--config", metavar="FILE", help="a TOML configuration whose [doodle] table is used"
     )
+    add_species(parser)
+
+
+def add_species(parser: argparse.ArgumentParser) -> None:
+    """``--species NAME`` and ``--mix NAME:W,...`` (``animate``, ``render`` and ``replay``)."""
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument(
+        "--species",
+        metavar="NAME",
+        help="move as this species or form (cat, kitten, dog, dachshund, horse) "
+        "instead of the one the drawing looks like",
+    )
+    group.add_argument(
+        "--mix",
+        metavar="NAME:W,...",
+        help="blend body plans by weight, e.g. cat:0.3,horse:0.7",
+    )
+
+
+def check_species(args: argparse.Namespace) -> None:
+    """Raise :class:`UnusableInput` for an unknown ``--species`` or a malformed ``--mix``."""
+    from kiosk.bodyplans import body_for, parse_mix
+
+    if getattr(args, "species", None) is not None:
+        body_for(args.species)
+    if getattr(args, "mix", None) is not None:
+        parse_mix(args.mix)
+
+
+def body_of(args: argparse.Namespace, character: Character) -> BodyPlan:
+    """The body plan the command line asks for (the drawing's guess by default)."""
+    from kiosk.bodyplans import choose
+
+    return choose(character, species=getattr(args, "species", None), mix=getattr(args, "mix", None))
 
 
 def register(sub: Any) -> None:
@@ -62,6 +101,12 @@ def register(sub: Any) -> None:
 
 def load(args: argparse.Namespace) -> tuple[Character, Animation]:
     """The recognised cat and its animation for the command line ``args``."""
+    character, animation, _ = load_with_body(args)
+    return character, animation
+
+
+def load_with_body(args: argparse.Namespace) -> tuple[Character, Animation, BodyPlan]:
+    """The recognised cat, its animation and the body plan it moved with."""
     # Imported here: the readers and the recogniser are heavy and not needed for --help.
     from kiosk.animation import animate
     from kiosk.cli.interpret import doodle_settings
@@ -69,25 +114,36 @@ def load(args: argparse.Namespace) -> tuple[Character, Animation]:
     from kiosk.files.drawing import read_drawing
     from kiosk.sketch.recognize import recognize
 
+    check_species(args)
     settings = doodle_settings(args.config)
     character = recognize(read_drawing(args.cat), jump_line_factor=settings.jump_line_factor)
     segments = interpret(read_drawing(args.doodle), character, settings)
     if not segments:
         raise UnusableInput(f"{args.doodle}: the doodle gave no motion to play")
-    return character, animate(character, segments, fps=args.fps, speed=args.speed)
+    body = body_of(args, character)
+    animation = animate(character, segments, fps=args.fps, speed=args.speed, body=body)
+    return character, animation, body
 
 
 def run(args: argparse.Namespace) -> int:
-    character, animation = load(args)
+    from kiosk.bodyplans import mix_json
+
+    character, animation, body = load_with_body(args)
+    metres_per_pixel = body.standing_height_m / max(character.standing_height, 1e-6)
     if args.json:
-        print(json.dumps(animation.to_json(list(character.bones))))
+        out = animation.to_json(list(character.bones))
+        out["species"] = mix_json(body)
+        out["species_form"] = body.form
+        out["metres_per_pixel"] = metres_per_pixel
+        print(json.dumps(out))
         return 0
     counts: dict[int, int] = {}
     for pose in animation.frames:
         counts[pose.segment] = counts.get(pose.segment, 0) + 1
     print(
         f"{len(animation.frames)} frames at {animation.fps:g} fps, "
-        f"{animation.duration:.2f} s, ground at y {animation.ground_y:.1f}"
+        f"{animation.duration:.2f} s, ground at y {animation.ground_y:.1f}, "
+        f"moving as {body.label} ({1000.0 * metres_per_pixel:.3f} mm per pixel)"
     )
     for index, count in sorted(counts.items()):
         print(f"segment {index}: {count} frames")

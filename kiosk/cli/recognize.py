@@ -2,7 +2,10 @@
 
 Reads each drawing file (any format :func:`kiosk.files.drawing.read_drawing`
 reads), recognises it and prints one JSON object per input (JSON Lines for
-several) with ``--json``, or a short summary for people without it.
+several) with ``--json``, or a short summary for people without it. The JSON
+adds ``species`` (cat, dog, horse, ...), ``species_form`` (``kitten`` is a
+form of ``cat``) and ``species_scores`` (0..1, summing to 1), from
+:mod:`kiosk.sketch.species` and the body plans of :mod:`kiosk.bodyplans`.
 
 Exit codes: 0 when every input was recognised; 3 when one is a drawing with
 no consistent reading (its sentence on stderr and, with ``--json``,
@@ -93,8 +96,22 @@ def run(args: argparse.Namespace) -> int:
     return status
 
 
+def species_json(character: Character) -> dict[str, Any]:
+    """The species fields of ``recognize --json``: the guess, its form and every score."""
+    from kiosk.bodyplans import guess
+
+    found = guess(character)
+    return {
+        "species": found.species,
+        "species_form": found.form,
+        "species_scores": {name: round(score, 6) for name, score in found.scores.items()},
+    }
+
+
 def _print(args: argparse.Namespace, path: str, character: Character) -> None:
     if args.json:
-        print(json.dumps(character.to_json()), flush=True)
+        print(json.dumps(character.to_json() | species_json(character)), flush=True)
     else:
+        found = species_json(character)
         print(summary(path, character), flush=True)
+        print(f"  looks like: a {found['species_form']} ({found['species']})", flush=True)

@@ -1,10 +1,11 @@
-"""Walk: the four-beat lateral sequence (left hind, left fore, right hind, right fore).
+"""Walk: the body plan's four-beat walk (a lateral sequence: left hind, left fore, right
+hind, right fore), two or three feet always down.
 
-Each foot stays on the ground 65% of the cycle, so two or three feet are
-always down. The near legs are the animal's left side when it faces right;
-the sequence is the same cycle whichever side is near. One gait cycle per
-arc of the doodle, as long as the legs drawn can take the stride; the body
-dips a little at each footfall pair.
+The near legs are the animal's left side when it faces right; the sequence
+is the same cycle whichever side is near. How many cycles the segment takes
+follows the body's size at the doodle's speed (dynamic similarity, see
+:func:`kiosk.animation.gait.timed_cycles`), as long as the legs drawn can
+take the stride; the body dips a little at each footfall pair.
 
 Pure: numpy only.
 """
@@ -13,25 +14,20 @@ from __future__ import annotations
 
 import math
 
-from kiosk.animation.gait import Gait, count_arcs, plan_gait, stride_limits
+from kiosk.animation.body import DEFAULT_BODY, Gait
+from kiosk.animation.gait import gait_for, plan_gait, stride_limits
 from kiosk.animation.plan import MotionPlan, SegmentContext, controller
 
-WALK = Gait(
-    footfall={"rear_near": 0.0, "fore_near": 0.25, "rear_far": 0.5, "fore_far": 0.75},
-    duty=0.65,
-    lift=0.10,
-    bob=0.015,
-    bobs_per_cycle=2,
-    head_nod=0.04,
-    tail_sway=0.07,
-    toes_flex=0.8,
-    min_period=0.45,
-    preferred_stride=0.9,
-)
+#: The default body plan's walk (a cat's).
+WALK = DEFAULT_BODY.gaits["walk"]
 
 
 def cycles_for(context: SegmentContext, gait: Gait, arcs: int) -> int:
-    """Cycles to cover the segment: the doodle's count where the legs allow, else more or fewer."""
+    """Cycles to cover the segment: ``arcs`` where the legs allow, else more or fewer.
+
+    (The count a doodle's arcs would give; the gaits now take theirs from the
+    body's timing, :func:`kiosk.animation.gait.timed_cycles`.)
+    """
     preferred, longest = stride_limits(context, gait)
     fewest = max(1, math.ceil(context.distance / longest))
     wanted = arcs if arcs > 0 else max(1, round(context.distance / preferred))
@@ -41,4 +37,5 @@ def cycles_for(context: SegmentContext, gait: Gait, arcs: int) -> int:
 
 @controller("walk")
 def plan_walk(context: SegmentContext) -> MotionPlan:
-    return plan_gait(context, WALK, cycles_for(context, WALK, count_arcs(context)))
+    gait, _ = gait_for(context, "walk")
+    return plan_gait(context, gait)

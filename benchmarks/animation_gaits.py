@@ -1,0 +1,354 @@
+"""Gaits per species: stride frequency against dynamic similarity, duty factors, footfalls.
+
+Generated drawings of a cat, a kitten, a dachshund and a horse (every style,
+facing either way; ``tests/sketch/synthetic.py``) are recognised, their
+species guessed (``kiosk.bodyplans``), and random visitor doodles
+(``tests/doodle/synthetic.py``, stretched to each drawing's height and torso)
+are interpreted and animated with the guessed body plan. For every walk, trot
+and gallop segment the animation's own feet are measured:
+
+- stride frequency: one over the median time between a foot's lift-offs (a
+  segment too short for two lift-offs of one foot: lift-offs per foot over
+  its duration), against Alexander & Jayes' ``f = Fr**0.2 sqrt(g/h) / 2.3``
+  at the species' typical size and the doodle's mean speed;
+- duty factor: the share of the stepping time each foot is planted;
+- footfall order of the first cycle (near legs are L) and, for gallops, the
+  type: rotary (the fore pair lands in the opposite order to the hind pair),
+  transverse (the same order) or a three-beat canter;
+- stance length (walk, trot): planted legs' shoulder- or hip-to-toe
+  distance over the drawn one; gallop stride in hip heights, spine flexion
+  (angle between the first and last spine bone, range over the segment's
+  middle) and head bob (in standing heights).
+
+Then the same cat drawing and doodles played as ``--species cat``, ``horse``
+and a 50/50 mix: strides per second of each, and the horse over the cat.
+
+Targets (issue 10): species right >= 90 %; frequency within a factor 1.6
+of the prediction for >= 90 % of segments; horse <= 0.7 x cat with the mix in
+between; horse gallops transverse, cat rotary. Issue 11: gallop stride >= 2
+hip heights, spine flexion >= 15 degrees; planted legs >= 0.85 of their
+length in >= 95 % of walk and trot stance frames.
+
+Run: ``PYTHONPATH=$PWD python benchmarks/animation_gaits.py [--count N]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import statistics
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from kiosk import bodyplans
+from kiosk.animation import animate
+from kiosk.animation.body import BodyPlan
+from kiosk.animation.model import Animation
+from kiosk.animation.plan import GRAVITY
+from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX
+from kiosk.doodle.interpret import interpret
+from kiosk.doodle.model import Segment
+from kiosk.errors import NotInterpretable
+from kiosk.sketch.model import LEG_NAMES, Character
+from kiosk.sketch.recognize import recognize
+from kiosk.strokes import Stroke
+from tests.doodle.synthetic import GROUND_Y, HEIGHT, TORSO, random_doodle
+from tests.sketch.synthetic import STYLES, make_drawing, random_proportions
+
+PRESETS = {"cat": "cat", "kitten": "cat", "dachshund": "dog", "horse": "horse"}
+GAITS = ("walk", "trot", "gallop")
+SHORT = {"fore_near": "LF", "fore_far": "RF", "rear_near": "LH", "rear_far": "RH"}
+
+
+def drawing(rng: np.random.Generator, preset: str) -> Character | None:
+    """A generated drawing of ``preset`` in a random style, recognised (None if it fails)."""
+    from dataclasses import replace
+
+    proportions = random_proportions(rng, preset)
+    case = int(rng.integers(0, 4))
+    if case == 2:
+        proportions = replace(proportions, tail_angle=float(rng.uniform(75, 105)))
+    if case == 3:
+        proportions = replace(proportions, lean=float(rng.uniform(10, 22)))
+    made = make_drawing(
+        rng,
+        proportions,
+        styles=STYLES,
+        torso_style=None,
+        head_style=None,
+        shuffle=True,
+        reverse=True,
+        facing="left" if case == 1 else "right",
+        annotations=("ear", "whisker") if case == 0 else (),
+        scale=float(rng.uniform(0.6, 1.6)),
+    )
+    try:
+        return recognize(made.strokes)
+    except (NotInterpretable, ValueError):
+        return None
+
+
+def fitted_doodle(seed: int, character: Character) -> list[Stroke]:
+    """A random doodle drawn for the test cat, stretched to ``character``'s height and torso."""
+    doodle = random_doodle(seed)
+    sx = character.torso_length / TORSO
+    sy = character.standing_height / HEIGHT
+    x0 = float(character.joint("root")[0])
+    out = []
+    for stroke in doodle.strokes:
+        points = np.asarray(stroke.points, dtype=float).copy()
+        points[:, 0] = x0 + (points[:, 0] - 200.0) * sx
+        points[:, 1] = character.ground_y + (points[:, 1] - GROUND_Y) * sy
+        out.append(Stroke.from_points(points, stroke.times))
+    return out
+
+
+def liftoffs(contacts: np.ndarray, times: np.ndarray) -> list[np.ndarray]:
+    """Per leg, the times a planted foot lifts."""
+    return [times[1:][contacts[:-1, k] & ~contacts[1:, k]] for k in range(contacts.shape[1])]
+
+
+def landings(contacts: np.ndarray, times: np.ndarray) -> list[tuple[float, int]]:
+    """(time, leg) of every landing, in time order."""
+    out = []
+    for k in range(contacts.shape[1]):
+        for t in times[1:][~contacts[:-1, k] & contacts[1:, k]]:
+            out.append((float(t), k))
+    return sorted(out)
+
+
+def measure(
+    animation: Animation, segment: Segment, index: int, character: Character, body: BodyPlan
+) -> dict[str, object] | None:
+    """The figures of one gait segment (see the module docstring)."""
+    frames = [f for f in animation.frames if f.segment == index]
+    if len(frames) < 10:
+        return None
+    times = np.array([f.t for f in frames])
+    contacts = np.array([[f.contacts[leg] for leg in LEG_NAMES] for f in frames])
+    nodes = np.array([np.vstack([f.joints, f.ends]) for f in frames])
+    lifts = liftoffs(contacts, times)
+    intervals = [np.diff(x) for x in lifts if len(x) >= 2]
+    duration = float(segment.duration)
+    if intervals:
+        measured = 1.0 / float(np.median(np.concatenate(intervals)))
+    else:
+        counts = [len(x) for x in lifts]
+        if max(counts) == 0:
+            return None
+        measured = float(np.mean(counts)) / duration
+    mpp = body.standing_height_m / character.standing_height
+    hip = float(character.ground_y - character.joint("rear_near_hip")[1])
+    h = hip * mpp
+    v = abs(segment.x_end - segment.x_start) * mpp / max(duration, 1e-6)
+    froude = v * v / (GRAVITY * h)
+    predicted = froude**0.2 * math.sqrt(GRAVITY / h) / 2.3
+    # Duty factor over the stepping time (first lift-off to last landing).
+    events = [t for x in lifts for t in x]
+    lands = landings(contacts, times)
+    duty = math.nan
+    if events and lands:
+        window = (times >= min(events)) & (times <= lands[-1][0])
+        if window.sum() > 3:
+            duty = float(contacts[window].mean())
+    order = ""
+    kind = ""
+    if lands:
+        first = [k for _, k in lands[:4]]
+        order = " ".join(SHORT[LEG_NAMES[k]] for k in first)
+        if segment.type == "gallop":
+            kind = gallop_type(lands)
+    out: dict[str, object] = {
+        "type": segment.type,
+        "measured": measured,
+        "predicted": predicted,
+        "duty": duty,
+        "order": order,
+        "gallop_type": kind,
+        "suspension": bool((contacts.sum(axis=1) == 0).any()),
+        "duration": duration,
+        "froude": froude,
+        "steps": [len(x) for x in lifts],
+    }
+    middle = slice(len(frames) // 4, max(len(frames) // 4 + 1, 3 * len(frames) // 4))
+    if segment.type in ("walk", "trot"):
+        ratios = []
+        for k, (base, _, toe, _) in enumerate(LEG_CHAINS.values()):
+            rest = float(np.hypot(*(character.joint(toe) - character.joint(base))))
+            planted = contacts[:, k]
+            length = np.hypot(*(nodes[planted, NODE_INDEX[toe]] - nodes[planted, NODE_INDEX[base]]).T)
+            ratios.extend(length / max(rest, 1e-6))
+        out["stance_ok"] = float(np.mean(np.array(ratios) >= 0.85)) if ratios else math.nan
+    if segment.type == "gallop":
+        out["stride_h"] = abs(segment.x_end - segment.x_start) / duration / measured / hip
+        bones = []
+        for a, b in (("root", "spine_1"), ("spine_2", "spine_3")):
+            d = nodes[:, NODE_INDEX[b]] - nodes[:, NODE_INDEX[a]]
+            bones.append(np.arctan2(d[:, 1], d[:, 0]))
+        flex = np.degrees(np.unwrap(bones[1] - bones[0]))
+        out["spine"] = float(np.ptp(flex[middle]))
+        head = nodes[middle, NODE_INDEX["head"], 1] - nodes[middle, NODE_INDEX["spine_3"], 1] * 0
+        out["head_bob"] = float(np.ptp(head)) / character.standing_height
+    return out
+
+
+def gallop_type(lands: list[tuple[float, int]]) -> str:
+    """rotary, transverse or canter, from the first hind pair and the fore pair after it."""
+    sides = {0: "L", 1: "R", 2: "L", 3: "R"}
+    times = defaultdict(list)
+    for t, k in lands:
+        times[k].append(t)
+    if any(len(times[k]) == 0 for k in range(4)):
+        return "?"
+    # One cycle: from the first hind landing, the next landing of each foot.
+    start = min(times[2][0], times[3][0])
+    nxt = {k: min((t for t in times[k] if t >= start - 1e-9), default=math.inf) for k in range(4)}
+    if abs(nxt[0] - nxt[3]) < 1e-6 or abs(nxt[1] - nxt[2]) < 1e-6:
+        return "canter"
+    hind = sorted((2, 3), key=lambda k: nxt[k])
+    fore = sorted((0, 1), key=lambda k: nxt[k])
+    return "transverse" if sides[hind[0]] == sides[fore[0]] else "rotary"
+
+
+def strides_per_second(animation: Animation) -> float:
+    contacts = np.array([[f.contacts[leg] for leg in LEG_NAMES] for f in animation.frames])
+    times = np.array([f.t for f in animation.frames])
+    lifts = sum(len(x) for x in liftoffs(contacts, times)) / 4.0
+    return lifts / max(animation.duration, 1e-6)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--count", type=int, default=12, help="drawings per preset")
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--outliers", action="store_true", help="list segments off by > 1.6")
+    args = parser.parse_args()
+    rng = np.random.default_rng(args.seed)
+    rows: dict[tuple[str, str], list[dict[str, object]]] = defaultdict(list)
+    right = total = 0
+    for preset, species in PRESETS.items():
+        for n in range(args.count):
+            character = drawing(rng, preset)
+            if character is None:
+                continue
+            guess = bodyplans.guess(character)
+            total += 1
+            right += guess.species == species
+            body = bodyplans.choose(character, like=guess)
+            seed = 1000 * n + 17 * len(preset)
+            try:
+                segments = interpret(fitted_doodle(seed, character), character)
+            except NotInterpretable:
+                continue
+            animation = animate(character, segments, fps=60.0, body=body)
+            for index, segment in enumerate(segments):
+                if segment.type in GAITS:
+                    figures = measure(animation, segment, index, character, body)
+                    if figures is not None:
+                        rows[(preset, segment.type)].append(figures)
+    print(f"species right: {right}/{total} = {100.0 * right / max(total, 1):.1f} %  (target >= 90)")
+    print()
+    header = (
+        f"{'drawing':<10} {'gait':<7} {'n':>3} {'f meas':>7} {'f pred':>7} {'ratio':>6} "
+        f"{'in 1.6':>6} {'duty':>5} {'order (first)':<14} {'type':<18} extra"
+    )
+    print(header)
+    print("-" * len(header))
+    within = count = 0
+    for (preset, gait), items in sorted(rows.items(), key=lambda kv: (kv[0][0], GAITS.index(kv[0][1]))):
+        measured = [float(i["measured"]) for i in items]  # type: ignore[arg-type]
+        predicted = [float(i["predicted"]) for i in items]  # type: ignore[arg-type]
+        ratios = [m / p for m, p in zip(measured, predicted, strict=True)]
+        ok = sum(1 / 1.6 <= r <= 1.6 for r in ratios)
+        if args.outliers:
+            for i, r in zip(items, ratios, strict=True):
+                if not 1 / 1.6 <= r <= 1.6:
+                    print(
+                        f"  outlier {preset} {gait}: {float(i['duration']):.2f} s, "
+                        f"Fr {float(i['froude']):.3f}, lift-offs {i['steps']}, "  # type: ignore[arg-type]
+                        f"f {float(i['measured']):.2f} vs {float(i['predicted']):.2f}"  # type: ignore[arg-type]
+                    )
+        within += ok
+        count += len(ratios)
+        duty = statistics.median(float(i["duty"]) for i in items if not math.isnan(float(i["duty"])))  # type: ignore[arg-type]
+        orders = defaultdict(int)
+        types = defaultdict(int)
+        for i in items:
+            orders[str(i["order"])] += 1
+            if i["gallop_type"]:
+                types[str(i["gallop_type"])] += 1
+        order = max(orders, key=lambda o: orders[o])
+        kind = ", ".join(f"{k} {v}" for k, v in sorted(types.items()))
+        extra = ""
+        if gait in ("walk", "trot"):
+            stance = [float(i["stance_ok"]) for i in items]  # type: ignore[arg-type]
+            extra = f"stance>=0.85 {100 * statistics.mean(stance):.0f}%"
+        else:
+            stride = min(float(i["stride_h"]) for i in items)  # type: ignore[arg-type]
+            spine = min(float(i["spine"]) for i in items)  # type: ignore[arg-type]
+            bob = max(float(i["head_bob"]) for i in items)  # type: ignore[arg-type]
+            susp = sum(bool(i["suspension"]) for i in items)
+            extra = (
+                f"stride>={stride:.2f}h spine>={spine:.0f}deg head bob<={bob:.2f}H "
+                f"suspension {susp}/{len(items)}"
+            )
+        print(
+            f"{preset:<10} {gait:<7} {len(items):>3} {statistics.median(measured):>7.2f} "
+            f"{statistics.median(predicted):>7.2f} {statistics.median(ratios):>6.2f} "
+            f"{ok:>3}/{len(items):<2} {duty:>5.2f} {order:<14} {kind:<18} {extra}"
+        )
+    print()
+    print(
+        f"segments within a factor 1.6 of the prediction: {within}/{count} = "
+        f"{100.0 * within / max(count, 1):.1f} %  (target >= 90)"
+    )
+
+    # The same drawing and doodles as a cat, a horse and a 50/50 mix.
+    cat_drawing = None
+    while cat_drawing is None:
+        cat_drawing = drawing(rng, "cat")
+    plans = {
+        "cat": bodyplans.body_for("cat"),
+        "horse": bodyplans.body_for("horse"),
+        "mix": bodyplans.choose(mix="cat:0.5,horse:0.5"),
+    }
+    rates: dict[str, list[float]] = defaultdict(list)
+    kinds: dict[str, dict[str, int]] = defaultdict(lambda: defaultdict(int))
+    for seed in range(args.count * 2):
+        try:
+            segments = interpret(fitted_doodle(seed, cat_drawing), cat_drawing)
+        except NotInterpretable:
+            continue
+        if not any(s.type in GAITS for s in segments):
+            continue
+        for name, body in plans.items():
+            animation = animate(cat_drawing, segments, fps=60.0, body=body)
+            rates[name].append(strides_per_second(animation))
+            for index, segment in enumerate(segments):
+                if segment.type == "gallop":
+                    figures = measure(animation, segment, index, cat_drawing, body)
+                    if figures is not None:
+                        kinds[name][str(figures["gallop_type"])] += 1
+    ratio = [h / c for h, c in zip(rates["horse"], rates["cat"], strict=True) if c > 0]
+    between = sum(
+        min(c, h) - 1e-9 <= m <= max(c, h) + 1e-9
+        for c, h, m in zip(rates["cat"], rates["horse"], rates["mix"], strict=True)
+    )
+    print()
+    print(f"same drawing and doodle ({len(ratio)} doodles), strides per second:")
+    for name in plans:
+        gallops = ", ".join(f"{k} {v}" for k, v in sorted(kinds[name].items()))
+        print(f"  {name:<6} median {statistics.median(rates[name]):.2f}  gallops: {gallops}")
+    print(
+        f"  horse / cat: median {statistics.median(ratio):.2f}, worst {max(ratio):.2f} "
+        f"(target <= 0.7); mix in between: {between}/{len(ratio)}"
+    )
+
+
+if __name__ == "__main__":
+    main()
