@@ -181,7 +181,9 @@ def measure(
         for k, (base, _, toe, _) in enumerate(LEG_CHAINS.values()):
             rest = float(np.hypot(*(character.joint(toe) - character.joint(base))))
             planted = contacts[:, k]
-            length = np.hypot(*(nodes[planted, NODE_INDEX[toe]] - nodes[planted, NODE_INDEX[base]]).T)
+            length = np.hypot(
+                *(nodes[planted, NODE_INDEX[toe]] - nodes[planted, NODE_INDEX[base]]).T
+            )
             ratios.extend(length / max(rest, 1e-6))
         out["stance_ok"] = float(np.mean(np.array(ratios) >= 0.85)) if ratios else math.nan
     if segment.type == "gallop":
@@ -260,7 +262,9 @@ def main() -> None:
     print(header)
     print("-" * len(header))
     within = count = 0
-    for (preset, gait), items in sorted(rows.items(), key=lambda kv: (kv[0][0], GAITS.index(kv[0][1]))):
+    for (preset, gait), items in sorted(
+        rows.items(), key=lambda kv: (kv[0][0], GAITS.index(kv[0][1]))
+    ):
         measured = [float(i["measured"]) for i in items]  # type: ignore[arg-type]
         predicted = [float(i["predicted"]) for i in items]  # type: ignore[arg-type]
         ratios = [m / p for m, p in zip(measured, predicted, strict=True)]
@@ -275,7 +279,9 @@ def main() -> None:
                     )
         within += ok
         count += len(ratios)
-        duty = statistics.median(float(i["duty"]) for i in items if not math.isnan(float(i["duty"])))  # type: ignore[arg-type]
+        duty = statistics.median(
+            float(i["duty"]) for i in items if not math.isnan(float(i["duty"]))
+        )  # type: ignore[arg-type]
         orders = defaultdict(int)
         types = defaultdict(int)
         for i in items:

@@ -1,7 +1,8 @@
 """The species' body plans, read from their data files, and what picks one for an animation.
 
-Each species is one TOML file in ``kiosk/data/species/`` (package data, read
-with :mod:`importlib.resources`): its gaits, spine stiffness, head and tail
+Each species is one TOML file in ``config/species/`` (package data: found as
+``kiosk/data/species`` through :func:`drivers.datafiles.package_data`, that
+is :mod:`importlib.resources`): its gaits, spine stiffness, head and tail
 carriage, carpus lock and joint limits, and one ``[[forms]]`` entry per
 drawn form (``cat`` and ``kitten``; ``dog`` and ``dachshund``) with the
 form's typical standing height, mass and look (how it is drawn: the
@@ -24,9 +25,9 @@ import math
 import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, fields
-from importlib import resources
 from typing import Any
 
+from drivers.datafiles import package_data
 from kiosk.animation.body import GAIT_NAMES, BodyPlan, Gait, blend
 from kiosk.errors import UnusableInput
 from kiosk.sketch.model import LEG_NAMES, Character
@@ -44,7 +45,6 @@ __all__ = [
     "species_table",
 ]
 
-_DATA = "kiosk.data.species"
 _GAIT_FIELDS = {f.name for f in fields(Gait)}
 _PLAN_KEYS = {
     "spine_stiffness",
@@ -152,10 +152,9 @@ def parse_species(text: str, source: str = "<species>") -> Species:
 def species_table() -> dict[str, Species]:
     """Every species of the package's data files, by name (read once)."""
     out: dict[str, Species] = {}
-    for entry in sorted(resources.files(_DATA).iterdir(), key=lambda e: e.name):
-        if entry.name.endswith(".toml"):
-            species = parse_species(entry.read_text(encoding="utf-8"), entry.name)
-            out[species.name] = species
+    for path in sorted(package_data("kiosk", "species").glob("*.toml")):
+        species = parse_species(path.read_text(encoding="utf-8"), path.name)
+        out[species.name] = species
     return out
 
 

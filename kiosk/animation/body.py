@@ -9,7 +9,7 @@ that differ from the skeleton's defaults. The controllers read it from
 ``SegmentContext.body``.
 
 The plans themselves are data, one file per species
-(``kiosk/data/species/*.toml``, read by :mod:`kiosk.bodyplans` outside this
+(``config/species/*.toml``, read by :mod:`kiosk.bodyplans` outside this
 pure core); :data:`DEFAULT_BODY` is the cat the animation falls back on when
 no plan is given. :func:`blend` mixes plans by weight: sizes, timings,
 stiffness and carriage are weighted means; a footfall pattern (the order of
@@ -23,6 +23,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, fields, replace
+from typing import Any
 
 __all__ = ["DEFAULT_BODY", "GAIT_NAMES", "BodyPlan", "Gait", "blend"]
 
@@ -144,7 +145,7 @@ _CAT_GALLOP = Gait(
     bobs_per_cycle=1,
     hop=0.05,
     pitch_swing=0.06,
-    spine_swing=0.12,
+    spine_swing=0.2,
     head_nod=0.0,
     tail_sway=0.1,
     toes_flex=1.1,
@@ -177,7 +178,7 @@ def _mean(values: Sequence[float], weights: Sequence[float]) -> float:
 
 def _blend_gaits(gaits: Sequence[Gait], weights: Sequence[float]) -> Gait:
     heaviest = gaits[max(range(len(gaits)), key=lambda i: weights[i])]
-    numeric: dict[str, float] = {}
+    numeric: dict[str, Any] = {}
     for f in fields(Gait):
         value = getattr(heaviest, f.name)
         if isinstance(value, float) and not isinstance(value, bool):
@@ -201,11 +202,11 @@ def blend(plans: Sequence[tuple[BodyPlan, float]]) -> BodyPlan:
         return replace(bodies[0], mix={bodies[0].form: 1.0})
     gaits: dict[str, Gait] = {}
     for name in GAIT_NAMES:
-        having = [
+        with_gait = [
             (b.gaits[name], w) for b, w in zip(bodies, weights, strict=True) if name in b.gaits
         ]
-        if having:
-            gaits[name] = _blend_gaits([g for g, _ in having], [w for _, w in having])
+        if with_gait:
+            gaits[name] = _blend_gaits([g for g, _ in with_gait], [w for _, w in with_gait])
     limits: dict[str, tuple[float, float]] = {}
     for key in {k for b in bodies for k in b.joint_limits}:
         having = [

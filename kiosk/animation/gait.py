@@ -17,6 +17,7 @@ Pure: numpy/scipy only.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 
@@ -67,8 +68,14 @@ COMFORTABLE_REACH = 0.5
 GALLOP_STRIDE = 2.1
 #: Longest gallop stride over dynamic similarity's prediction.
 GALLOP_STRETCH = 1.5
-#: Fraction of a cycle the planner leaves standing at each end of a segment.
+#: How much quicker than the body's own period a gait may step to give each of the doodle's
+#: ground touches a landing.
+TOUCH_HURRY = 1.55
+#: Fraction of a cycle the planner leaves standing at each end of a segment (at least).
 PAD = 0.06
+#: Most of a segment's time the planner may leave standing at its two ends together, so that
+#: a whole number of cycles keeps the period the body's size asks for.
+MOST_STANDING = 0.25
 
 
 def predicted_frequency(context: SegmentContext) -> float:
@@ -101,9 +108,10 @@ def predicted_stride(context: SegmentContext, gait: Gait, gallop: bool = False) 
     return float(stride)
 
 
-#: How much the first and the last cycle squeeze the feet's lift-offs together: an animal
-#: setting off from standing (or coming to a stop) steps with all four feet within about
-#: half a cycle, so that no foot is left planted far behind while the others move on.
+#: How much the first and the last cycle may squeeze the feet's lift-offs together: an
+#: animal setting off from standing (or coming to a stop) steps with all four feet sooner,
+#: so that no foot is left planted far behind while the others move on. A gait is squeezed
+#: only as far as keeps as many feet down as its steady cycles do (:func:`_squeeze`).
 SQUEEZE = 0.5
 
 
@@ -113,22 +121,77 @@ def _liftoffs(gait: Gait) -> np.ndarray:
     return liftoff - liftoff.min()
 
 
+def _fewest_down(gait: Gait, squeeze: float) -> int:
+    """Fewest feet planted at once over three cycles whose first and last are squeezed."""
+    starts = _unpadded_lifts(gait, 3, squeeze)
+    phases = np.linspace(0.0, 3.0 + 1.0, 800)
+    swinging = np.zeros_like(phases)
+    for k in range(len(LEG_NAMES)):
+        for start in starts[k]:
+            swinging += (phases >= start) & (phases < start + 1.0 - gait.duty)
+    return int(len(LEG_NAMES) - swinging.max())
+
+
+def _squeeze(gait: Gait) -> float:
+    """The strongest squeeze (down to :data:`SQUEEZE`) that keeps the gait's fewest feet down."""
+    return _squeeze_of(tuple(float(gait.footfall[leg]) for leg in LEG_NAMES), float(gait.duty))
+
+
+@functools.cache
+def _squeeze_of(footfall: tuple[float, ...], duty: float) -> float:
+    gait = Gait(
+        footfall=dict(zip(LEG_NAMES, footfall, strict=True)),
+        duty=duty,
+        lift=0.0,
+        bob=0.0,
+        bobs_per_cycle=1,
+    )
+    steady = _fewest_down(gait, 1.0)
+    for squeeze in np.linspace(SQUEEZE, 1.0, 11):
+        if _fewest_down(gait, float(squeeze)) >= steady:
+            return float(squeeze)
+    return 1.0
+
+
+def _unpadded_lifts(gait: Gait, cycles: int, squeeze: float) -> np.ndarray:
+    """``(4, cycles)`` lift-off phases (in periods) with the first and last cycle squeezed."""
+    liftoff = _liftoffs(gait)
+    factor = np.ones(cycles)
+    factor[0] = factor[-1] = squeeze
+    return np.arange(cycles)[None, :] + liftoff[:, None] * factor
+
+
 def _lift_span(gait: Gait) -> float:
     """Cycles from the first foot's lift-off to the last foot's landing in the last cycle."""
-    return SQUEEZE * float(_liftoffs(gait).max()) + (1.0 - gait.duty)
+    return _squeeze(gait) * float(_liftoffs(gait).max()) + (1.0 - gait.duty)
 
 
-def period_of(duration: float, gait: Gait, cycles: int) -> float:
-    """The cycle period of ``cycles`` cycles of ``gait`` laid over ``duration`` seconds."""
-    return duration / (max(1, cycles) - 1 + _lift_span(gait) + 2.0 * PAD)
+def period_of(duration: float, gait: Gait, cycles: int, pad: float = PAD) -> float:
+    """The cycle period of ``cycles`` cycles of ``gait`` laid over ``duration`` seconds, with
+    ``pad`` periods standing at each end."""
+    return duration / (max(1, cycles) - 1 + _lift_span(gait) + 2.0 * pad)
 
 
-def _lift_times(gait: Gait, cycles: int, period: float) -> np.ndarray:
+def pad_for(duration: float, gait: Gait, cycles: int, period: float) -> float:
+    """The standing time at each end (in periods) that brings the period of ``cycles`` cycles
+    nearest ``period``: at least :data:`PAD`, at most :data:`MOST_STANDING` of the segment."""
+    steps = max(1, cycles) - 1 + _lift_span(gait)
+    wanted = (duration / max(period, 1e-6) - steps) / 2.0
+    pad = max(PAD, wanted)
+    # The two ends together stand at most MOST_STANDING of the segment.
+    most = MOST_STANDING * steps / (2.0 * (1.0 - MOST_STANDING))
+    return float(min(pad, max(PAD, most)))
+
+
+def _lift_times(gait: Gait, cycles: int, period: float, pad: float = PAD) -> np.ndarray:
     """``(4, cycles)`` lift-off times: the gait's phases, squeezed in the first and last cycle."""
-    liftoff = _liftoffs(gait)
-    squeeze = np.ones(cycles)
-    squeeze[0] = squeeze[-1] = SQUEEZE
-    return PAD * period + (np.arange(cycles)[None, :] + liftoff[:, None] * squeeze) * period
+    return pad * period + _unpadded_lifts(gait, cycles, _squeeze(gait)) * period
+
+
+def wanted_period(context: SegmentContext, gait: Gait, gallop: bool = False) -> float:
+    """The cycle period the body takes at the segment's speed: its stride over the speed."""
+    speed = context.distance / max(context.duration, 1e-6)
+    return predicted_stride(context, gait, gallop) / max(speed, 1e-6)
 
 
 def timed_cycles(context: SegmentContext, gait: Gait, gallop: bool = False) -> int:
@@ -136,25 +199,24 @@ def timed_cycles(context: SegmentContext, gait: Gait, gallop: bool = False) -> i
 
     Every foot steps once per cycle, so ``n`` cycles make strides of
     ``distance / n``; the first foot lifts at the start and the last lands at
-    the end, so they take ``n - 1`` periods plus one cycle's footfall span.
-    The count is the one whose stride and period are together nearest (in
-    ratio) to the stride the body takes at that speed
-    (:func:`predicted_stride`) and the period that stride gives; never
-    quicker than the gait's ``min_period`` when a slower count exists.
+    the end, so they take ``n - 1`` periods plus one cycle's footfall span
+    (and a little standing at each end, :func:`pad_for`). The count is the
+    one whose stride and period are together nearest (in ratio) to the
+    stride the body takes at that speed (:func:`predicted_stride`) and the
+    period that stride gives; never quicker than the gait's ``min_period``
+    when a slower count exists.
     """
     if context.distance <= 1e-6 or context.duration <= 1e-6:
         return 1
-    speed = context.distance / context.duration
     stride = predicted_stride(context, gait, gallop)
-    period = stride / max(speed, 1e-6)
+    period = wanted_period(context, gait, gallop)
     best, best_error = 1, math.inf
     for cycles in range(1, max(2, math.ceil(3.0 * context.distance / stride) + 3)):
-        planned = period_of(context.duration, gait, cycles)
+        pad = pad_for(context.duration, gait, cycles, period)
+        planned = period_of(context.duration, gait, cycles, pad)
         if planned < gait.min_period and cycles > 1:
             break
-        error = abs(math.log(planned / period)) + abs(
-            math.log(context.distance / cycles / stride)
-        )
+        error = abs(math.log(planned / period)) + abs(math.log(context.distance / cycles / stride))
         if error < best_error:
             best, best_error = cycles, error
     return best
@@ -177,19 +239,42 @@ def plan_gait(
     """The plan of ``cycles`` cycles of ``gait`` over the segment (see the module docstring).
 
     ``cycles`` ``None`` takes the count the body's size and speed ask for
-    (:func:`timed_cycles`; ``gallop`` for a gallop or canter). When a foot would have to reach further than the
-    gait's ``reach`` from its shoulder or hip, the segment is replanned with
-    more, shorter cycles (a short segment with a long way to go gets quick
-    steps).
+    (:func:`timed_cycles`; ``gallop`` for a gallop or canter), or a few more
+    so that each of the doodle's ground touches gets a landing (at most
+    :data:`TOUCH_HURRY` quicker). When a foot would have to reach further
+    than the gait's ``reach`` from where it stands in the drawing, the
+    segment is replanned with more, shorter cycles (a short segment with a
+    long way to go gets quick steps).
     """
-    cycles = timed_cycles(context, gait, gallop) if cycles is None else max(1, int(cycles))
+    period = wanted_period(context, gait, gallop)
+    if cycles is None:
+        cycles = timed_cycles(context, gait, gallop)
+        # Enough landings for the doodle's ground touches, unless that would stride much
+        # faster than the body does.
+        needed = math.ceil(len(context.footholds) / max(1, gait.touches_per_cycle)) + 1
+        while cycles < needed:
+            quicker = period_of(
+                context.duration,
+                gait,
+                cycles + 1,
+                pad_for(context.duration, gait, cycles + 1, period),
+            )
+            if quicker < period / TOUCH_HURRY:
+                break
+            cycles += 1
+    cycles = max(1, int(cycles))
     most = max(cycles, math.ceil(context.duration / 0.15))
     limit = max(gait.reach, COMFORTABLE_REACH)
-    plan = _plan_cycles(context, gait, cycles, gallop)
+
+    def planned(count: int) -> MotionPlan:
+        pad = pad_for(context.duration, gait, count, period)
+        return _plan_cycles(context, gait, count, gallop, pad)
+
+    plan = planned(cycles)
     best, best_reach = plan, _worst_reach(context, plan)
     while best_reach > limit and cycles < most:
         cycles += 1
-        plan = _plan_cycles(context, gait, cycles, gallop)
+        plan = planned(cycles)
         reach = _worst_reach(context, plan)
         if reach < best_reach:
             best, best_reach = plan, reach
@@ -210,7 +295,7 @@ def _worst_reach(context: SegmentContext, plan: MotionPlan) -> float:
 
 
 def _plan_cycles(
-    context: SegmentContext, gait: Gait, cycles: int, gallop: bool = False
+    context: SegmentContext, gait: Gait, cycles: int, gallop: bool = False, pad: float = PAD
 ) -> MotionPlan:
     plan = MotionPlan.standing(context)
     skeleton = context.skeleton
@@ -222,9 +307,9 @@ def _plan_cycles(
 
     # Lift-off phases, shifted so that the first foot lifts at phase 0.
     swing = 1.0 - gait.duty
-    period = period_of(duration, gait, cycles)
-    start_time = PAD * period
-    starts = _lift_times(gait, cycles, period)  # (4, n)
+    period = period_of(duration, gait, cycles, pad)
+    start_time = pad * period
+    starts = _lift_times(gait, cycles, period, pad)  # (4, n)
     ends = starts + swing * period
 
     grid = np.linspace(0.0, duration, 257)

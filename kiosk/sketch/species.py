@@ -37,6 +37,7 @@ reads them).
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -95,7 +96,7 @@ def proportions(character: Character) -> dict[str, float]:
         ("rear_near_hip", ("rear_near_knee", "rear_near_hock", "rear_near_toe")),
     ):
         points = [character.joint(base)] + [character.joint(n) for n in chain]
-        legs.append(sum(_length(p, q) for p, q in zip(points, points[1:], strict=False)))
+        legs.append(sum(_length(p, q) for p, q in itertools.pairwise(points)))
     head, head_end = character.joint("head"), character.end("head_end")
     head_length = _length(head, head_end)
     head_width = math.nan

@@ -1,0 +1,187 @@
+"""Every species and mix keeps the animation's rules; each gallops its own way; size sets timing."""
+
+from __future__ import annotations
+
+from functools import cache
+
+import numpy as np
+import pytest
+
+from kiosk import bodyplans
+from kiosk.animation import animate
+from kiosk.animation.body import BodyPlan
+from kiosk.animation.gait import predicted_frequency
+from kiosk.animation.model import Animation
+from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX, Skeleton
+from kiosk.doodle.model import Segment
+from kiosk.sketch.model import LEG_NAMES
+from tests.characters import make_cat
+
+SEGMENTS = {
+    "walk": Segment("walk", 0.0, 2.5, 650.0, 1250.0),
+    "trot": Segment("trot", 0.0, 1.6, 650.0, 1300.0, footholds=(800.0, 950.0, 1100.0)),
+    "gallop": Segment("gallop", 0.0, 1.8, 650.0, 2050.0, footholds=(950.0, 1350.0, 1750.0)),
+}
+BODIES = ("cat", "kitten", "dog", "dachshund", "horse", "cat:0.5,horse:0.5")
+
+
+def _body(name: str) -> BodyPlan:
+    return bodyplans.choose(mix=name) if ":" in name else bodyplans.body_for(name)
+
+
+@cache
+def _played(body: str, motion: str) -> Animation:
+    return animate(make_cat(), [SEGMENTS[motion]], fps=60.0, body=_body(body))
+
+
+def _contacts(animation: Animation) -> np.ndarray:
+    return np.array([[p.contacts[leg] for leg in LEG_NAMES] for p in animation.frames])
+
+
+def _nodes(animation: Animation) -> np.ndarray:
+    return np.array([np.vstack([p.joints, p.ends]) for p in animation.frames])
+
+
+def _lift_times(animation: Animation) -> list[np.ndarray]:
+    contacts = _contacts(animation)
+    times = np.array([p.t for p in animation.frames])
+    return [times[1:][contacts[:-1, k] & ~contacts[1:, k]] for k in range(4)]
+
+
+def _frequency(animation: Animation) -> float:
+    intervals = [np.diff(t) for t in _lift_times(animation) if len(t) >= 2]
+    return 1.0 / float(np.median(np.concatenate(intervals)))
+
+
+@pytest.mark.parametrize("body", BODIES)
+@pytest.mark.parametrize("motion", list(SEGMENTS))
+def test_every_body_keeps_the_rules(body: str, motion: str) -> None:
+    cat = make_cat()
+    animation = _played(body, motion)
+    nodes = _nodes(animation)
+    contacts = _contacts(animation)
+    skeleton = Skeleton.from_character(cat)
+    # Bone lengths are the drawing's.
+    parents = skeleton.parents
+    for i in np.flatnonzero(parents >= 0):
+        length = np.linalg.norm(nodes[:, i] - nodes[:, parents[i]], axis=1)
+        assert np.allclose(length, skeleton.lengths[i], atol=1e-6)
+    assert nodes[..., 1].max() <= cat.ground_y + 0.5
+    for k, (_, _, toe, _) in enumerate(LEG_CHAINS.values()):
+        held = contacts[1:, k] & contacts[:-1, k]
+        steps = np.linalg.norm(np.diff(nodes[:, NODE_INDEX[toe]], axis=0), axis=1)
+        assert steps[held].max(initial=0.0) <= 0.5
+    if motion == "walk":
+        assert contacts.sum(axis=1).min() >= 2
+        assert contacts.mean() > 0.5
+    if motion == "trot":
+        assert np.array_equal(contacts[:, 0], contacts[:, 3])
+        assert np.array_equal(contacts[:, 1], contacts[:, 2])
+    if motion == "gallop":
+        assert (contacts.sum(axis=1) == 0).any()  # suspension
+
+
+@pytest.mark.parametrize("body", BODIES)
+def test_planted_legs_keep_their_length_in_walk_and_trot(body: str) -> None:
+    cat = make_cat()
+    for motion in ("walk", "trot"):
+        animation = _played(body, motion)
+        nodes, contacts = _nodes(animation), _contacts(animation)
+        ratios = []
+        for k, (base, _, toe, _) in enumerate(LEG_CHAINS.values()):
+            rest = np.linalg.norm(cat.joint(toe) - cat.joint(base))
+            planted = contacts[:, k]
+            length = nodes[planted, NODE_INDEX[toe]] - nodes[planted, NODE_INDEX[base]]
+            ratios.extend(np.linalg.norm(length, axis=1) / rest)
+        assert np.mean(np.array(ratios) >= 0.85) >= 0.95
+
+
+def _first_landings(animation: Animation) -> list[str]:
+    contacts = _contacts(animation)
+    landed = []
+    for f in range(1, len(contacts)):
+        for k in range(4):
+            if contacts[f, k] and not contacts[f - 1, k] and LEG_NAMES[k] not in landed:
+                landed.append(LEG_NAMES[k])
+    return landed
+
+
+def test_a_horse_gallops_transverse_and_a_cat_rotary() -> None:
+    # From the first hind landing: rotary LH RH RF LF, transverse LH RH LF RF.
+    cat = _first_landings(_played("cat", "gallop"))
+    horse = _first_landings(_played("horse", "gallop"))
+    assert cat == ["rear_near", "rear_far", "fore_far", "fore_near"]
+    assert horse == ["rear_near", "rear_far", "fore_near", "fore_far"]
+
+
+def test_a_slow_horse_gallop_is_a_three_beat_canter() -> None:
+    segment = Segment("gallop", 0.0, 3.0, 650.0, 1650.0)
+    animation = animate(make_cat(), [segment], body=bodyplans.body_for("horse"))
+    contacts = _contacts(animation)
+    # The right hind and the left fore (near) land together: three beats.
+    assert np.array_equal(contacts[:, 0], contacts[:, 3])
+    assert not np.array_equal(contacts[:, 1], contacts[:, 2])
+
+
+def test_a_horse_strides_less_often_than_a_cat_and_a_mix_in_between() -> None:
+    for motion in ("walk",):
+        cat = _frequency(_played("cat", motion))
+        horse = _frequency(_played("horse", motion))
+        mix = _frequency(_played("cat:0.5,horse:0.5", motion))
+        assert horse <= 0.7 * cat
+        assert horse <= mix <= cat
+
+
+def test_stride_frequency_follows_dynamic_similarity() -> None:
+    from kiosk.animation.animate import _context
+
+    skeleton = Skeleton.from_character(make_cat())
+    for body in BODIES:
+        plan = _body(body)
+        for motion in ("walk", "trot"):
+            segment = SEGMENTS[motion]
+            context = _context(
+                skeleton,
+                segment,
+                0,
+                np.zeros(1),
+                segment.duration,
+                1.0,
+                1.0,
+                True,
+                plan.standing_height_m / skeleton.standing_height,
+                plan,
+            )
+            predicted = predicted_frequency(context)
+            measured = _frequency(_played(body, motion))
+            assert 1 / 1.6 <= measured / predicted <= 1.6, (body, motion)
+
+
+def test_a_horse_keeps_its_carpus_straight_in_stance() -> None:
+    animation = _played("horse", "walk")
+    contacts = _contacts(animation)
+    angles = np.array([p.angles for p in animation.frames])
+    rest = Skeleton.from_character(make_cat()).rest_angles
+    for k, leg in enumerate(("fore_near", "fore_far")):
+        carpus = NODE_INDEX[LEG_CHAINS[leg][1][2]]
+        planted = contacts[:, k]
+        assert np.abs(angles[planted, carpus] - rest[carpus]).max() < 0.03
+
+
+@pytest.mark.parametrize("body", ["cat", "horse"])
+def test_the_gallop_spine_flexes_as_the_feet_gather(body: str) -> None:
+    animation = _played(body, "gallop")
+    nodes = _nodes(animation)
+    first = nodes[:, NODE_INDEX["spine_1"]] - nodes[:, NODE_INDEX["root"]]
+    last = nodes[:, NODE_INDEX["spine_3"]] - nodes[:, NODE_INDEX["spine_2"]]
+    flexion = np.degrees(np.arctan2(first[:, 1], first[:, 0]) - np.arctan2(last[:, 1], last[:, 0]))
+    middle = slice(len(flexion) // 5, 4 * len(flexion) // 5)
+    assert np.ptp(flexion[middle]) >= 15.0
+    fore = (nodes[:, NODE_INDEX["fore_near_toe"], 0] + nodes[:, NODE_INDEX["fore_far_toe"], 0]) / 2
+    hind = (nodes[:, NODE_INDEX["rear_near_toe"], 0] + nodes[:, NODE_INDEX["rear_far_toe"], 0]) / 2
+    spread = fore - hind
+    # Flexed (arched up) when the feet gather under the body, extended when they reach out.
+    middle_y = (nodes[:, NODE_INDEX["spine_1"], 1] + nodes[:, NODE_INDEX["spine_2"], 1]) / 2
+    chord_y = (nodes[:, NODE_INDEX["root"], 1] + nodes[:, NODE_INDEX["spine_3"], 1]) / 2
+    arch = chord_y - middle_y
+    assert np.corrcoef(spread[middle], arch[middle])[0, 1] < -0.5
