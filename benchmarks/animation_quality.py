@@ -63,7 +63,7 @@ def main() -> None:
                     f"{'' if sit.seated_to_end else ' not-held'}"
                 )
             if any(s.type == "jump" for s in segments):
-                gravity = flight_gravity(animation, character, metres_per_pixel(name))
+                gravity = flight_gravity(animation, segments, metres_per_pixel(name))
                 jumps = sum(s.type == "jump" for s in segments)
                 bad |= len(gravity) < jumps or any(not 5.0 <= g <= 20.0 for g in gravity)
                 details.append("g " + " ".join(f"{g:.1f}" for g in gravity))

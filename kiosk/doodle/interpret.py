@@ -17,9 +17,10 @@ asked about the rest. A controller continues only over pieces no controller
 before it in the order recognises. A piece nobody recognises is left out (the animal
 holds its pose there); pieces too small to mean anything are ignored.
 
-Segments come in time order and do not overlap; each has direction +1.0 or
--1.0 (a segment that does not travel keeps the direction of the one before,
-the first such keeps the character's).
+A segment shorter than :data:`MIN_SEGMENT` (a leftover: a few samples after a
+loop) joins its neighbour. Segments come in time order and do not overlap;
+each has direction +1.0 or -1.0 (a segment that does not travel keeps the
+direction of the one before, the first such keeps the character's).
 
 Pure: no clock, no files.
 """
@@ -127,6 +128,7 @@ def parse(
                 unmatched_since = True
             index += 1
             reaches_end = reaches_end and pieces[index - 1].fragment
+    segments = _absorb_leftovers(segments)
     return Reading(
         tuple(_settle_directions(segments, context.facing)),
         tuple(unmatched),
@@ -153,6 +155,51 @@ def _append(segments: list[Segment], segment: Segment, merge: bool) -> None:
         path=np.concatenate([last.path, segment.path]),
         path_times=np.concatenate([last.path_times, segment.path_times]),
     )
+
+
+#: Seconds: a segment shorter than this is a leftover (a few samples after a loop, the
+#: tail of a stroke), not a motion of its own; it joins the segment before it (or after).
+MIN_SEGMENT = 0.2
+
+_MOVING = ("walk", "trot", "gallop")
+
+
+def _absorb_leftovers(segments: list[Segment]) -> list[Segment]:
+    """Segments with every leftover shorter than :data:`MIN_SEGMENT` joined to a neighbour.
+
+    The neighbour keeps its type and takes the leftover's time (and, for a
+    gait, its travel), so the sitting cat does not jump up for a 0.1 s
+    "walk" left after its loop.
+    """
+    if len(segments) < 2:
+        return segments
+    out = list(segments)
+    index = 0
+    while index < len(out) and len(out) > 1:
+        short = out[index]
+        if short.duration >= MIN_SEGMENT:
+            index += 1
+            continue
+        if index > 0:
+            before = out[index - 1]
+            out[index - 1] = replace(
+                before,
+                t_end=short.t_end,
+                x_end=short.x_end if before.type in _MOVING else before.x_end,
+                path=np.concatenate([before.path, short.path]),
+                path_times=np.concatenate([before.path_times, short.path_times]),
+            )
+        else:
+            after = out[1]
+            out[1] = replace(
+                after,
+                t_start=short.t_start,
+                x_start=short.x_start if after.type in _MOVING else after.x_start,
+                path=np.concatenate([short.path, after.path]),
+                path_times=np.concatenate([short.path_times, after.path_times]),
+            )
+        del out[index]
+    return out
 
 
 def _settle_directions(segments: list[Segment], facing: float) -> list[Segment]:

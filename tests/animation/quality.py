@@ -31,8 +31,10 @@ from functools import cache
 import numpy as np
 
 from kiosk.animation import animate
+from kiosk.animation.body import BodyPlan
 from kiosk.animation.model import Animation
 from kiosk.animation.skeleton import NODE_INDEX, NODE_NAMES, Skeleton
+from kiosk.bodyplans import body_for
 from kiosk.doodle.interpret import interpret
 from kiosk.doodle.model import Segment
 from kiosk.sketch.model import BONES, JOINT_INDEX, LEG_NAMES, Character
@@ -55,22 +57,22 @@ __all__ = [
 
 @dataclass(frozen=True)
 class Body:
-    """A generated drawing: preset, ``make_drawing`` options, typical standing height (m)."""
+    """A generated drawing: preset, ``make_drawing`` options, body plan (species or form)."""
 
     preset: str
     facing: str = "right"
     lean: float = 0.0
-    metres: float = 0.30
+    plan: str = "cat"
     seed: int = 7
 
 
 BODIES: dict[str, Body] = {
-    "kitten": Body("kitten", metres=0.16),
+    "kitten": Body("kitten", plan="kitten"),
     "cat": Body("cat"),
-    "dachshund": Body("dachshund", metres=0.26),
-    "horse": Body("horse", metres=1.60),
+    "dachshund": Body("dachshund", plan="dachshund"),
+    "horse": Body("horse", plan="horse"),
     "long_front": Body("long_front"),
-    "long_legged": Body("long_legged", metres=0.6),
+    "long_legged": Body("long_legged", plan="dog"),
     "cat_left": Body("cat", facing="left"),
     "cat_walking": Body("cat", lean=14.0),
 }
@@ -113,8 +115,14 @@ def body(name: str) -> Character:
     )
 
 
+def body_plan(name: str) -> BodyPlan:
+    """The species body plan body ``name`` is played with."""
+    return body_for(BODIES[name].plan)
+
+
 def metres_per_pixel(name: str) -> float:
-    return BODIES[name].metres / body(name).standing_height
+    """The scale of body ``name``: its plan's typical standing height over the drawn one."""
+    return body_plan(name).standing_height_m / body(name).standing_height
 
 
 def _builder(character: Character, heading: float = 0.0) -> DoodleBuilder:
@@ -172,7 +180,13 @@ def played(motion: str, name: str, fps: float = 60.0) -> tuple[Animation, tuple[
     """The animation of ``motion``'s doodle played by body ``name``, and its segments."""
     character = body(name)
     segments = doodle_segments(motion, character)
-    animation = animate(character, segments, fps=fps, metres_per_pixel=metres_per_pixel(name))
+    animation = animate(
+        character,
+        segments,
+        fps=fps,
+        metres_per_pixel=metres_per_pixel(name),
+        body=body_plan(name),
+    )
     return animation, tuple(segments)
 
 
@@ -273,10 +287,14 @@ def sit_measures(
     )
 
 
-def flight_gravity(animation: Animation, character: Character, mpp: float) -> list[float]:
-    """Gravity in m/s^2 implied by each flight (no foot down) of the root: a parabola fit."""
+def flight_gravity(
+    animation: Animation, segments: tuple[Segment, ...], mpp: float
+) -> list[float]:
+    """Gravity in m/s^2 implied by each jump's flight (no foot down) of the root: a parabola
+    fit."""
     contacts = np.array([[p.contacts[leg] for leg in LEG_NAMES] for p in animation.frames])
-    flying = ~contacts.any(axis=1)
+    jumping = np.array([segments[p.segment].type == "jump" for p in animation.frames])
+    flying = ~contacts.any(axis=1) & jumping
     times = np.array([p.t for p in animation.frames])
     root_y = np.array([p.joints[JOINT_INDEX["root"], 1] for p in animation.frames])
     out = []

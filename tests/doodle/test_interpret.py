@@ -395,3 +395,30 @@ def test_a_trot_after_a_stand_on_the_ground_starts_from_where_it_stood() -> None
     stand, trot = interpret(DoodleBuilder(jitter=1.0).stand(0.8).trot(steps=2).build().strokes, cat)
     assert trot.footholds == pytest.approx((300, 500, 700), abs=0.03 * TORSO)
     assert stand.type == "stand"
+
+
+def test_a_walk_that_comes_down_for_a_take_off_stays_a_walk() -> None:
+    # The last walk arc falls onto the ground, then the jump leaves from there: no one-bump
+    # trot between them (a trot arc starts and ends on the ground).
+    builder = DoodleBuilder(x=650.0, height=0.3 * 295.0, speed=600.0, jitter=1.0, seed=5)
+    builder.walk(steps=2).trot(steps=1).jump()
+    segments = interpret(builder.build().strokes, make_cat())
+    assert [s.type for s in segments] == ["walk", "jump"]
+    # ... but bumps that go on along the ground are a trot, the first one from the air too.
+    builder = DoodleBuilder(x=650.0, height=0.3 * 295.0, speed=600.0, jitter=1.0, seed=5)
+    builder.walk(steps=2).trot(steps=3)
+    segments = interpret(builder.build().strokes, make_cat())
+    assert [s.type for s in segments] == ["walk", "trot"]
+
+
+def test_a_leftover_after_a_loop_joins_the_sit() -> None:
+    builder = DoodleBuilder(x=650.0, height=0.3 * 295.0, speed=600.0, jitter=1.0, seed=6)
+    builder.walk(steps=2).sit()
+    # A few samples more, the pen moving on and up for 0.12 s: no 0.12 s walk that gets the
+    # cat up.
+    rise = np.array([builder.height, builder.height + 40.0])
+    builder._emit(np.array([builder.x, builder.x + 60.0]), rise, 0.12)
+    segments = interpret(builder.build().strokes, make_cat())
+    assert [s.type for s in segments] == ["walk", "sit"]
+    assert segments[-1].t_end == pytest.approx(builder.t, abs=0.01)
+    assert all(s.duration >= 0.2 for s in segments)

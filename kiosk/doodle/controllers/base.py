@@ -23,6 +23,7 @@ from kiosk.doodle.pieces import AnalysedDoodle, Piece
 __all__ = [
     "Controller",
     "arc_record",
+    "comes_down_for_takeoff",
     "is_ground_arc",
     "is_walk_arc",
     "resolved_stride",
@@ -114,6 +115,28 @@ def is_ground_arc(piece: Piece, context: DoodleContext) -> bool:
         and not piece.fragment
         and piece.landing == "ground"
         and stays_below_jump_line(piece, context)
+    )
+
+
+def comes_down_for_takeoff(doodle: AnalysedDoodle, index: int, context: DoodleContext) -> bool:
+    """An arc from the walk band down onto the ground right before a jump's take-off.
+
+    A trot or gallop arc starts and ends on the ground; this one starts in the
+    air, after a walk arc, and only comes down so that the jump can start from
+    the ground: it is the walk's last step, not a one-bump trot.
+    """
+    pieces = doodle.pieces
+    if not 0 < index < len(pieces) - 1:
+        return False
+    piece, before, after = pieces[index], pieces[index - 1], pieces[index + 1]
+    return (
+        is_ground_arc(piece, context)
+        and piece.start_height > context.ground_band
+        and piece.end_height <= context.ground_band
+        and is_walk_arc(before, context)
+        and after.kind == "arc"
+        and after.apex_height > context.jump_height
+        and after.start_height <= context.ground_band
     )
 
 
