@@ -287,9 +287,7 @@ def sit_measures(
     )
 
 
-def flight_gravity(
-    animation: Animation, segments: tuple[Segment, ...], mpp: float
-) -> list[float]:
+def flight_gravity(animation: Animation, segments: tuple[Segment, ...], mpp: float) -> list[float]:
     """Gravity in m/s^2 implied by each jump's flight (no foot down) of the root: a parabola
     fit."""
     contacts = np.array([[p.contacts[leg] for leg in LEG_NAMES] for p in animation.frames])

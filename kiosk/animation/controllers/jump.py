@@ -256,9 +256,11 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
     after = times >= t_land
     # Level again by the time the hind feet come down.
     level_at = t_land + 0.5 * (phases.absorbed - t_land) + 0.25 * (t_settled - phases.absorbed)
+    # (not before the forelegs have taken the landing: the front goes on down with them)
+    relax = t_land + 0.5 * (phases.absorbed - t_land)
     pitch = np.where(
         after,
-        landing_pitch * (1.0 - smoothstep((times - t_land) / max(level_at - t_land, 1e-6))),
+        landing_pitch * (1.0 - smoothstep((times - relax) / max(level_at - relax, 1e-6))),
         pitch,
     )
     plan.pitch[:] = pitch

@@ -1,0 +1,105 @@
+"""Motion quality rules (issue 11) on generated drawings of every body plan the issue names.
+
+Doodles drawn for each body and read by the real interpreter
+(:mod:`tests.animation.quality`); each test pins one rule. The figures for
+every body and motion are printed by ``benchmarks/animation_quality.py``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from kiosk.animation.skeleton import NODE_INDEX, Skeleton
+from kiosk.sketch.model import LEG_NAMES
+from tests.animation.quality import (
+    body,
+    flight_gravity,
+    metres_per_pixel,
+    played,
+    sit_measures,
+    smoothness,
+    turn_measures,
+)
+
+#: Kitten to horse, long front legs, facing left, walking pose.
+NAMED = ["kitten", "cat", "horse", "long_front", "cat_left", "cat_walking"]
+
+
+@pytest.mark.parametrize("name", NAMED)
+def test_every_sit_ends_seated_and_stays_seated(name: str) -> None:
+    animation, segments = played("sit", name)
+    sit = sit_measures(animation, body(name), segments)
+    assert sit.pelvis <= 0.35
+    assert sit.hocks <= 0.15
+    assert 30.0 <= sit.torso <= 70.0
+    assert sit.forefeet_planted
+    assert sit.seated_to_end  # the pen held still after the loop keeps it sitting
+
+
+@pytest.mark.parametrize("name", NAMED)
+def test_every_jump_flies_under_gravity_at_the_animals_scale(name: str) -> None:
+    animation, segments = played("jump", name)
+    gravity = flight_gravity(animation, segments, metres_per_pixel(name))
+    assert len(gravity) == 1
+    assert 5.0 <= gravity[0] <= 20.0
+
+
+@pytest.mark.parametrize("name", ["kitten", "cat", "horse"])
+def test_jump_forelegs_reach_over_six_frames_and_the_landing_gives(name: str) -> None:
+    animation, _ = played("jump", name)
+    contacts = np.array([[p.contacts[leg] for leg in LEG_NAMES] for p in animation.frames])
+    flying = np.flatnonzero(~contacts.any(axis=1))
+    landing = int(flying[-1]) + 1
+    # The forefoot goes from its tuck to the landing reach over at least 6 frames.
+    joints = np.array([p.joints for p in animation.frames])
+    reach = np.hypot(
+        *(joints[:, NODE_INDEX["fore_near_toe"]] - joints[:, NODE_INDEX["fore_near_shoulder"]]).T
+    )
+    tucked = int(flying[0]) + int(np.argmin(reach[flying]))
+    assert landing - tucked >= 6
+    # The body does not stop dead on the forefeet: it goes on down for 3 to 6 frames.
+    centre_y = (joints[:, NODE_INDEX["root"], 1] + joints[:, NODE_INDEX["spine_3"], 1]) / 2.0
+    falling = np.diff(centre_y[landing - 1 : landing + 20]) > 0.0
+    assert 3 <= int(np.argmin(falling)) <= 6
+
+
+@pytest.mark.parametrize("name", NAMED)
+def test_the_tail_counterbalances_a_jump_away_from_its_limits(name: str) -> None:
+    animation, _ = played("jump", name)
+    skeleton = Skeleton.from_character(body(name))
+    angles = np.array([p.angles for p in animation.frames])
+    for node in ("tail_1", "tail_2", "tail_3", "tail_4", "tail_end"):
+        i = NODE_INDEX[node]
+        margin = np.minimum(angles[:, i] - skeleton.lower[i], skeleton.upper[i] - angles[:, i])
+        assert margin.min() > np.radians(3.0), node
+
+
+@pytest.mark.parametrize("name", NAMED)
+def test_a_walk_out_and_back_turns_round_without_popping(name: str) -> None:
+    animation, segments = played("turn", name)
+    assert [s.type for s in segments] == ["walk", "walk"]
+    seconds, yaw_step = turn_measures(animation)
+    assert seconds >= 0.25
+    assert yaw_step < 30.0
+    _, step = smoothness(animation, body(name))
+    assert step <= 0.35
+    # It ends facing the way it walks.
+    last = animation.frames[-1]
+    assert last.direction == -body(name).direction
+
+
+@pytest.mark.parametrize("name", NAMED)
+@pytest.mark.parametrize("motion", ["sit", "jump", "sequence"])
+def test_no_joint_jumps_between_frames(motion: str, name: str) -> None:
+    animation, _ = played(motion, name)
+    _, step = smoothness(animation, body(name))
+    assert step <= 0.35
+
+
+@pytest.mark.parametrize("name", ["cat", "horse", "cat_left"])
+@pytest.mark.parametrize("motion", ["sit", "jump"])
+def test_no_bone_turns_more_than_30_degrees_a_frame(motion: str, name: str) -> None:
+    animation, _ = played(motion, name)
+    turn, _ = smoothness(animation, body(name))
+    assert turn <= 30.0
