@@ -30,7 +30,6 @@ most one.
 from __future__ import annotations
 
 import logging
-import math
 import re
 import select
 import time
@@ -52,6 +51,7 @@ from drivers.evdev_decode import (
     absinfo_of,
     ranges_from_absinfo,
 )
+from drivers.limits import check_device_value, check_ranges, check_timestamp, read_regular_bytes
 from drivers.raw import AxisRanges, Recording
 
 __all__ = [
@@ -161,7 +161,7 @@ def parse_evemu(text: str, source: str = "<evemu>") -> EvemuFile:
                     comment_code = int(match.group(1)) if comment_type == EV_ABS else None
                     comment_fields = {}
                 elif (match := _COMMENT_FIELD.match(line)) and comment_code is not None:
-                    comment_fields[match.group(1)] = int(match.group(2))
+                    comment_fields[match.group(1)] = check_device_value(int(match.group(2)))
                 continue
             finish_comment_axis()
             comment_code = None
@@ -172,15 +172,17 @@ def parse_evemu(text: str, source: str = "<evemu>") -> EvemuFile:
             rest = rest.split("#", 1)[0].strip()
             if kind == "E":
                 stamp, type_, code, value = rest.split()
-                seconds = float(stamp)
-                if not math.isfinite(seconds):
-                    raise ValueError("the time is not a number")
-                result.events.append((seconds, _number(type_), _number(code), int(value)))
+                seconds = check_timestamp(float(stamp))
+                result.events.append(
+                    (seconds, _number(type_), _number(code), check_device_value(int(value)))
+                )
             elif kind == "A":
                 fields = rest.split()
                 if len(fields) < 5:
                     raise ValueError("an A: line needs code min max fuzz flat [resolution]")
-                values = [int(value) for value in fields[1:6]]
+                values = [check_device_value(int(value)) for value in fields[1:6]]
+                if values[0] > values[1]:
+                    raise ValueError(f"the axis minimum {values[0]} is above its maximum")
                 result.absinfo[_number(fields[0])] = AbsInfo(
                     minimum=values[0],
                     maximum=values[1],
@@ -214,14 +216,18 @@ def read_evemu(path: str | Path) -> EvemuFile:
     """Read an evemu file, taking a missing description from a sibling ``.desc`` file."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8", errors="replace")
+        text = read_regular_bytes(path).decode("utf-8", errors="replace")
     except OSError as error:
         raise EvemuError(f"{path}: cannot read: {error.strerror or error}") from None
     parsed = parse_evemu(text, str(path))
     if not parsed.described or not parsed.device_name():
         sibling = path.with_suffix(".desc")
         if sibling != path and sibling.is_file():
-            description = parse_evemu(sibling.read_text(encoding="utf-8", errors="replace"))
+            try:
+                described = read_regular_bytes(sibling).decode("utf-8", errors="replace")
+            except OSError as error:
+                raise EvemuError(f"{sibling}: cannot read: {error.strerror or error}") from None
+            description = parse_evemu(described, str(sibling))
             parsed.name = parsed.name or description.name
             parsed.comment_name = parsed.comment_name or description.comment_name
             if not parsed.described:
@@ -275,7 +281,10 @@ def recording_from_evemu(parsed: EvemuFile, source: str = "<evemu>") -> Recordin
     vendor, product = parsed.vendor_id, parsed.product_id
     if not (vendor or product) and parsed.comment_ids is not None:
         vendor, product = parsed.comment_ids[1], parsed.comment_ids[2]
-    ranges: AxisRanges = ranges_from_absinfo(absinfo)
+    try:
+        ranges: AxisRanges = check_ranges(ranges_from_absinfo(absinfo))
+    except ValueError as error:
+        raise EvemuError(f"{source}: {error}") from None
     return Recording(
         name=parsed.device_name() or Path(source).stem,
         vendor_id=vendor,

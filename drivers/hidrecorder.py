@@ -34,6 +34,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TextIO
 
+from drivers.limits import check_ranges, check_timestamp, read_regular_bytes
 from drivers.raw import RawPenFrame, Recording
 
 if TYPE_CHECKING:
@@ -92,7 +93,8 @@ def parse_hid_recording(lines: Iterable[str]) -> list[HidRecordedInterface]:
         try:
             if tag == "E":
                 words = rest.split()
-                current.reports.append((float(words[0]), _hex_bytes(words[2:], words[1])))
+                stamp = check_timestamp(float(words[0]))
+                current.reports.append((stamp, _hex_bytes(words[2:], words[1])))
             elif tag == "D":
                 index = int(rest)
                 current = interfaces.setdefault(index, HidRecordedInterface(index))
@@ -162,10 +164,10 @@ def read_hid_recording(path: str | Path) -> Recording:
     """
     path = Path(path)
     try:
-        with path.open(encoding="utf-8", errors="replace") as handle:
-            interfaces = parse_hid_recording(handle)
+        text = read_regular_bytes(path).decode("utf-8", errors="replace")
     except OSError as error:
         raise HidRecordingError(f"{path}: cannot read: {error.strerror or error}") from error
+    interfaces = parse_hid_recording(text.splitlines())
     if not interfaces:
         raise HidRecordingError(f"{path}: not a hid-recorder file (no R:, N: or E: lines)")
     best: Recording | None = None
@@ -175,6 +177,10 @@ def read_hid_recording(path: str | Path) -> Recording:
             best = recording
     if best is None:
         raise HidRecordingError(f"{path}: no interface of this recording reports a pen")
+    try:
+        check_ranges(best.ranges)
+    except ValueError as error:
+        raise HidRecordingError(f"{path}: {error}") from None
     return best
 
 

@@ -5,8 +5,10 @@ which adds its parser and sets ``handler`` to a function ``(args) -> int``.
 This module only dispatches and turns errors into the contract's exit codes:
 2 for unusable input (one line on stderr), 3 for a drawing that cannot be
 interpreted (one sentence; with ``--json`` also ``{"error", "code"}`` on
-stdout). No traceback ever reaches the shell: anything unexpected is one line
-and exit code 1.
+stdout). Running out of memory or stack on a hostile input is exit 2 too (the
+readers bound what a file may ask for; this is the net under them). No
+traceback ever reaches the shell: anything unexpected is one line and exit
+code 1.
 """
 
 from __future__ import annotations
@@ -84,6 +86,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 3
     except UnusableInput as error:
         print(f"motion-doodles {args.command}: {error.message}", file=sys.stderr)
+        return 2
+    except MemoryError:
+        # Readers bound what a file can ask for; this is the net under anything they miss.
+        print(f"motion-doodles {args.command}: the input is too large to handle", file=sys.stderr)
+        return 2
+    except RecursionError:
+        print(f"motion-doodles {args.command}: the input is nested too deeply", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         return 130

@@ -6,6 +6,8 @@ motions, characters or settings.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from scipy.spatial import cKDTree
 
@@ -64,7 +66,8 @@ def resample_by_distance(points: np.ndarray, spacing: float) -> np.ndarray:
     """``(K,) int`` indices of ``(N, 2) float`` points about ``spacing`` pixels apart along it.
 
     The first and last indices are always kept; a pen resting in one place
-    collapses to one index.
+    collapses to one index. Memory is bounded by the number of points, not by
+    the path's length.
     """
     points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     if len(points) == 0:
@@ -74,8 +77,20 @@ def resample_by_distance(points: np.ndarray, spacing: float) -> np.ndarray:
         return np.arange(len(points), dtype=np.int64)
     if along[-1] <= 0:
         return np.unique(np.array([0, len(points) - 1], dtype=np.int64))
-    marks = np.arange(0.0, along[-1], spacing)
-    chosen = np.unique(np.searchsorted(along, marks, side="left"))
+    if not math.isfinite(along[-1]):
+        return np.arange(len(points), dtype=np.int64)
+    marks_count = math.ceil(along[-1] / spacing)
+    if marks_count <= 4 * len(points) + 16:
+        marks = np.arange(0.0, along[-1], spacing)
+        chosen = np.unique(np.searchsorted(along, marks, side="left"))
+    else:
+        # Far more marks than points (a far coordinate): the same choice without the
+        # marks, so memory is bounded by the points, never by the distance. Point i is
+        # chosen when a mark k * spacing (k < marks_count) lies in (along[i-1], along[i]].
+        scaled = along / spacing
+        first_mark = np.floor(scaled[:-1]) + 1.0
+        hit = (first_mark <= scaled[1:]) & (first_mark <= marks_count - 1)
+        chosen = np.concatenate(([0], np.flatnonzero(hit) + 1))
     chosen = chosen[chosen < len(points)]
     if chosen[-1] != len(points) - 1:
         chosen = np.append(chosen, len(points) - 1)

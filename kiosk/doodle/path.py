@@ -1,7 +1,8 @@
 """The doodle's strokes as one even, smoothed pen path in time, and its 8-way movements.
 
 :func:`prepare_path` checks the strokes (empty, NaN, a single tap, off the
-drawing surface: :class:`~kiosk.errors.UnusableInput`), joins them into one
+drawing surface, a point absurdly far away, a pause or a length no doodle
+has: :class:`~kiosk.errors.UnusableInput`), joins them into one
 path, resamples it evenly in time and smooths the pen's jitter away. Between
 two strokes the path runs straight from the pen-up to the next pen-down point
 in the time the pen was lifted, so a short lift is part of the neighbouring
@@ -25,7 +26,29 @@ from kiosk.doodle.geometry import DIRECTION_NAMES, direction_codes, resample_by_
 from kiosk.errors import UnusableInput
 from kiosk.strokes import Stroke
 
-__all__ = ["Movement", "PenPath", "movements", "prepare_path"]
+__all__ = [
+    "MAX_COORDINATE",
+    "MAX_DURATION",
+    "MAX_GAP",
+    "MAX_LIFT",
+    "MAX_PATH_SAMPLES",
+    "Movement",
+    "PenPath",
+    "movements",
+    "prepare_path",
+]
+
+#: The longest doodle read, in seconds of pen time (a visit's doodle takes seconds).
+MAX_DURATION = 300.0
+#: The longest pause between two samples of one stroke, in seconds: a pen held down
+#: longer is a broken clock, not a stand.
+MAX_GAP = 60.0
+#: A pen lifted longer than this between two strokes counts as lifted this long, seconds.
+MAX_LIFT = 10.0
+#: The farthest a doodle point may be from the origin, in pixels (far off any screen).
+MAX_COORDINATE = 1e6
+#: The most samples the even path holds, whatever the duration and the sample rate.
+MAX_PATH_SAMPLES = 100_000
 
 
 @dataclass(frozen=True, eq=False)
@@ -69,6 +92,11 @@ def _checked_strokes(doodle: Sequence[Stroke]) -> list[Stroke]:
     for number, stroke in enumerate(strokes, start=1):
         if not (np.all(np.isfinite(stroke.points)) and np.all(np.isfinite(stroke.times))):
             raise UnusableInput(f"the motion doodle has NaN or infinite values in stroke {number}")
+        if float(np.abs(stroke.points).max()) > MAX_COORDINATE:
+            raise UnusableInput(
+                f"the motion doodle has a point more than {MAX_COORDINATE:g} pixels away "
+                f"in stroke {number}"
+            )
     return strokes
 
 
@@ -77,7 +105,8 @@ def _joined(strokes: list[Stroke]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
     Strokes are taken in the given order; a stroke that starts before the
     previous one ended (clocks of different files, no T channel) is moved
-    later so that time only runs forward.
+    later so that time only runs forward, and one that starts more than
+    :data:`MAX_LIFT` seconds after it earlier, to that lift.
     """
     points, times, spans = [], [], []
     clock_end = -np.inf
@@ -85,6 +114,8 @@ def _joined(strokes: list[Stroke]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         t = np.maximum.accumulate(np.asarray(stroke.times, dtype=np.float64))
         if t[0] <= clock_end:
             t = t + (clock_end - t[0]) + 1e-3
+        elif np.isfinite(clock_end) and t[0] - clock_end > MAX_LIFT:
+            t = t - (t[0] - clock_end - MAX_LIFT)  # a long lift is a stand, not hours of one
         # Equal timestamps (duplicated reports) would make interpolation ambiguous.
         t = t + np.arange(len(t)) * 1e-9
         spans.append((t[0], t[-1]))
@@ -130,7 +161,18 @@ def prepare_path(
         )
     if duration < 1e-3:
         raise UnusableInput("the motion doodle has no timing: all its samples have the same time")
-    count = max(2, round(duration * settings.sample_rate) + 1)
+    gap = float(np.max(np.diff(raw_times), initial=0.0))
+    if gap > MAX_GAP:
+        raise UnusableInput(
+            f"the motion doodle pauses for {gap:.3g} s; a pause longer than {MAX_GAP:g} s "
+            "is a broken clock"
+        )
+    if duration > MAX_DURATION:
+        raise UnusableInput(
+            f"the motion doodle lasts {duration:.3g} s; at most {MAX_DURATION:g} s is read"
+        )
+    # Bounded by count, not by time: a faster rate or a longer doodle gets coarser, not bigger.
+    count = min(MAX_PATH_SAMPLES, max(2, round(duration * settings.sample_rate) + 1))
     times = np.linspace(0.0, duration, count)
     x = np.interp(times, raw_times, raw_points[:, 0])
     y = np.interp(times, raw_times, raw_points[:, 1])

@@ -16,9 +16,12 @@ This module must not import pygame.
 from __future__ import annotations
 
 import importlib
+import os
+import stat
 from dataclasses import replace
 from pathlib import Path
 
+from drivers.limits import MAX_FILE_BYTES, check_ranges
 from drivers.mapping import SurfaceMapping
 from drivers.raw import AxisRanges, Recording
 from drivers.sample import PenSample
@@ -50,15 +53,27 @@ DRAWING_SUFFIXES = (".inkml", ".jsonl", *DEVICE_SUFFIXES)
 
 
 def _check_readable(path: Path) -> None:
-    if not path.exists():
-        raise UnusableInput(f"{path}: no such file")
-    if path.is_dir():
-        raise UnusableInput(f"{path}: is a folder, not a drawing")
+    """``UnusableInput`` unless ``path`` is a readable regular file of a drawing's size.
+
+    Never blocks: a FIFO or a device (a link to ``/dev/zero``) is refused by
+    its kind before anything is read from it.
+    """
     try:
-        with path.open("rb") as handle:
-            handle.read(1)
+        info = path.stat()
+    except FileNotFoundError:
+        raise UnusableInput(f"{path}: no such file") from None
     except OSError as error:
         raise UnusableInput(f"{path}: cannot read it ({error.strerror or error})") from None
+    if stat.S_ISDIR(info.st_mode):
+        raise UnusableInput(f"{path}: is a folder, not a drawing")
+    if not stat.S_ISREG(info.st_mode):
+        raise UnusableInput(f"{path}: not a regular file (a device, pipe or socket)")
+    if info.st_size > MAX_FILE_BYTES:
+        raise UnusableInput(
+            f"{path}: larger than the {MAX_FILE_BYTES // 2**20} MiB a drawing file may have"
+        )
+    if not os.access(path, os.R_OK):
+        raise UnusableInput(f"{path}: cannot read it (permission denied)")
 
 
 def read_device_recording(path: str | Path) -> Recording:
@@ -114,8 +129,9 @@ def session_strokes(session: Session, phase: str | None = None) -> list[Stroke]:
             declared.get("width_mm"),
             declared.get("height_mm"),
         )
+        check_ranges(ranges)
         mapping = SurfaceMapping(ranges, SURFACE, keep_aspect=True)
-    except (KeyError, TypeError, ValueError):
+    except (KeyError, TypeError, ValueError, OverflowError):
         raise UnusableInput(
             f"{session.name}: a device-unit session needs valid ranges in its header"
         ) from None

@@ -67,6 +67,7 @@ from typing import IO, Literal, cast
 
 import numpy as np
 
+from drivers.limits import FileRefused, read_regular_bytes
 from drivers.raw import RawPenFrame, Recording
 from kiosk.errors import UnusableInput
 from kiosk.strokes import Stroke
@@ -211,7 +212,10 @@ def _decode_tokens(text: str, channel_count: int, regular_count: int | None) -> 
         elif kind == "hex":
             compact = "".join(token.split())
             negative = compact.startswith("-")
-            value = float(int(compact.lstrip("-#"), 16)) * (-1.0 if negative else 1.0)
+            digits = compact.lstrip("-#")
+            if len(digits) > 16:  # more than 64 bits: no channel holds such a value
+                raise _TraceSyntaxError(f"the hex value #{digits[:12]}... is out of range")
+            value = float(int(digits, 16)) * (-1.0 if negative else 1.0)
         else:
             value = float("".join(token.split()))
         mode = modes[channel]
@@ -478,7 +482,9 @@ def _load(source: str | Path | bytes) -> tuple[bytes, str]:
         return source.encode("utf-8"), "<InkML text>"
     path = Path(source)
     try:
-        return path.read_bytes(), str(path)
+        return read_regular_bytes(path), str(path)
+    except FileRefused as error:
+        raise UnusableInput(str(error)) from None
     except FileNotFoundError:
         raise UnusableInput(f"{path}: no such file") from None
     except IsADirectoryError:
@@ -786,6 +792,12 @@ def _write_document(
             out.detach()
 
 
+#: The largest coordinate (pixels) and time span (seconds) :func:`write_inkml` writes:
+#: values are written as integers of hundredths and microseconds, exact below 2**53.
+MAX_WRITTEN_COORDINATE = 1e12
+MAX_WRITTEN_SECONDS = 1e9
+
+
 def write_inkml(
     strokes: Sequence[Stroke],
     destination: str | Path | IO[str] | IO[bytes],
@@ -799,7 +811,9 @@ def write_inkml(
     X and Y keep ``decimals`` decimals, T is milliseconds from
     ``time_origin`` (default: the first point) to the microsecond, F four
     decimals. ``encoding="difference"`` writes first differences after each
-    trace's first point (smaller files; read back the same).
+    trace's first point (smaller files; read back the same). A coordinate or
+    time it could not write exactly (:data:`MAX_WRITTEN_COORDINATE`,
+    :data:`MAX_WRITTEN_SECONDS`) is ``UnusableInput``, never a wrapped number.
     """
     if not strokes:
         raise UnusableInput("no strokes to write")
@@ -808,6 +822,14 @@ def write_inkml(
     for stroke in strokes:
         if not (np.isfinite(stroke.points).all() and np.isfinite(stroke.times).all()):
             raise UnusableInput("a stroke has a non-finite coordinate or time")
+        if np.abs(stroke.points).max() > MAX_WRITTEN_COORDINATE:
+            raise UnusableInput(
+                f"a coordinate beyond ±{MAX_WRITTEN_COORDINATE:g} px cannot be written to InkML"
+            )
+        if np.abs(stroke.times - origin).max() > MAX_WRITTEN_SECONDS:
+            raise UnusableInput(
+                f"a time more than {MAX_WRITTEN_SECONDS:g} s from the first cannot be written"
+            )
         columns = [
             (np.rint(stroke.points[:, 0] * 10**decimals).astype(np.int64), decimals),
             (np.rint(stroke.points[:, 1] * 10**decimals).astype(np.int64), decimals),

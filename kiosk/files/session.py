@@ -50,6 +50,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Any
 
+from drivers.limits import FileRefused, read_regular_bytes
 from drivers.sample import PenSample
 from kiosk.errors import UnusableInput
 from kiosk.strokes import Stroke, StrokeSegmenter
@@ -68,6 +69,8 @@ __all__ = [
 
 FORMAT_NAME = "motion-doodles-session"
 FORMAT_VERSION = 1
+#: The largest surface side a session may declare, in pixels (a 16K screen is 15,360).
+MAX_SURFACE = 32768
 
 
 def sample_line(sample: PenSample) -> str | None:
@@ -215,8 +218,10 @@ class Session:
         surface = self.header.get("surface")
         try:
             if isinstance(surface, dict):
-                return int(surface["width"]), int(surface["height"])
-        except (KeyError, TypeError, ValueError):
+                width, height = int(surface["width"]), int(surface["height"])
+                if 0 < width <= MAX_SURFACE and 0 < height <= MAX_SURFACE:
+                    return width, height
+        except (KeyError, TypeError, ValueError, OverflowError):
             pass
         raise UnusableInput(f"{self.name}: the session header has no valid surface")
 
@@ -289,7 +294,9 @@ def read_session(path: str | Path) -> Session:
     """Read a session file; a cut-off last line is skipped, any other fault is ``UnusableInput``."""
     path = Path(path)
     try:
-        data = path.read_bytes()
+        data = read_regular_bytes(path)
+    except FileRefused as error:
+        raise UnusableInput(str(error)) from None
     except FileNotFoundError:
         raise UnusableInput(f"{path}: no such file") from None
     except IsADirectoryError:
@@ -306,7 +313,7 @@ def read_session(path: str | Path) -> Session:
         raise UnusableInput(f"{path}: empty, not a session recording")
     try:
         header = json.loads(lines[0], parse_constant=_reject_constant)
-    except (ValueError, UnicodeDecodeError):
+    except (ValueError, UnicodeDecodeError, RecursionError):
         header = None
     if not isinstance(header, dict) or header.get("format") != FORMAT_NAME:
         raise UnusableInput(f"{path}: not a motion-doodles session (no header on line 1)")
@@ -329,7 +336,7 @@ def read_session(path: str | Path) -> Session:
         items = json.loads(
             b"[" + b",".join(raw for _, raw in numbered) + b"]", parse_constant=_reject_constant
         )
-    except (ValueError, UnicodeDecodeError):
+    except (ValueError, UnicodeDecodeError, RecursionError):
         items = None
     last = len(lines)
     for index, (number, raw) in enumerate(numbered):
@@ -348,7 +355,9 @@ def read_session(path: str | Path) -> Session:
                 if not math.isfinite(t):
                     raise ValueError("non-finite time")
                 phases.append((t, str(item["phase"])))
-        except (ValueError, TypeError, KeyError, UnicodeDecodeError) as error:
+        except RecursionError:
+            raise UnusableInput(f"{path}: line {number}: nested too deeply") from None
+        except (ValueError, TypeError, KeyError, UnicodeDecodeError, OverflowError) as error:
             if items is None and number == last and not complete_end:
                 truncated = True  # cut off by a crash: everything before it stands
                 break
