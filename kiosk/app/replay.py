@@ -29,7 +29,9 @@ This module plays input; it draws nothing itself.
 
 from __future__ import annotations
 
+import itertools
 import logging
+import math
 import threading
 import time
 from collections.abc import Callable, Sequence
@@ -50,6 +52,7 @@ __all__ = [
     "ReplayFeed",
     "load_parts",
     "load_samples",
+    "paced",
     "samples_from_strokes",
 ]
 
@@ -59,6 +62,10 @@ log = logging.getLogger(__name__)
 _STROKE_GAP = 0.3
 #: Seconds of hover lead-in before the first stroke, so a replay starts calmly.
 _LEAD_IN = 0.2
+#: The longest pause replayed, in seconds (a longer one in the file is shortened to it).
+MAX_GAP = 10.0
+#: A first time beyond this many seconds is taken as 0 (the clock is broken, not late).
+MAX_TIME = 1e10
 
 
 def samples_from_strokes(strokes: Sequence[Stroke], *, source: str = "replay") -> list[PenSample]:
@@ -110,7 +117,7 @@ def samples_from_strokes(strokes: Sequence[Stroke], *, source: str = "replay") -
         samples.append(
             PenSample(time=previous_end, x=last_x, y=last_y, tip_down=False, source=source)
         )
-    return samples
+    return paced(samples)
 
 
 def load_samples(path: Path, *, source: str | None = None) -> list[PenSample]:
@@ -182,8 +189,33 @@ def _session_parts(path: Path, source: str) -> list[list[PenSample]] | None:
 
 
 def _from_zero(samples: Sequence[PenSample], source: str) -> list[PenSample]:
+    samples = paced(samples)
     origin = samples[0].time - _LEAD_IN
     return [replace(sample, time=sample.time - origin, source=source) for sample in samples]
+
+
+def paced(samples: Sequence[PenSample], max_gap: float = MAX_GAP) -> list[PenSample]:
+    """``samples`` with times that never run backwards and never pause longer than ``max_gap``.
+
+    A recorded clock can step back (out-of-order timestamps) or jump (a gap
+    of hours, a time of 1e300): played as recorded the first would hold
+    samples back and the second would never end. A step back becomes no
+    step, a jump ``max_gap`` seconds; samples with a non-finite time are
+    dropped. Samples already in order with no long pause are returned as they are.
+    """
+    finite = [sample for sample in samples if math.isfinite(sample.time)]
+    steps = [b.time - a.time for a, b in itertools.pairwise(finite)]
+    if len(finite) == len(samples) and all(0.0 <= step <= max_gap for step in steps):
+        return list(samples)
+    if not finite:
+        return []
+    paced_samples = [finite[0]]
+    clock = finite[0].time if abs(finite[0].time) <= MAX_TIME else 0.0
+    paced_samples[0] = replace(finite[0], time=clock)
+    for sample, step in zip(finite[1:], steps, strict=True):
+        clock += min(max(step, 0.0), max_gap)
+        paced_samples.append(replace(sample, time=clock))
+    return paced_samples
 
 
 class ReplayFeed:

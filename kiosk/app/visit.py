@@ -37,7 +37,7 @@ from typing import Any
 import numpy as np
 import pygame
 
-from drivers.sample import PenSample
+from drivers.sample import PenSample, bounded_sample
 from kiosk.animation.model import Animation, Pose
 from kiosk.app.pipeline import Pipeline, Progress, SessionRecorder, StrokeFeeder
 from kiosk.app.screens.layout import Layout
@@ -62,6 +62,11 @@ from kiosk.strokes import Stroke
 __all__ = ["KioskApp", "Phase"]
 
 log = logging.getLogger(__name__)
+
+#: The most strokes kept per visit for the animal, and for the doodle (twelve links and
+#: plenty of ears, whiskers and stripes); a stroke past it is not kept.
+MAX_VISIT_STROKES = 40
+TOO_MANY_STROKES = "That is plenty of strokes: undo a few, or start over."
 
 #: Seconds the pen may be up before a stroke the segmenter still holds is taken as done.
 STROKE_SETTLE = 0.15
@@ -338,7 +343,10 @@ class KioskApp:
         return self.quit_requested
 
     def handle_sample(self, sample: PenSample) -> None:
-        self._guard("pen input", self._handle_sample, sample)
+        # The boundary: no coordinate past the surface's margin reaches drawing code.
+        bounded = bounded_sample(sample, self.size)
+        if bounded is not None:
+            self._guard("pen input", self._handle_sample, bounded)
 
     def handle_event(self, event: pygame.event.Event) -> None:
         kind = (
@@ -547,6 +555,15 @@ class KioskApp:
 
     def _on_stroke(self, stroke: Stroke) -> None:
         self.live = []
+        kept = self.strokes if self.phase in (Phase.DRAW, Phase.DECORATE) else self.doodle
+        if self.phase in (Phase.DRAW, Phase.DECORATE, Phase.MOTION) and (
+            len(kept) >= MAX_VISIT_STROKES
+        ):
+            # Reading grows with the strokes: past the cap a stroke is not kept, and the
+            # visitor is told why rather than the kiosk slowing down.
+            self.hint = self.texts.reason("too_many_parts", TOO_MANY_STROKES)
+            self.ink_version += 1
+            return
         if self.phase in (Phase.DRAW, Phase.DECORATE):
             self.strokes.append(stroke)
             self.ink_version += 1

@@ -1,10 +1,11 @@
 """The session recording: every pen sample of a visit as JSON Lines, written while drawing.
 
 A session file lets a visit be replayed through the same loop, converted to
-InkML, or read as a drawing. It is written append-only and flushed at every
-pen-up, every phase change and every second of a long stroke, so a crash
-loses at most the samples since then; the reader accepts a file whose last
-line was cut off.
+InkML, or read as a drawing. It is written append-only and flushed and synced
+(``os.fsync``) at every pen-up, every phase change and every second of a long
+stroke, so a crash or a power cut loses at most the samples since then; the
+reader accepts a file whose last line was cut off. Readers take regular files
+of at most :data:`drivers.limits.MAX_FILE_BYTES` only.
 
 Format (UTF-8, one JSON object per line, ``\\n`` line ends)::
 
@@ -110,11 +111,12 @@ class SessionWriter:
     """Appends a visit's samples and phase marks to a session file as they happen.
 
     ``device`` describes the pen device (a dict, or just its name).
-    Every line is written when its sample arrives; the file is flushed (and
-    with ``fsync=True`` also synced to the disk) at every pen-up (a sample
-    with the tip up after one with it down), at every phase change, on
-    :meth:`close`, and during a long stroke every ``flush_interval`` seconds
-    of sample time. Use as a context manager or call :meth:`close`.
+    Every line is written when its sample arrives; the file is flushed and
+    synced to the disk (``os.fsync``; ``fsync=False`` only flushes) at every
+    pen-up (a sample with the tip up after one with it down), at every phase
+    change, on :meth:`close`, and during a long stroke every
+    ``flush_interval`` seconds of sample time, so a power cut loses at most
+    the stroke in progress. Use as a context manager or call :meth:`close`.
     """
 
     def __init__(
@@ -123,7 +125,7 @@ class SessionWriter:
         device: dict[str, Any] | str,
         surface: tuple[int, int],
         *,
-        fsync: bool = False,
+        fsync: bool = True,
         header: dict[str, Any] | None = None,
         flush_interval: float = 1.0,
     ) -> None:

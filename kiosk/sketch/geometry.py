@@ -40,6 +40,9 @@ __all__ = [
 #: Points each stroke is resampled to, evenly along its path.
 SAMPLES_PER_LINK = 32
 
+#: Bytes of temporaries :func:`contact_table` works in at once (it works in row blocks).
+_BLOCK_BYTES = 64 * 1024 * 1024
+
 #: A stroke whose path is at least this many times its box length covers an area.
 _AREA_PATH_RATIO = 1.8
 
@@ -291,13 +294,30 @@ def contact_table(links: Sequence[LinkGeometry]) -> Contacts:
     samples = np.stack([link.samples for link in links])  # (L, M, 2)
     per_link = samples.shape[1]
     flat = samples.reshape(-1, 2)
-    squared = cdist(flat, flat, "sqeuclidean").reshape(count, per_link, count, per_link)
-    nearest = np.sqrt(squared.min(axis=3))
-    distance = nearest.copy()  # (L, M, L): sample (a, i) to link b
     centres = np.stack([link.centre for link in links])
     frames = np.stack([np.stack([link.axis, link.normal]) for link in links])  # (L, 2, 2)
     halves = np.array([[link.half_length, link.half_width] for link in links])
-    box = _ellipse_distance(_local(flat, centres, frames), halves).reshape(count, per_link, count)
+    ends = np.stack([link.ends for link in links])  # (L, 2, 2)
+    # Row blocks of links: the sample-to-sample distances of a block are the largest
+    # temporary, so memory stays near _BLOCK_BYTES whatever the number of strokes
+    # (all of them at once is (L * M)^2 floats: 5 GB for 800 strokes).
+    distance = np.empty((count, per_link, count))  # (L, M, L): sample (a, i) to link b
+    box = np.empty((count, per_link, count))
+    end_points = np.empty((count, 2, count))
+    rows_per_block = max(1, _BLOCK_BYTES // (8 * per_link * count * per_link * 4))
+    for start in range(0, count, rows_per_block):
+        block = slice(start, min(count, start + rows_per_block))
+        rows = samples[block].reshape(-1, 2)
+        size = len(rows) // per_link
+        squared = cdist(rows, flat, "sqeuclidean").reshape(size, per_link, count, per_link)
+        distance[block] = np.sqrt(squared.min(axis=3))
+        del squared
+        box[block] = _ellipse_distance(_local(rows, centres, frames), halves).reshape(
+            size, per_link, count
+        )
+        end_points[block] = (
+            cdist(ends[block].reshape(-1, 2), flat).reshape(size, 2, count, per_link).min(axis=3)
+        )
     area = np.array([link.area_like for link in links])
     distance[:, :, area] = np.minimum(distance[:, :, area], box[:, :, area])
     inside = (box <= 1e-9).mean(axis=1)
@@ -316,9 +336,9 @@ def contact_table(links: Sequence[LinkGeometry]) -> Contacts:
     position = along / np.maximum(halves[:, :1], 1e-9)
     # Which end of each link is nearer the other link: robust to links that overlap,
     # where the meeting point sits somewhere in the overlap.
-    ends = np.stack([link.ends for link in links]).reshape(-1, 2)  # (2L, 2)
-    end_points = cdist(ends, flat).reshape(count, 2, count, per_link).min(axis=3)
-    end_area = _ellipse_distance(_local(ends, centres, frames), halves).reshape(count, 2, count)
+    end_area = _ellipse_distance(_local(ends.reshape(-1, 2), centres, frames), halves).reshape(
+        count, 2, count
+    )
     end_distance = np.where(area[None, None, :], np.minimum(end_points, end_area), end_points)
     first, second = end_distance[:, 0, :], end_distance[:, 1, :]
     end_side = (first - second) / np.maximum(first + second, 1e-9)

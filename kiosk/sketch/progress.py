@@ -30,7 +30,13 @@ from kiosk.errors import NotInterpretable, UnusableInput
 from kiosk.sketch.geometry import contact_table, link_geometries
 from kiosk.sketch.labels import ANNOTATION, LINK_COUNT, partial_labels
 from kiosk.sketch.model import PART_NAMES, Character, RecognitionSettings
-from kiosk.sketch.recognize import duplicate_message, link_candidates, recognize
+from kiosk.sketch.recognize import (
+    MAX_STROKES,
+    duplicate_message,
+    link_candidates,
+    recognize,
+    too_many_strokes,
+)
 from kiosk.strokes import Stroke
 
 __all__ = ["SketchProgress", "describe_progress"]
@@ -121,6 +127,9 @@ def describe_progress(
             "Draw each part as one line: press, draw, lift.",
             "no_lines",
         )
+    if len(strokes) > MAX_STROKES:
+        problem = too_many_strokes(len(strokes))
+        return _progress(kinds, LINK_COUNT, (), problem.message, problem.code)
     hint: str | None = None
     hint_code: str | None = None
     if len(usable) >= LINK_COUNT and len(usable) == len(strokes):

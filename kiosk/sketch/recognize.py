@@ -33,7 +33,31 @@ from kiosk.sketch.model import Character, RecognitionSettings
 from kiosk.sketch.skeleton import build_character
 from kiosk.strokes import Stroke
 
-__all__ = ["check_strokes", "duplicate_message", "link_candidates", "recognize"]
+__all__ = [
+    "MAX_COORDINATE",
+    "MAX_STROKES",
+    "check_strokes",
+    "duplicate_message",
+    "link_candidates",
+    "recognize",
+    "too_many_strokes",
+]
+
+#: The most strokes a drawing may have (twelve links and many annotations). The
+#: contact table's time grows with the square of the strokes, so a drawing of
+#: hundreds of strokes is refused with a sentence rather than read for seconds.
+MAX_STROKES = 100
+#: The farthest a point may be from the origin, in pixels (far off any screen); beyond
+#: it the geometry's squares overflow.
+MAX_COORDINATE = 1e6
+
+
+def too_many_strokes(count: int) -> NotInterpretable:
+    """The visitor's sentence for a drawing of more than :data:`MAX_STROKES` strokes."""
+    return NotInterpretable(
+        f"There are too many strokes ({count}; at most {MAX_STROKES}): undo a few.",
+        "too_many_parts",
+    )
 
 
 def check_strokes(strokes: Sequence[Stroke]) -> None:
@@ -46,6 +70,10 @@ def check_strokes(strokes: Sequence[Stroke]) -> None:
             raise UnusableInput(f"stroke {index} has no points")
         if not np.all(np.isfinite(points)):
             raise UnusableInput(f"stroke {index} has NaN or infinite coordinates")
+        if float(np.abs(points).max()) > MAX_COORDINATE:
+            raise UnusableInput(
+                f"stroke {index} has a point more than {MAX_COORDINATE:g} pixels away"
+            )
     if all(stroke.path_length <= 0.0 for stroke in strokes):
         raise UnusableInput("every stroke is a single point: there is nothing to recognise")
 
@@ -152,10 +180,12 @@ def recognize(
     :class:`~kiosk.errors.UnusableInput` for degenerate input (no strokes,
     NaN coordinates, only single points) and
     :class:`~kiosk.errors.NotInterpretable` (with a ``code``) for a drawing
-    with no consistent reading.
+    with no consistent reading or more than :data:`MAX_STROKES` strokes.
     """
     settings = settings or RecognitionSettings()
     check_strokes(strokes)
+    if len(strokes) > MAX_STROKES:
+        raise too_many_strokes(len(strokes))
     links = link_geometries(strokes)
     contacts = contact_table(links)
     candidates, duplicates = link_candidates(links, contacts)
