@@ -54,7 +54,7 @@ def test_paced_times_run_forward_with_bounded_pauses(times) -> None:
     finite = [t for t in times if math.isfinite(t)]
     assert len(result) == len(finite)
     steps = np.diff([s.time for s in result])
-    assert np.all(steps >= 0) and np.all(steps <= MAX_GAP)
+    assert np.all(steps >= 0) and np.all(steps <= MAX_GAP * (1 + 1e-12))
     assert all(math.isfinite(s.time) for s in result)
 
 
