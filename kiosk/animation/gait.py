@@ -614,6 +614,9 @@ def _crouch_needed(
     return worst
 
 
+#: Seconds either side over which a change in how low the body must be is spread.
+SETTLE = 0.06
+
 #: Nearest a foot goal may come to its shoulder or hip, in leg lengths (how far a leg
 #: folds within its joint limits).
 FOLD = 0.6
@@ -650,4 +653,21 @@ def _lower_to_reach(
         highest = np.where(
             folding, np.minimum(highest, plan.goals[:, k, 1] - folded - drop), highest
         )
-    plan.body[:, 1] = np.maximum(np.minimum(plan.body[:, 1], highest), lowest)
+    before = plan.body[:, 1].copy()
+    lowered = np.maximum(np.minimum(before, highest), lowest)
+    # Which feet are down changes from one frame to the next, so the lowering can step: a
+    # foot lifting would let the body spring up in one frame. Let the body rise back over
+    # SETTLE seconds instead (each frame at least as low as a linearly fading copy of the
+    # frames before it; never less low than the frame needs).
+    times = context.times
+    if len(times) > 2:
+        step = max(float(times[1] - times[0]), 1e-6)
+        width = max(1, round(SETTLE / step))
+        down = np.maximum(lowered - before, 0.0)
+        held = down.copy()
+        for lag in range(1, width + 1):
+            fading = np.r_[np.zeros(lag), down[:-lag]] * (1.0 - lag / (width + 1))
+            held = np.maximum(held, fading)
+        settled = np.maximum(np.minimum(before + held, np.maximum(highest, lowest)), lowest)
+        lowered = np.where(lowered < before, lowered, settled)
+    plan.body[:, 1] = lowered
