@@ -5,7 +5,10 @@ interprets the doodle and animates it. With ``--json`` prints the contract's
 object (``fps``, ``duration``, ``ground_y``, ``bones`` and every frame's
 ``t``, ``segment``, 26 ``joints`` and four ``contacts``); otherwise one line
 per segment and a summary. ``--config FILE`` lays that file's ``[doodle]``
-table over the defaults. Exit codes as the contract says.
+table over the defaults. Several doodles, a folder of them, or a folder of
+visit recordings animate each one on all cores (:mod:`kiosk.cli.batch`),
+with ``--json`` one object per line in input order. Exit codes as the
+contract says.
 """
 
 from __future__ import annotations
@@ -39,7 +42,13 @@ def positive(text: str) -> float:
 def add_inputs(parser: argparse.ArgumentParser, fps: float) -> None:
     """The arguments ``animate`` and ``render`` share."""
     parser.add_argument("cat", metavar="CAT", help="the character drawing")
-    parser.add_argument("doodle", metavar="DOODLE", help="the motion doodle drawing")
+    parser.add_argument(
+        "doodles",
+        metavar="DOODLE",
+        nargs="*",
+        help="the motion doodle (several, or a folder, for a batch; none: CAT is a visit "
+        "recording or a folder of them)",
+    )
     parser.add_argument(
         "--fps", type=positive, default=fps, help=f"frames per second (default {fps:g})"
     )
@@ -70,25 +79,37 @@ def load(args: argparse.Namespace) -> tuple[Character, Animation]:
     from kiosk.sketch.recognize import recognize
 
     settings = doodle_settings(args.config)
-    character = recognize(read_drawing(args.cat), jump_line_factor=settings.jump_line_factor)
-    segments = interpret(read_drawing(args.doodle), character, settings)
+    cat = read_drawing(args.cat, getattr(args, "cat_phase", None))
+    doodle = read_drawing(args.doodle, getattr(args, "doodle_phase", None))
+    character = recognize(cat, jump_line_factor=settings.jump_line_factor)
+    segments = interpret(doodle, character, settings)
     if not segments:
         raise UnusableInput(f"{args.doodle}: the doodle gave no motion to play")
     return character, animate(character, segments, fps=args.fps, speed=args.speed)
 
 
-def run(args: argparse.Namespace) -> int:
+def animate_one(args: argparse.Namespace) -> str:
+    """The output for the one animation ``args`` names: its JSON, or a summary."""
     character, animation = load(args)
     if args.json:
-        print(json.dumps(animation.to_json(list(character.bones))))
-        return 0
+        return json.dumps(animation.to_json(list(character.bones)))
     counts: dict[int, int] = {}
     for pose in animation.frames:
         counts[pose.segment] = counts.get(pose.segment, 0) + 1
-    print(
+    lines = [
         f"{len(animation.frames)} frames at {animation.fps:g} fps, "
         f"{animation.duration:.2f} s, ground at y {animation.ground_y:.1f}"
-    )
-    for index, count in sorted(counts.items()):
-        print(f"segment {index}: {count} frames")
-    return 0
+    ]
+    lines += [f"segment {index}: {count} frames" for index, count in sorted(counts.items())]
+    if getattr(args, "batch", False):
+        lines = [f"{args.doodle}:", *(f"  {line}" for line in lines)]
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    """One animation, or a batch (one JSON object per line with ``--json``) on all cores."""
+    from kiosk.cli.batch import jobs_for, run_jobs
+
+    jobs = jobs_for(args.cat, args.doodles)
+    args.batch = len(jobs) > 1
+    return run_jobs(animate_one, args, jobs, "animate", label="animating")
