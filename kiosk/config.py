@@ -221,11 +221,20 @@ class GallerySettings:
             range=(0, 10000),
         ),
     )
+    format: str = field(
+        default="webp",
+        metadata=_doc(
+            "How kept animations are saved, rendered from the skeleton.",
+            choices=("webp", "gif", "apng", "mp4"),
+        ),
+    )
     gif_width: int = field(
-        default=480, metadata=_doc("Width of the saved GIF, pixels.", range=(64, 1920))
+        default=960,
+        metadata=_doc("Width of a kept animation (any format; 16:9), pixels.", range=(64, 1920)),
     )
     gif_fps: float = field(
-        default=15.0, metadata=_doc("Frames per second of the saved GIF.", range=(1.0, 50.0))
+        default=25.0,
+        metadata=_doc("Frames per second of a kept animation (any format).", range=(1.0, 50.0)),
     )
     attract_seconds: float = field(
         default=5.0,

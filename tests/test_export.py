@@ -145,3 +145,17 @@ def test_a_failed_write_leaves_the_old_file_and_no_half_written_one(
         write_animation(path, FrameSource(10, SIZE, 10.0, failing))
     assert path.read_bytes() == b"the earlier file"
     assert [p.name for p in tmp_path.iterdir()] == [path.name]
+
+
+@pytest.mark.parametrize("fmt", ["gif", "webp", "apng"])
+def test_a_still_moment_keeps_its_length(tmp_path: Path, fmt: str) -> None:
+    """Identical frames (the animal standing still) may be folded, never shortened."""
+    moving = moving_square(10, 10.0)
+    held = FrameSource(20, SIZE, 10.0, lambda index: moving.frame(min(index, 9)))
+    path = tmp_path / f"held.{fmt}"
+    write_animation(path, held)
+    _, count, total, frames = pillow_frames(path)
+    assert total == 2000 and count >= 10
+    last = np.asarray(frames[-1]).astype(int)
+    drawn = np.asarray(moving.frame(9).convert("RGBA")).astype(int)
+    assert np.abs(last - drawn).mean() < 2.0  # WebP is lossy; GIF and APNG are exact here

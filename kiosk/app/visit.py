@@ -46,7 +46,7 @@ from kiosk.app.widgets import Button, button_at
 from kiosk.config import KioskConfig
 from kiosk.doodle.model import Segment
 from kiosk.errors import MotionDoodlesError, NotInterpretable
-from kiosk.gallery import Gallery, GalleryFrames
+from kiosk.gallery import Gallery, GalleryAnimation
 from kiosk.lockdown import (
     CornerGesture,
     PinOutcome,
@@ -67,9 +67,6 @@ log = logging.getLogger(__name__)
 STROKE_SETTLE = 0.15
 #: Seconds between re-reading an unfinished doodle to colour it.
 PARTIAL_INTERVAL = 0.1
-#: Most GIF frames kept for the gallery (memory stays bounded on a long doodle).
-MAX_GIF_FRAMES = 150
-
 
 #: Seconds a device notice stays on screen.
 NOTICE_SECONDS = 4.0
@@ -202,9 +199,6 @@ class KioskApp:
         self.play_started = 0.0
         self.played_through = False
         self._saved_this_animation = False
-        self._gif_frames: list[bytes] = []
-        self._gif_size = (0, 0)
-        self._last_capture = -1e9
         self.live = []
         self._recorder: SessionRecorder | None = None
         self.recording: Path | None = None
@@ -368,7 +362,6 @@ class KioskApp:
 
         try:
             screens.render(surface, self)
-            self._capture(surface)
         except Exception as error:
             self._fail("render", error)
             try:
@@ -688,8 +681,6 @@ class KioskApp:
         self.play_started = self.now
         self.played_through = False
         self._saved_this_animation = False
-        self._gif_frames = []
-        self._last_capture = -1e9
         self._set_phase(Phase.PLAY)
 
     def current_pose(self) -> Pose | None:
@@ -719,37 +710,17 @@ class KioskApp:
             if self.finish_after_play:
                 self.quit_requested = True
 
-    def _capture(self, surface: pygame.Surface) -> None:
-        """Keep a small copy of the stage for the gallery GIF during the first play-through."""
-        if (
-            self.phase is not Phase.PLAY
-            or self._saved_this_animation
-            or self.gallery is None
-            or not self.gallery.keeps_animations
-            or len(self._gif_frames) >= MAX_GIF_FRAMES
-            or self.now - self._last_capture < 1.0 / self.config.gallery.gif_fps - 1e-9
-        ):
-            return
-        self._last_capture = self.now
-        stage = surface.subsurface(self.layout.canvas.clip(surface.get_rect()))
-        width = self.config.gallery.gif_width
-        height = max(1, round(stage.get_height() * width / stage.get_width()))
-        small = pygame.transform.smoothscale(stage, (width, height))
-        self._gif_size = (width, height)
-        self._gif_frames.append(pygame.image.tobytes(small, "RGB"))
-
     def _save_to_gallery(self) -> None:
-        if self.gallery is None or not self.gallery.keeps_animations:
-            self._gif_frames = []
+        """Hand the finished animation to the gallery, which renders it from the skeleton."""
+        if self.gallery is None or not self.gallery.keeps_animations or self.character is None:
             return
         copy: Path | None = None
         if self.recording is not None and self.recording.exists():
             copy = self.recording.with_name(self.recording.stem + "-kept.jsonl")
             shutil.copyfile(self.recording, copy)
-        frames = GalleryFrames(self._gif_size, self.config.gallery.gif_fps, self._gif_frames)
-        self._gif_frames = []
-        if frames.frames:
-            self.gallery.save_async(frames, copy)
+        if self.segments:
+            speed = self.config.animation.speed
+            self.gallery.save_async(GalleryAnimation(self.character, self.segments, speed), copy)
         elif copy is not None:
             copy.unlink(missing_ok=True)
 

@@ -42,7 +42,7 @@ def private_data_home(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
 
 @pytest.fixture
 def gallery(tmp_path: Path) -> Iterator[Gallery]:
-    g = Gallery(tmp_path / "gallery", keep_last=5)
+    g = Gallery(tmp_path / "gallery", keep_last=5, width=320)
     yield g
     g.close()
 

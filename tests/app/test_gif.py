@@ -46,8 +46,9 @@ def test_surfaces_and_images_make_one_looping_gif(tmp_path: Path) -> None:
 def test_empty_or_unwritable(tmp_path: Path) -> None:
     with pytest.raises(UnusableInput):
         save_gif(tmp_path / "a.gif", [], 25.0)
+    (tmp_path / "file").write_text("not a folder")
     with pytest.raises(UnusableInput):
-        save_gif(tmp_path / "missing" / "a.gif", [pygame.Surface((4, 4))], 25.0)
+        save_gif(tmp_path / "file" / "a.gif", [pygame.Surface((4, 4))], 25.0)
 
 
 def test_a_rendered_walk_has_every_frame_and_the_cat_moves(tmp_path: Path) -> None:

@@ -58,7 +58,8 @@ def test_whole_visit(visitor: Visitor, gallery: Gallery) -> None:
     gallery.wait()
     entries = gallery.entries()
     assert len(entries) == 1
-    assert (entries[0] / "animation.gif").stat().st_size > 1000
+    kept = gallery.animation_file(entries[0])
+    assert kept is not None and kept.suffix == ".webp" and kept.stat().st_size > 1000
     lines = (entries[0] / "session.jsonl").read_text().splitlines()
     assert len(lines) > 200 and json.loads(lines[0])  # a header, then the samples
     # Walk away: the countdown shows first, then attract, the drawing gone.

@@ -59,15 +59,17 @@ def test_render_writes_a_file_standard_readers_play(
         first, last = frames[0], frames[-1]
     else:
         with Image.open(path) as image:
-            assert image.n_frames == walk_frames and image.size == (192, 108)
-            total = 0
-            images = []
+            assert image.size == (192, 108)
+            durations, images = [], []
             for index in range(image.n_frames):
                 image.seek(index)
                 image.load()
-                total += image.info["duration"]
+                durations.append(image.info["duration"])
                 images.append(np.asarray(image.convert("RGBA")))
-        assert total == pytest.approx(seconds * 1000.0)
+        assert sum(durations) == pytest.approx(seconds * 1000.0)
+        # Pillow folds a frame identical to the one before into a longer one: counted
+        # by their times, the frames are the animation's frames.
+        assert sum(round(d * FPS / 1000.0) for d in durations) == walk_frames
         first, last = images[0], images[-1]
         if suffix == ".gif":
             assert first[0, 0, 3] == 0 and (first[:, :, 3] == 255).mean() > 0.01

@@ -185,18 +185,21 @@ class _GalleryFrames:
     """Gallery animations as pygame surfaces, a few at a time (memory stays bounded)."""
 
     def __init__(self) -> None:
-        self.cache: dict[Path, list[pygame.Surface]] = {}
+        self.cache: dict[Path, tuple[list[pygame.Surface], float]] = {}
 
-    def frames(self, app: KioskApp, entry: Path) -> list[pygame.Surface]:
+    def frames(self, app: KioskApp, entry: Path) -> tuple[list[pygame.Surface], float]:
+        """The entry's frames and its frame rate."""
         if entry not in self.cache:
             assert app.gallery is not None
             loaded = app.gallery.load(entry)
             surfaces = []
+            fps = app.config.gallery.gif_fps
             if loaded is not None:
                 surfaces = [pygame.image.frombytes(f, loaded.size, "RGB") for f in loaded.frames]
+                fps = loaded.fps
             while len(self.cache) >= 3:
                 self.cache.pop(next(iter(self.cache)))
-            self.cache[entry] = surfaces
+            self.cache[entry] = (surfaces, fps)
         return self.cache[entry]
 
 
@@ -217,10 +220,10 @@ def _draw_gallery(
     painter._gallery_frames = loader  # type: ignore[attr-defined]
     seconds = app.config.gallery.attract_seconds
     entry = entries[int(t / seconds) % len(entries)]
-    frames = loader.frames(app, entry)
+    frames, fps = loader.frames(app, entry)
     if not frames:
         return False
-    frame = frames[int(t * app.config.gallery.gif_fps) % len(frames)]
+    frame = frames[int(t * fps) % len(frames)]
     scale = min(box.width / frame.get_width(), box.height / frame.get_height())
     size = (max(1, int(frame.get_width() * scale)), max(1, int(frame.get_height() * scale)))
     shown = pygame.transform.scale(frame, size)
