@@ -21,14 +21,15 @@ from pathlib import Path
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from kiosk.config import GallerySettings
 from kiosk.doodle.interpret import interpret
 from kiosk.files.drawing import read_drawing
 from kiosk.gallery import SUFFIXES, GalleryAnimation, frame_size, render_animation
 from kiosk.sketch.recognize import recognize
+
+REPO = Path(__file__).resolve().parents[1]
 
 
 def main() -> None:

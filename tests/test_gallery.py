@@ -1,4 +1,4 @@
-"""The gallery: where it lives, keeping the last N, diagnostics, privacy, rendering, reading back."""
+"""The gallery: where it lives, keeping the last N, diagnostics, privacy, rendering, reading."""
 
 from __future__ import annotations
 
