@@ -5,10 +5,14 @@ interprets the doodle and animates it. With ``--json`` prints the contract's
 object (``fps``, ``duration``, ``ground_y``, ``bones`` and every frame's
 ``t``, ``segment``, 26 ``joints`` and four ``contacts``); otherwise one line
 per segment and a summary. ``--config FILE`` lays that file's ``[doodle]``
-table over the defaults. Several doodles, a folder of them, or a folder of
-visit recordings animate each one on all cores (:mod:`kiosk.cli.batch`),
-with ``--json`` one object per line in input order. Exit codes as the
-contract says.
+table over the defaults. The animal moves as the species the drawing looks
+like (:mod:`kiosk.bodyplans`), or as ``--species NAME`` (a species or a form:
+``cat``, ``kitten``, ``dog``, ``dachshund``, ``horse``), or as a blend,
+``--mix cat:0.3,horse:0.7``; the JSON then adds ``species`` (the name, or
+the mix's weights) and ``metres_per_pixel``. Several doodles, a folder of
+them, or a folder of visit recordings animate each one on all cores
+(:mod:`kiosk.cli.batch`), with ``--json`` one object per line in input
+order. Exit codes as the contract says.
 """
 
 from __future__ import annotations
@@ -19,6 +23,7 @@ import math
 import os
 from typing import Any
 
+from kiosk.animation.body import BodyPlan
 from kiosk.animation.model import Animation
 from kiosk.errors import UnusableInput
 from kiosk.sketch.model import Character
@@ -56,6 +61,40 @@ def add_inputs(parser: argparse.ArgumentParser, fps: float) -> None:
     parser.add_argument(
         "--config", metavar="FILE", help="a TOML configuration whose [doodle] table is used"
     )
+    add_species(parser)
+
+
+def add_species(parser: argparse.ArgumentParser) -> None:
+    """``--species NAME`` and ``--mix NAME:W,...`` (``animate``, ``render`` and ``replay``)."""
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument(
+        "--species",
+        metavar="NAME",
+        help="move as this species or form (cat, kitten, dog, dachshund, horse) "
+        "instead of the one the drawing looks like",
+    )
+    group.add_argument(
+        "--mix",
+        metavar="NAME:W,...",
+        help="blend body plans by weight, e.g. cat:0.3,horse:0.7",
+    )
+
+
+def check_species(args: argparse.Namespace) -> None:
+    """Raise :class:`UnusableInput` for an unknown ``--species`` or a malformed ``--mix``."""
+    from kiosk.bodyplans import body_for, parse_mix
+
+    if getattr(args, "species", None) is not None:
+        body_for(args.species)
+    if getattr(args, "mix", None) is not None:
+        parse_mix(args.mix)
+
+
+def body_of(args: argparse.Namespace, character: Character) -> BodyPlan:
+    """The body plan the command line asks for (the drawing's guess by default)."""
+    from kiosk.bodyplans import choose
+
+    return choose(character, species=getattr(args, "species", None), mix=getattr(args, "mix", None))
 
 
 def register(sub: Any) -> None:
@@ -71,6 +110,12 @@ def register(sub: Any) -> None:
 
 def load(args: argparse.Namespace) -> tuple[Character, Animation]:
     """The recognised cat and its animation for the command line ``args``."""
+    character, animation, _ = load_with_body(args)
+    return character, animation
+
+
+def load_with_body(args: argparse.Namespace) -> tuple[Character, Animation, BodyPlan]:
+    """The recognised cat, its animation and the body plan it moved with."""
     # Imported here: the readers and the recogniser are heavy and not needed for --help.
     from kiosk.animation import animate
     from kiosk.cli.interpret import doodle_settings
@@ -78,6 +123,7 @@ def load(args: argparse.Namespace) -> tuple[Character, Animation]:
     from kiosk.files.drawing import read_drawing
     from kiosk.sketch.recognize import recognize
 
+    check_species(args)
     settings = doodle_settings(args.config)
     cat = read_drawing(args.cat, getattr(args, "cat_phase", None))
     doodle = read_drawing(args.doodle, getattr(args, "doodle_phase", None))
@@ -85,20 +131,30 @@ def load(args: argparse.Namespace) -> tuple[Character, Animation]:
     segments = interpret(doodle, character, settings)
     if not segments:
         raise UnusableInput(f"{args.doodle}: the doodle gave no motion to play")
-    return character, animate(character, segments, fps=args.fps, speed=args.speed)
+    body = body_of(args, character)
+    animation = animate(character, segments, fps=args.fps, speed=args.speed, body=body)
+    return character, animation, body
 
 
 def animate_one(args: argparse.Namespace) -> str:
     """The output for the one animation ``args`` names: its JSON, or a summary."""
-    character, animation = load(args)
+    from kiosk.bodyplans import mix_json
+
+    character, animation, body = load_with_body(args)
+    metres_per_pixel = body.standing_height_m / max(character.standing_height, 1e-6)
     if args.json:
-        return json.dumps(animation.to_json(list(character.bones)))
+        out = animation.to_json(list(character.bones))
+        out["species"] = mix_json(body)
+        out["species_form"] = body.form
+        out["metres_per_pixel"] = metres_per_pixel
+        return json.dumps(out)
     counts: dict[int, int] = {}
     for pose in animation.frames:
         counts[pose.segment] = counts.get(pose.segment, 0) + 1
     lines = [
         f"{len(animation.frames)} frames at {animation.fps:g} fps, "
-        f"{animation.duration:.2f} s, ground at y {animation.ground_y:.1f}"
+        f"{animation.duration:.2f} s, ground at y {animation.ground_y:.1f}, "
+        f"moving as {body.label} ({1000.0 * metres_per_pixel:.3f} mm per pixel)"
     ]
     lines += [f"segment {index}: {count} frames" for index, count in sorted(counts.items())]
     if getattr(args, "batch", False):
@@ -110,6 +166,7 @@ def run(args: argparse.Namespace) -> int:
     """One animation, or a batch (one JSON object per line with ``--json``) on all cores."""
     from kiosk.cli.batch import jobs_for, run_jobs
 
+    check_species(args)  # once, before any drawing is read
     jobs = jobs_for(args.cat, args.doodles)
     args.batch = len(jobs) > 1
     return run_jobs(animate_one, args, jobs, "animate", label="animating")

@@ -30,7 +30,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from kiosk.cli.animate import add_inputs, load
+from kiosk.cli.animate import add_inputs, check_species, load
 from kiosk.cli.batch import Job, Progress, jobs_for, run_jobs
 from kiosk.errors import UnusableInput
 from kiosk.export import FORMATS, check_writable, format_for, suffix_of
@@ -106,6 +106,7 @@ def _plan(args: argparse.Namespace) -> list[tuple[Job, Path, str]]:
             f"({WIDTHS[0]}..{WIDTHS[1]} x {HEIGHTS[0]}..{HEIGHTS[1]})"
         )
     args.size = (width, height)
+    check_species(args)
     output = Path(args.output)
     jobs = jobs_for(args.cat, args.doodles)
     if len(jobs) == 1:
