@@ -20,7 +20,6 @@ fill); start-up to the first frame at most 2 s (measured in a fresh process, aga
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import gc
 import logging
 import os
@@ -30,6 +29,8 @@ import tempfile
 import time
 import tracemalloc
 from pathlib import Path
+
+import msgspec
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
@@ -68,12 +69,12 @@ class SometimesBroken(Pipeline):
 
 def soak_config() -> KioskConfig:
     config = KioskConfig()
-    idle = dataclasses.replace(
+    idle = msgspec.structs.replace(
         config.idle, warning_after=2.0, countdown=1.0, play_warning_after=1.0, message_time=0.5
     )
-    animation = dataclasses.replace(config.animation, loops=1, play_delay=0.3)
-    gallery = dataclasses.replace(config.gallery, keep_last=20, gif_fps=8.0, gif_width=240)
-    return dataclasses.replace(config, idle=idle, animation=animation, gallery=gallery)
+    animation = msgspec.structs.replace(config.animation, loops=1, play_delay=0.3)
+    gallery = msgspec.structs.replace(config.gallery, keep_last=20, gif_fps=8.0, gif_width=240)
+    return msgspec.structs.replace(config, idle=idle, animation=animation, gallery=gallery)
 
 
 def one_visit(visitor: Visitor, pipeline: SometimesBroken, ending: int) -> bool:

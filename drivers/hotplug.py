@@ -37,10 +37,9 @@ import time
 from collections import deque
 from collections.abc import Callable, Collection, Sequence
 from dataclasses import replace
-from typing import Any
 
 from drivers.sample import PenSample
-from drivers.selection import DEFAULT_PREFERENCE
+from drivers.settings import InputSettings, TabletSettings
 from drivers.source import DeviceCandidate, PenSource, SampleSink, SourceGone
 
 __all__ = ["NOTICE_CONNECTED", "NOTICE_UNPLUGGED", "HotplugInput"]
@@ -49,8 +48,6 @@ log = logging.getLogger(__name__)
 
 #: Finds the candidates of some device kinds only (best first).
 KindDiscoverer = Callable[[frozenset[str]], list[DeviceCandidate]]
-#: Seconds between looks for a better device while a tablet is in use.
-DEFAULT_UPGRADE_INTERVAL = 3.0
 
 NOTICE_UNPLUGGED = "Tablet unplugged: using the mouse"
 NOTICE_CONNECTED = "Tablet connected: {name}"
@@ -59,19 +56,17 @@ NOTICE_CONNECTED = "Tablet connected: {name}"
 class HotplugInput:
     """The current pen source, with fallback and return; itself a :class:`PenSource`.
 
-    Built from the kiosk configuration: ``config`` is duck-typed (its
-    ``input``, ``tablet`` and ``display`` sections, as in
-    ``kiosk.config.KioskConfig``; this module does not import ``kiosk``) and
-    ``surface_size`` the drawing surface (default: the display size). Or
-    pass ``discover`` (candidates best first) and leave ``config`` None.
+    Built from the typed pen-input settings (:class:`drivers.settings.InputSettings`,
+    default: its defaults) and ``tablet`` (:class:`~drivers.settings.TabletSettings`,
+    how the tablet maps onto ``surface_size``, the drawing surface). Or pass
+    ``discover`` (candidates best first); ``surface_size`` is then unused.
     Candidates of kind ``mouse`` are skipped: ``fallback`` makes the mouse
     source (default :class:`drivers.selection.PointerSource`).
     ``discover_kinds`` finds only the kinds it is given (for the rescan for
-    a better device); ``preference`` ranks the kinds (default: the
-    configuration's ``input.preference``, else
-    :data:`~drivers.selection.DEFAULT_PREFERENCE`); ``upgrade_interval``
-    (default ``input.hotplug_upgrade_interval``, else 3 s) spaces those
-    rescans, 0 turns them off.
+    a better device). ``rescan_interval``, ``preference`` (ranks the kinds)
+    and ``upgrade_interval`` (spaces those rescans, 0 turns them off) default
+    to the settings' ``hotplug_interval``, ``preference`` and
+    ``hotplug_upgrade_interval``.
 
     :meth:`start` takes the sink every sample goes to (the loop's queue) and
     by default runs a monitor thread that calls :meth:`poll` every
@@ -81,9 +76,10 @@ class HotplugInput:
 
     def __init__(
         self,
-        config: Any,
+        settings: InputSettings | None,
         surface_size: tuple[float, float] | None,
         *,
+        tablet: TabletSettings | None = None,
         discover: Callable[[], list[DeviceCandidate]] | None = None,
         fallback: Callable[[], PenSource] | None = None,
         rescan_interval: float | None = None,
@@ -95,13 +91,14 @@ class HotplugInput:
         monitor: bool = True,
         monitor_interval: float = 0.1,
     ) -> None:
-        inputs = getattr(config, "input", None)
+        inputs = settings if settings is not None else InputSettings()
         # A plain discover also probes the serial port in use: see _try_better.
         self._probes_all_kinds = discover_kinds is None
         if discover is None:
-            if config is None:
-                raise ValueError("HotplugInput needs the configuration or a discover function")
-            discover, by_kind = _discover_from_config(config, surface_size)
+            if surface_size is None:
+                raise ValueError("HotplugInput needs the surface size or a discover function")
+            tablet = tablet if tablet is not None else TabletSettings()
+            discover, by_kind = _discover_from_settings(inputs, tablet, surface_size)
             discover_kinds = discover_kinds or by_kind
             self._probes_all_kinds = False
         if discover_kinds is None:
@@ -111,13 +108,11 @@ class HotplugInput:
                 return [candidate for candidate in plain() if candidate.kind in kinds]
 
         if rescan_interval is None:
-            rescan_interval = float(getattr(inputs, "hotplug_interval", 0.5))
+            rescan_interval = inputs.hotplug_interval
         if upgrade_interval is None:
-            upgrade_interval = float(
-                getattr(inputs, "hotplug_upgrade_interval", DEFAULT_UPGRADE_INTERVAL)
-            )
+            upgrade_interval = inputs.hotplug_upgrade_interval
         if preference is None:
-            preference = tuple(getattr(inputs, "preference", DEFAULT_PREFERENCE))
+            preference = inputs.preference
         if fallback is None:
             from drivers.selection import PointerSource
 
@@ -414,10 +409,10 @@ def _quiet_stop(source: PenSource) -> None:
         log.debug("stopping %s: %s", source.name, error)
 
 
-def _discover_from_config(
-    config: Any, surface_size: tuple[float, float] | None
+def _discover_from_settings(
+    inputs: InputSettings, tablet: TabletSettings, surface_size: tuple[float, float]
 ) -> tuple[Callable[[], list[DeviceCandidate]], KindDiscoverer]:
-    """Discovery over the built-in discoverers, from a ``KioskConfig``-like object.
+    """Discovery over the built-in discoverers, as the settings describe it.
 
     Returns the discovery of every kind, and that of some kinds only (which
     runs only the discoverers that can find them).
@@ -425,9 +420,6 @@ def _discover_from_config(
     from drivers.mapping import mapping_factory
     from drivers.selection import discover, discoverers_by_kind
 
-    inputs, tablet = config.input, config.tablet
-    if surface_size is None:
-        surface_size = (config.display.width, config.display.height)
     mapping = mapping_factory(
         surface_size,
         area=tablet.area,
@@ -436,10 +428,8 @@ def _discover_from_config(
         pressure_gamma=inputs.pressure_gamma,
         tip_threshold=inputs.tip_threshold,
     )
-    preference: Sequence[str] = getattr(inputs, "preference", DEFAULT_PREFERENCE)
-    by_kind = discoverers_by_kind(
-        mapping, tuple(inputs.serial_ports), hid_backend=getattr(inputs, "hid_backend", "hidraw")
-    )
+    preference = inputs.preference
+    by_kind = discoverers_by_kind(mapping, inputs.serial_ports, hid_backend=inputs.hid_backend)
 
     def find() -> list[DeviceCandidate]:
         return discover(preference, mapping=mapping, discoverers=list(by_kind.values()))

@@ -8,8 +8,11 @@ under systemd, else ``$XDG_DATA_HOME/motion-doodles``)::
     diagnostics/<stamp>/ session.jsonl, error.txt: visits that failed
 
 Privacy: nothing here ever leaves the machine (the service runs with
-``PrivateNetwork=yes``). With ``keep_visitor_drawings = false`` nothing is
-written at all, and whatever an earlier run kept is deleted at start. A visit
+``PrivateNetwork=yes``). With ``keep_visitor_drawings = false`` no drawing is
+kept: no gallery entry, and no recording of a failed visit under
+``diagnostics/`` unless ``keep_failed_visits = true`` asks for those (its
+default, ``"auto"``, follows ``keep_visitor_drawings``); whatever an earlier
+run kept that is no longer allowed is deleted at start. A visit
 abandoned before its animation played is deleted, not kept.
 
 Writing a GIF takes a moment, so :meth:`Gallery.save_async` does it on a
@@ -73,11 +76,16 @@ class Gallery:
         keep_diagnostics: int = 20,
         keep_visitor_drawings: bool = True,
         enabled: bool = True,
+        keep_failed_visits: bool | None = None,
     ) -> None:
         self.directory = directory
         self.keep_last = keep_last
         self.keep_diagnostics = keep_diagnostics
         self.keep_visitor_drawings = keep_visitor_drawings
+        #: Recordings of failed visits go to diagnostics/ (None: as keep_visitor_drawings).
+        self.keep_failed_visits = (
+            keep_visitor_drawings if keep_failed_visits is None else keep_failed_visits
+        )
         self.enabled = enabled
         self._counter = 0
         self._lock = threading.Lock()
@@ -96,6 +104,7 @@ class Gallery:
             keep_diagnostics=settings.keep_diagnostics,
             keep_visitor_drawings=settings.keep_visitor_drawings,
             enabled=settings.enabled,
+            keep_failed_visits=settings.failed_visits_kept,
         )
 
     @property
@@ -105,16 +114,26 @@ class Gallery:
     def _prepare(self) -> None:
         """Create the folders; recover what a crash left behind; enforce privacy."""
         if not self.keep_visitor_drawings:
-            for name in ("current", "entries", "diagnostics"):
-                shutil.rmtree(self.directory / name, ignore_errors=True)
+            shutil.rmtree(self.directory / "entries", ignore_errors=True)
+        if not self.keep_failed_visits:
+            shutil.rmtree(self.directory / "diagnostics", ignore_errors=True)
+        if not self.keep_recordings_enabled():
+            shutil.rmtree(self.directory / "current", ignore_errors=True)
             return
-        for name in ("current", "entries", "diagnostics"):
-            (self.directory / name).mkdir(parents=True, exist_ok=True)
+        wanted = {
+            "current": True,
+            "entries": self.keep_visitor_drawings,
+            "diagnostics": self.keep_failed_visits,
+        }
+        for name, keep in wanted.items():
+            if keep:
+                (self.directory / name).mkdir(parents=True, exist_ok=True)
         # A recording still in current/ belongs to a visit the process did not finish.
         for leftover in sorted((self.directory / "current").iterdir()):
             if leftover.is_file():
                 self.keep_diagnostic(leftover, "the kiosk stopped during this visit")
-        self._prune(self.directory / "entries", self.keep_last)
+        if self.keep_visitor_drawings:
+            self._prune(self.directory / "entries", self.keep_last)
 
     def _stamp(self) -> str:
         with self._lock:
@@ -129,7 +148,10 @@ class Gallery:
         return self.directory / "current" / f"{self._stamp()}.jsonl"
 
     def keep_recordings_enabled(self) -> bool:
-        return self.keep_visitor_drawings and (self.keep_last > 0 or self.keep_diagnostics > 0)
+        """Whether a visit is recorded at all: for the gallery, or for diagnosis if it fails."""
+        for_gallery = self.keeps_animations
+        for_diagnosis = self.keep_failed_visits and self.keep_diagnostics > 0
+        return for_gallery or for_diagnosis
 
     def discard(self, recording: Path | None) -> None:
         """Delete an unfinished visit's recording (the visitor walked away)."""
@@ -138,7 +160,7 @@ class Gallery:
 
     def keep_diagnostic(self, recording: Path | None, error: str) -> Path | None:
         """Move ``recording`` to ``diagnostics/`` with ``error``; the kept folder."""
-        if not self.keep_visitor_drawings or self.keep_diagnostics <= 0:
+        if not self.keep_failed_visits or self.keep_diagnostics <= 0:
             self.discard(recording)
             return None
         folder = self.directory / "diagnostics" / self._stamp()

@@ -8,12 +8,18 @@ on-screen keypad, or a signal from the service manager (SIGTERM, SIGINT).
 An empty PIN disables the gesture altogether. Windowed (development) mode
 quits on a window close or Escape.
 
+Wrong PINs are counted across keypad openings by a :class:`PinGuard`: each is
+logged (a warning, without the digits typed), and after ``max_attempts`` in a
+row the keypad refuses every PIN for ``lockout_seconds``.
+
 No pygame here: the keypad's screen is ``kiosk.app.screens.overlays``; time is
 passed in.
 """
 
 from __future__ import annotations
 
+import logging
+import math
 import signal
 import threading
 from collections.abc import Callable
@@ -26,12 +32,15 @@ from kiosk.config import LockdownSettings
 __all__ = [
     "KEYPAD_KEYS",
     "CornerGesture",
+    "PinGuard",
     "PinOutcome",
     "PinPad",
     "QuitSignals",
     "cursor_visible",
     "event_requests_quit",
 ]
+
+log = logging.getLogger(__name__)
 
 #: The keypad's keys, row by row: digits, then "back" and "ok".
 KEYPAD_KEYS: tuple[tuple[str, ...], ...] = (
@@ -79,17 +88,57 @@ class PinOutcome(Enum):
     ACCEPTED = "accepted"
     WRONG = "wrong"
     CANCELLED = "cancelled"
+    #: Too many wrong PINs: nothing is accepted until :meth:`PinGuard.locked_for` is 0.
+    LOCKED = "locked"
+
+
+@dataclass
+class PinGuard:
+    """Wrong PINs in a row, across keypad openings; a lockout after ``max_attempts``."""
+
+    max_attempts: int = 5
+    lockout: float = 300.0
+    failures: int = 0
+    locked_until: float = -math.inf
+
+    @classmethod
+    def from_settings(cls, settings: LockdownSettings) -> PinGuard:
+        return cls(settings.max_attempts, settings.lockout_seconds)
+
+    def locked_for(self, now: float) -> float:
+        """Seconds the keypad stays locked (0 when it is not)."""
+        return max(0.0, self.locked_until - now)
+
+    def wrong(self, now: float) -> bool:
+        """Count a wrong PIN at ``now`` (logged); True when it locks the keypad."""
+        self.failures += 1
+        log.warning("lockdown: wrong PIN entered (%d of %d)", self.failures, self.max_attempts)
+        if self.failures < self.max_attempts:
+            return False
+        self.locked_until = now + self.lockout
+        log.warning(
+            "lockdown: keypad locked for %.0f s after %d wrong PINs", self.lockout, self.failures
+        )
+        self.failures = 0
+        return True
+
+    def accepted(self) -> None:
+        self.failures = 0
 
 
 @dataclass
 class PinPad:
-    """The PIN being typed on the keypad; :meth:`press` takes a key of :data:`KEYPAD_KEYS`."""
+    """The PIN being typed on the keypad; :meth:`press` takes a key of :data:`KEYPAD_KEYS`.
+
+    ``guard`` counts wrong PINs across openings (a fresh one per pad if not given).
+    """
 
     pin: str
     opened_at: float
     timeout: float = 20.0
     entered: str = ""
     last_press: float = 0.0
+    guard: PinGuard = field(default_factory=PinGuard)
 
     def __post_init__(self) -> None:
         self.last_press = self.opened_at
@@ -106,10 +155,14 @@ class PinPad:
             self.entered = self.entered[:-1]
             return PinOutcome.PENDING
         if key == "ok":
-            if self.pin and self.entered == self.pin:
+            entered, self.entered = self.entered, ""
+            if self.guard.locked_for(now) > 0:
+                log.warning("lockdown: PIN entered while the keypad is locked")
+                return PinOutcome.LOCKED
+            if self.pin and entered == self.pin:
+                self.guard.accepted()
                 return PinOutcome.ACCEPTED
-            self.entered = ""
-            return PinOutcome.WRONG
+            return PinOutcome.LOCKED if self.guard.wrong(now) else PinOutcome.WRONG
         return PinOutcome.PENDING
 
     def expired(self, now: float) -> bool:

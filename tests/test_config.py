@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-import dataclasses
+import os
+import subprocess
+import sys
 import tomllib
 from pathlib import Path
 
@@ -10,7 +12,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from kiosk.config import KioskConfig, default_toml, load_config
+from drivers.schema import field_docs
+from kiosk.config import SECTIONS, KioskConfig, default_toml, load_config, system_config
 from kiosk.settings import ConfigError
 
 REPO = Path(__file__).resolve().parents[1]
@@ -94,26 +97,38 @@ def test_bad_override_is_reported() -> None:
         load_config(overrides={"display.width": True}, system_path=NO_SYSTEM)
 
 
-def test_default_toml_file_matches_the_dataclasses() -> None:
+def test_default_toml_file_matches_the_schema() -> None:
     path = REPO / "kiosk" / "data" / "default.toml"
     text = path.read_text(encoding="utf-8")
     assert text == default_toml(), "regenerate: python -m kiosk.config --write-defaults"
     table = tomllib.loads(text)
     defaults = KioskConfig()
-    sections = {f.name for f in dataclasses.fields(KioskConfig)}
-    assert set(table) == sections
-    for name in sections:
+    assert tuple(table) == SECTIONS
+    for name in SECTIONS:
         section = getattr(defaults, name)
-        names = {f.name for f in dataclasses.fields(section)}
-        assert set(table[name]) == names, name  # every field, and nothing else
-        for f in dataclasses.fields(section):
+        fields = field_docs(type(section))
+        assert list(table[name]) == [f.name for f in fields], name  # every field, in order
+        for f in fields:
             value = table[name][f.name]
             expected = getattr(section, f.name)
             assert (tuple(value) if isinstance(value, list) else value) == expected
-            assert f.metadata.get("doc"), f"{name}.{f.name} has no documentation"
-            assert f"# {f.metadata['doc']}" in text
+            assert f.description, f"{name}.{f.name} has no description"
+            assert f"# {f.description}" in text
     # The documented file loads as the defaults.
     assert load_config(path, system_path=NO_SYSTEM) == defaults
+
+
+def test_defaults_can_be_regenerated(tmp_path: Path) -> None:
+    printed = subprocess.run(
+        [sys.executable, "-m", "kiosk.config"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        cwd=REPO,
+        env={**os.environ, "PYTHONPATH": str(REPO)},
+    )
+    assert printed.returncode == 0, printed.stderr
+    assert printed.stdout == default_toml()
 
 
 @settings(max_examples=60, deadline=None)
@@ -130,10 +145,6 @@ def test_numbers_are_accepted_exactly_in_range(width: int, countdown: float) -> 
 
 
 def test_run_with_a_bad_configuration_exits_2_naming_the_key(tmp_path: Path) -> None:
-    import os
-    import subprocess
-    import sys
-
     path = write(tmp_path, "bad.toml", "[idle]\ncountdown = 0\n")
     env = {**os.environ, "SDL_VIDEODRIVER": "dummy", "SDL_AUDIODRIVER": "dummy"}
     result = subprocess.run(
@@ -145,3 +156,138 @@ def test_run_with_a_bad_configuration_exits_2_naming_the_key(tmp_path: Path) -> 
     )
     assert result.returncode == 2
     assert "idle.countdown" in result.stderr and "Traceback" not in result.stderr
+
+
+@pytest.mark.parametrize(
+    ("text", "key"),
+    [
+        ("[sketch]\nspine_fractions = []\n", "sketch.spine_fractions"),
+        ("[sketch]\nspine_fractions = [inf, 0.5]\n", "sketch.spine_fractions[0]"),
+        ("[sketch]\nspine_fractions = [5, -3]\n", "sketch.spine_fractions[0]"),
+        ("[sketch]\nspine_fractions = [0.6, 0.3]\n", "sketch.spine_fractions[1]"),
+        ("[sketch]\nspine_fractions = [nan, 0.5]\n", "sketch.spine_fractions[0]"),
+        ("[sketch]\ntail_fractions = [0.5]\n", "sketch.tail_fractions"),
+        (
+            "[sketch]\ntail_fractions = [" + ", ".join(["0.5"] * 1000) + "]\n",
+            "sketch.tail_fractions",
+        ),
+        ("[doodle]\ncontrollers = []\n", "doodle.controllers"),
+        ("[doodle]\ncontrollers = ['walk', 'trot', 'walk']\n", "doodle.controllers[2]"),
+        ("[lockdown]\npin = '١٢٣٤'\n", "lockdown.pin"),  # Arabic-Indic digits
+        ("[lockdown]\npin = '²²²²'\n", "lockdown.pin"),
+        ("[lockdown]\npin = '123'\n", "lockdown.pin"),
+        ("[input]\npreference = []\n", "input.preference"),
+        ("[input]\npreference = ['mouse', 'evdev', 'mouse']\n", "input.preference[2]"),
+        ("[input]\nserial_ports = ['']\n", "input.serial_ports[0]"),
+        ("[gallery]\nkeep_failed_visits = 'sometimes'\n", "gallery.keep_failed_visits"),
+    ],
+)
+def test_values_without_meaning_name_the_key(tmp_path: Path, text: str, key: str) -> None:
+    path = write(tmp_path, "bad.toml", text)
+    with pytest.raises(ConfigError) as caught:
+        load_config(path, system_path=NO_SYSTEM)
+    message = str(caught.value)
+    assert f"{key}:" in message or f"{key} " in message, message
+    assert str(path) in message and "\n" not in message
+
+
+def test_a_good_pin_and_good_fractions_pass(tmp_path: Path) -> None:
+    path = write(
+        tmp_path,
+        "good.toml",
+        "[lockdown]\npin = '0042'\n[sketch]\nspine_fractions = [0.25, 0.6]\n"
+        "[doodle]\ncontrollers = ['walk']\n[input]\npreference = ['mouse']\n",
+    )
+    config = load_config(path, system_path=NO_SYSTEM)
+    assert config.lockdown.pin == "0042" and config.sketch.spine_fractions == (0.25, 0.6)
+    assert config.doodle.controllers == ("walk",) and config.input.preference == ("mouse",)
+
+
+def test_what_the_settings_name_on_disk_is_checked_at_start(tmp_path: Path) -> None:
+    regular = write(tmp_path, "ttyUSB0", "not a port")
+
+    def refused(overrides: dict[str, object]) -> str:
+        with pytest.raises(ConfigError) as caught:
+            load_config(overrides=overrides, system_path=NO_SYSTEM)
+        return str(caught.value)
+
+    assert "input.serial_ports[1]" in refused({"input.serial_ports": ["/dev/null-x", str(regular)]})
+    assert "input.source" in refused({"input.source": f"serial:{regular}"})
+    message = refused({"input.source": "replay:/nonexistent"})
+    assert "input.source" in message and "no such file" in message
+    assert "input.source" in refused({"input.source": f"replay:{tmp_path}"})
+    assert "gallery.directory" in refused({"gallery.directory": str(regular)})
+    assert "gallery.directory" in refused({"gallery.directory": str(regular / "sub")})
+    # /proc takes no new files, not even from root.
+    assert "gallery.directory" in refused({"gallery.directory": "/proc/motion-doodles"})
+    # A port that is not plugged in yet, an existing replay file and a folder to be made are fine.
+    drawing = write(tmp_path, "cat.inkml", "<ink/>")
+    config = load_config(
+        overrides={
+            "input.serial_ports": ["/dev/ttyUSB-not-yet"],
+            "input.source": f"replay:{drawing}",
+            "gallery.directory": str(tmp_path / "new" / "gallery"),
+        },
+        system_path=NO_SYSTEM,
+    )
+    assert config.gallery.directory.endswith("gallery")
+    # A gallery that keeps nothing need not be writable.
+    load_config(
+        overrides={"gallery.directory": str(regular), "gallery.enabled": False},
+        system_path=NO_SYSTEM,
+        check_paths=False,
+    )
+
+
+def test_deeply_nested_toml_is_one_line(tmp_path: Path) -> None:
+    path = write(tmp_path, "deep.toml", "x = " + "[" * 100_000 + "]" * 100_000 + "\n")
+    with pytest.raises(ConfigError) as caught:
+        load_config(path, system_path=NO_SYSTEM)
+    assert "deep.toml" in str(caught.value) and "\n" not in str(caught.value)
+
+
+def test_a_fifo_is_not_read(tmp_path: Path) -> None:
+    fifo = tmp_path / "config.toml"
+    os.mkfifo(fifo)
+    with pytest.raises(ConfigError, match="not a regular file"):
+        load_config(fifo, system_path=NO_SYSTEM)
+
+
+def test_the_service_reads_the_system_file_from_its_credentials(tmp_path: Path) -> None:
+    assert system_config({}) == Path("/etc/motion-doodles/config.toml")
+    write(tmp_path, "config.toml", "[display]\nwidth = 1280\n")
+    handed = system_config({"CREDENTIALS_DIRECTORY": str(tmp_path)})
+    assert handed == tmp_path / "config.toml"
+    assert load_config(system_path=handed).display.width == 1280
+
+
+@pytest.mark.parametrize(
+    ("text", "key"),
+    [
+        ("[sketch]\nspine_fractions = []\n", "sketch.spine_fractions"),
+        ("[input]\nsource = 'replay:/nonexistent'\n", "input.source"),
+        ("[lockdown]\npin = '١٢٣٤'\n", "lockdown.pin"),
+    ],
+)
+def test_the_command_line_exits_2_naming_the_key(tmp_path: Path, text: str, key: str) -> None:
+    path = write(tmp_path, "bad.toml", text)
+    env = {**os.environ, "SDL_VIDEODRIVER": "dummy", "SDL_AUDIODRIVER": "dummy"}
+    result = subprocess.run(
+        [sys.executable, "-m", "kiosk", "run", "--headless", "--config", str(path)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=60,
+    )
+    assert result.returncode == 2, result.stderr
+    assert key in result.stderr and "Traceback" not in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1, result.stderr
+
+
+def test_the_install_keeps_the_configuration_private() -> None:
+    readme = (REPO / "systemd" / "README.md").read_text(encoding="utf-8")
+    assert "install -m 0600 kiosk/data/default.toml /etc/motion-doodles/config.toml" in readme
+    assert "install -d -m 0700 /etc/motion-doodles" in readme
+    for unit in ("motion-doodles.service", "motion-doodles-cage.service"):
+        text = (REPO / "systemd" / unit).read_text(encoding="utf-8")
+        assert "\nLoadCredential=config.toml:/etc/motion-doodles/config.toml\n" in text, unit

@@ -82,6 +82,44 @@ def test_privacy_keeps_nothing_and_removes_old_entries(tmp_path: Path) -> None:
     assert [p for p in tmp_path.rglob("*") if p.is_file()] == []
 
 
+def test_no_visitor_drawings_means_no_failed_visit_recordings_either(tmp_path: Path) -> None:
+    # An earlier run kept a failed visit; the privacy setting removes it and keeps no more.
+    before = Gallery(tmp_path, keep_diagnostics=5)
+    recording = before.new_recording()
+    assert recording is not None
+    recording.write_text("{}\n")
+    assert before.keep_diagnostic(recording, "boom") is not None
+    settings = GallerySettings(directory=str(tmp_path), keep_visitor_drawings=False)
+    assert settings.keep_failed_visits == "auto" and not settings.failed_visits_kept
+    private = Gallery.from_settings(settings)
+    assert private.new_recording() is None
+    assert private.keep_diagnostic(None, "crash") is None
+    assert not (tmp_path / "diagnostics").exists()
+    assert [p for p in tmp_path.rglob("*") if p.is_file()] == []
+
+
+def test_failed_visits_may_be_kept_without_keeping_drawings(tmp_path: Path) -> None:
+    settings = GallerySettings(
+        directory=str(tmp_path), keep_visitor_drawings=False, keep_failed_visits=True
+    )
+    gallery = Gallery.from_settings(settings)
+    recording = gallery.new_recording()
+    assert recording is not None  # recorded, in case the visit fails
+    recording.write_text("{}\n")
+    assert gallery.save(frames(), recording) is None  # a finished animation is not kept
+    assert not recording.exists() and gallery.entries() == []
+    failed = gallery.new_recording()
+    assert failed is not None
+    failed.write_text("{}\n")
+    kept = gallery.keep_diagnostic(failed, "boom")
+    assert kept is not None and (kept / "session.jsonl").exists()
+    # And the other way round: drawings kept, failed visits not.
+    other = tmp_path / "other"
+    quiet = Gallery.from_settings(GallerySettings(directory=str(other), keep_failed_visits=False))
+    assert quiet.keep_diagnostic(quiet.new_recording(), "boom") is None
+    assert not (other / "diagnostics").exists()
+
+
 def test_unreadable_entry(tmp_path: Path) -> None:
     gallery = Gallery(tmp_path)
     broken = tmp_path / "entries" / "20000101-000000-1-00001"

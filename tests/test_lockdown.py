@@ -2,14 +2,18 @@
 
 from __future__ import annotations
 
+import logging
 import os
 import signal
 
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from kiosk.config import LockdownSettings
 from kiosk.lockdown import (
     CornerGesture,
+    PinGuard,
     PinOutcome,
     PinPad,
     QuitSignals,
@@ -67,6 +71,39 @@ def test_pin_pad() -> None:
 def test_empty_pin_never_accepts() -> None:
     pad = PinPad("", opened_at=0.0)
     assert pad.press("ok", 0.1) is PinOutcome.WRONG
+
+
+def type_pin(pad: PinPad, digits: str, now: float) -> PinOutcome:
+    for key in digits:
+        pad.press(key, now)
+    return pad.press("ok", now)
+
+
+def test_repeated_wrong_pins_lock_the_keypad_and_are_logged(
+    caplog: pytest.LogCaptureFixture,
+) -> None:
+    guard = PinGuard.from_settings(LockdownSettings(pin="4711", max_attempts=3, lockout_seconds=60))
+    caplog.set_level(logging.WARNING, logger="kiosk.lockdown")
+    # Wrong entries count across keypad openings.
+    assert type_pin(PinPad("4711", 0.0, guard=guard), "1111", 1.0) is PinOutcome.WRONG
+    assert type_pin(PinPad("4711", 2.0, guard=guard), "2222", 3.0) is PinOutcome.WRONG
+    assert type_pin(PinPad("4711", 4.0, guard=guard), "3333", 5.0) is PinOutcome.LOCKED
+    assert guard.locked_for(5.0) == 60.0
+    # While locked even the right PIN is refused.
+    assert type_pin(PinPad("4711", 10.0, guard=guard), "4711", 30.0) is PinOutcome.LOCKED
+    assert guard.locked_for(64.0) > 0 and guard.locked_for(65.0) == 0
+    assert type_pin(PinPad("4711", 70.0, guard=guard), "4711", 71.0) is PinOutcome.ACCEPTED
+    warnings = [r.getMessage() for r in caplog.records if r.levelno == logging.WARNING]
+    assert sum("wrong PIN entered" in w for w in warnings) == 3
+    assert any("locked" in w for w in warnings)
+    assert not any("1111" in w or "4711" in w for w in warnings)  # no digits in the log
+
+
+def test_a_right_pin_resets_the_count() -> None:
+    guard = PinGuard(max_attempts=2, lockout=60.0)
+    assert type_pin(PinPad("4711", 0.0, guard=guard), "1", 1.0) is PinOutcome.WRONG
+    assert type_pin(PinPad("4711", 0.0, guard=guard), "4711", 2.0) is PinOutcome.ACCEPTED
+    assert type_pin(PinPad("4711", 0.0, guard=guard), "1", 3.0) is PinOutcome.WRONG
 
 
 def test_nothing_quits_in_kiosk_mode() -> None:

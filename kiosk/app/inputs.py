@@ -283,11 +283,11 @@ class WatchedInput:
 
     def start(self, put: SampleSink) -> None:
         self._hotplug = self._hotplug_class(
-            self._config,
+            self._config.input,
             None,
+            tablet=self._config.tablet,
             discover=self._discover,
             fallback=self._make_pointer,
-            rescan_interval=self._config.input.hotplug_interval,
             discover_kinds=self._discover_kinds,
             preference=self._preference,
             on_notice=self._notice,

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import contextlib
 import logging
+import math
 import os
 import shutil
 import traceback
@@ -49,6 +50,7 @@ from kiosk.errors import MotionDoodlesError, NotInterpretable
 from kiosk.gallery import Gallery, GalleryFrames
 from kiosk.lockdown import (
     CornerGesture,
+    PinGuard,
     PinOutcome,
     PinPad,
     cursor_visible,
@@ -150,6 +152,7 @@ class KioskApp:
         self.finish_after_play = finish_after_play
         self.preload = preload
         self.gesture = CornerGesture.from_settings(config.lockdown)
+        self.pin_guard = PinGuard.from_settings(config.lockdown)
 
         self.now = now
         self.phase = Phase.ATTRACT
@@ -584,9 +587,18 @@ class KioskApp:
         if not self.config.lockdown.pin:
             return  # no PIN configured: the kiosk cannot be quit from the screen
         self.keypad = PinPad(
-            self.config.lockdown.pin, self.now, self.config.lockdown.keypad_timeout
+            self.config.lockdown.pin,
+            self.now,
+            self.config.lockdown.keypad_timeout,
+            guard=self.pin_guard,
         )
-        self.keypad_message = None
+        self.keypad_message = self._locked_message()
+
+    def _locked_message(self) -> str | None:
+        seconds = self.pin_guard.locked_for(self.now)
+        if seconds <= 0:
+            return None
+        return self.texts.get("lockdown.locked", minutes=max(1, math.ceil(seconds / 60)))
 
     def _press_key(self, key: str) -> None:
         if self.keypad is None:
@@ -598,6 +610,8 @@ class KioskApp:
             self.quit_requested = True
         elif outcome is PinOutcome.WRONG:
             self.keypad_message = self.texts.get("lockdown.wrong")
+        elif outcome is PinOutcome.LOCKED:
+            self.keypad_message = self._locked_message()
         elif outcome is PinOutcome.CANCELLED:
             self.keypad = None
         else:

@@ -13,12 +13,10 @@ from __future__ import annotations
 
 import argparse
 import json
-import tomllib
 from pathlib import Path
 from typing import Any
 
 from kiosk.doodle.model import DoodleSettings, Segment
-from kiosk.errors import UnusableInput
 
 
 def register(sub: Any) -> None:
@@ -56,15 +54,10 @@ def doodle_settings(config: str | None) -> DoodleSettings:
     """The ``[doodle]`` settings of ``config`` laid over the defaults (``UnusableInput`` if bad)."""
     if config is None:
         return DoodleSettings()
+    from kiosk.config import read_toml
     from kiosk.settings import section_from_table
 
-    try:
-        with Path(config).open("rb") as handle:
-            table = tomllib.load(handle)
-    except OSError as error:
-        raise UnusableInput(f"{config}: cannot read: {error.strerror or error}") from None
-    except tomllib.TOMLDecodeError as error:
-        raise UnusableInput(f"{config}: not valid TOML: {error}") from None
+    table = read_toml(Path(config))
     return section_from_table(DoodleSettings, table.get("doodle", {}), "doodle")
 
 

@@ -1,16 +1,16 @@
 """What a motion doodle is read into: :class:`Segment` values, and :class:`DoodleSettings`.
 
-Pure: numpy only.
+Pure: numpy, and msgspec for the settings' declaration.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Annotated, Any
 
+import msgspec
 import numpy as np
-
-from kiosk.settings import ConfigError
+from msgspec import Meta
 
 __all__ = ["DEFAULT_CONTROLLERS", "MOTION_TYPES", "DoodleSettings", "Segment"]
 
@@ -68,111 +68,108 @@ class Segment:
         return out
 
 
-def _meta(doc: str, low: float, high: float) -> dict[str, Any]:
-    return {"doc": doc, "range": (low, high)}
+def _number(low: float, high: float, description: str) -> Meta:
+    return Meta(ge=low, le=high, description=description)
 
 
-@dataclass(frozen=True)
-class DoodleSettings:
-    """Thresholds of the doodle parser (section ``[doodle]`` of the configuration)."""
+class DoodleSettings(msgspec.Struct, frozen=True, kw_only=True, forbid_unknown_fields=True):
+    """Thresholds of the doodle parser (section ``[doodle]`` of the configuration).
 
-    jump_line_factor: float = field(
-        default=1.0,
-        metadata=_meta("Jump line height above the ground line, in standing heights H.", 0.1, 5.0),
-    )
-    ground_tolerance: float = field(
-        default=0.08,
-        metadata=_meta("A doodle point within this many H of the ground touches it.", 0.0, 1.0),
-    )
-    gallop_spacing: float = field(
-        default=1.2,
-        metadata=_meta(
-            "Ground touches at least this many torso lengths apart make a gallop.", 0.1, 10.0
-        ),
-    )
-    stand_tolerance: float = field(
-        default=0.05,
-        metadata=_meta("The pen held within this many H counts as held still.", 0.0, 1.0),
-    )
-    stand_min_time: float = field(
-        default=0.4,
-        metadata=_meta("Seconds the pen must be held still to make a stand.", 0.05, 10.0),
-    )
-    controllers: tuple[str, ...] = field(
-        default=DEFAULT_CONTROLLERS,
-        metadata={
-            "doc": (
+    Each field's type carries its range and description (see ``drivers.schema``);
+    a TOML table is checked against them by ``kiosk.settings``.
+    """
+
+    jump_line_factor: Annotated[
+        float,
+        _number(0.1, 5.0, "Jump line height above the ground line, in standing heights H."),
+    ] = 1.0
+    ground_tolerance: Annotated[
+        float, _number(0.0, 1.0, "A doodle point within this many H of the ground touches it.")
+    ] = 0.08
+    gallop_spacing: Annotated[
+        float,
+        _number(0.1, 10.0, "Ground touches at least this many torso lengths apart make a gallop."),
+    ] = 1.2
+    stand_tolerance: Annotated[
+        float, _number(0.0, 1.0, "The pen held within this many H counts as held still.")
+    ] = 0.05
+    stand_min_time: Annotated[
+        float, _number(0.05, 10.0, "Seconds the pen must be held still to make a stand.")
+    ] = 0.4
+    controllers: Annotated[
+        tuple[str, ...],
+        Meta(
+            description=(
                 "Controllers that read the doodle, in the order they are asked; names from "
-                "kiosk.doodle.registry (stand sit jump gallop trot walk)."
+                "kiosk.doodle.registry (stand sit jump gallop trot walk), each at most once."
             )
-        },
-    )
-    sample_rate: float = field(
-        default=200.0,
-        metadata=_meta(
-            "The doodle is resampled evenly in time at this rate, per second.", 20.0, 1000.0
         ),
-    )
-    smoothing: float = field(
-        default=0.01,
-        metadata=_meta(
-            "Standard deviation in seconds of the Gaussian that smooths pen jitter away.", 0.0, 0.2
+    ] = DEFAULT_CONTROLLERS
+    sample_rate: Annotated[
+        float,
+        _number(20.0, 1000.0, "The doodle is resampled evenly in time at this rate, per second."),
+    ] = 200.0
+    smoothing: Annotated[
+        float,
+        _number(
+            0.0, 0.2, "Standard deviation in seconds of the Gaussian that smooths pen jitter away."
         ),
-    )
-    arc_min_height: float = field(
-        default=0.12,
-        metadata=_meta(
-            "A dip or rise smaller than this many H does not split the doodle into arcs.", 0.01, 2.0
+    ] = 0.01
+    arc_min_height: Annotated[
+        float,
+        _number(
+            0.01, 2.0, "A dip or rise smaller than this many H does not split the doodle into arcs."
         ),
-    )
-    min_travel: float = field(
-        default=0.1,
-        metadata=_meta(
-            "A piece moving less than this many H across and up is a fragment and is ignored.",
+    ] = 0.12
+    min_travel: Annotated[
+        float,
+        _number(
             0.0,
             2.0,
+            "A piece moving less than this many H across and up is a fragment and is ignored.",
         ),
-    )
-    loop_min_area: float = field(
-        default=0.02,
-        metadata=_meta("A loop must enclose at least this many H squared to make a sit.", 0.0, 4.0),
-    )
-    loop_min_roundness: float = field(
-        default=0.15,
-        metadata=_meta(
+    ] = 0.1
+    loop_min_area: Annotated[
+        float,
+        _number(0.0, 4.0, "A loop must enclose at least this many H squared to make a sit."),
+    ] = 0.02
+    loop_min_roundness: Annotated[
+        float,
+        _number(
+            0.0,
+            1.0,
             "A loop's 4 pi area / perimeter squared (1 for a circle) must reach this; "
             "thinner crossings are retraced lines, not loops.",
+        ),
+    ] = 0.15
+    loop_resolution: Annotated[
+        float, _number(0.005, 0.5, "Spacing in H of the points searched for self-crossings.")
+    ] = 0.04
+    contact_merge_time: Annotated[
+        float,
+        _number(
             0.0,
             1.0,
-        ),
-    )
-    loop_resolution: float = field(
-        default=0.04,
-        metadata=_meta("Spacing in H of the points searched for self-crossings.", 0.005, 0.5),
-    )
-    contact_merge_time: float = field(
-        default=0.05,
-        metadata=_meta(
             "Ground touches less than this many seconds apart are one touch (a wavy contact).",
-            0.0,
-            1.0,
         ),
-    )
+    ] = 0.05
 
     def __post_init__(self) -> None:
         # Checked here so that a configuration naming an unknown controller fails at start
-        # (exit 2, naming the key) instead of when the first visitor doodles.
+        # (exit 2, naming the key) instead of when the first visitor doodles. A message
+        # starts with the field's name (see drivers.schema).
         from kiosk.doodle.registry import CONTROLLER_MODULES
 
         if self.ground_tolerance >= self.jump_line_factor:
-            raise ConfigError(
-                "config: doodle.ground_tolerance must be below doodle.jump_line_factor "
+            raise ValueError(
+                "ground_tolerance: must be below jump_line_factor "
                 "(the ground band would reach over the jump line)"
             )
-        unknown = [name for name in self.controllers if name not in CONTROLLER_MODULES]
-        if unknown:
-            known = " ".join(CONTROLLER_MODULES)
-            raise ConfigError(
-                f"config: doodle.controllers names unknown controller {unknown[0]!r} "
-                f"(known: {known})"
-            )
+        if not self.controllers:
+            raise ValueError("controllers: must name at least one controller")
+        known = " ".join(CONTROLLER_MODULES)
+        for i, name in enumerate(self.controllers):
+            if name not in CONTROLLER_MODULES:
+                raise ValueError(f"controllers[{i}]: unknown controller {name!r} (known: {known})")
+            if name in self.controllers[:i]:
+                raise ValueError(f"controllers[{i}]: {name!r} is named twice")

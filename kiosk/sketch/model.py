@@ -4,16 +4,19 @@ Names are those of the outside contract (``shared/spec/contract.md``). A side
 view shows one foreleg and one rear leg, the *near* legs; the *far* legs are
 made from them. Names do not depend on which way the animal faces.
 
-Pure: numpy only.
+Pure: numpy, and msgspec for the settings' declaration.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
+import msgspec
 import numpy as np
+from msgspec import Meta
 
 from kiosk.strokes import Stroke
 
@@ -210,62 +213,96 @@ def joints_array(joints: Mapping[str, Sequence[float]]) -> np.ndarray:
     return np.array([joints[n] for n in JOINT_NAMES], dtype=np.float64)
 
 
-def _meta(doc: str, low: float, high: float) -> dict[str, Any]:
-    return {"doc": doc, "range": (low, high)}
+def _check_fractions(name: str, values: Sequence[float], count: int) -> None:
+    """``count`` finite fractions strictly between 0 and 1, strictly increasing."""
+    if len(values) != count:
+        raise ValueError(f"{name}: must be {count} numbers, got {len(values)}")
+    for i, value in enumerate(values):
+        if not (math.isfinite(value) and 0.0 < value < 1.0):
+            raise ValueError(f"{name}[{i}]: {value!r} is not a fraction between 0 and 1")
+        if i and not values[i - 1] < value:
+            raise ValueError(f"{name}[{i}]: {value!r} must be above {values[i - 1]!r}")
 
 
-@dataclass(frozen=True)
-class RecognitionSettings:
+class RecognitionSettings(msgspec.Struct, frozen=True, kw_only=True, forbid_unknown_fields=True):
     """Thresholds of the sketch recogniser (section ``[sketch]`` of the configuration).
 
     Lengths are fractions of the torso link's length (the longer side of its
-    oriented bounding box), so a drawing reads the same at any scale.
+    oriented bounding box), so a drawing reads the same at any scale. Each
+    field's type carries its range and description (see ``drivers.schema``);
+    a TOML table is checked against them by ``kiosk.settings``.
     """
 
-    gap_tolerance: float = field(
-        default=0.22,
-        metadata=_meta("Two links at most this many torso lengths apart may be joined.", 0.01, 1.0),
-    )
-    parallel_angle: float = field(
-        default=20.0,
-        metadata=_meta(
-            "Links whose axes are within this many degrees of parallel join at the midpoint"
-            " of their nearest ends instead of where their axes cross.",
-            0.0,
-            60.0,
+    gap_tolerance: Annotated[
+        float,
+        Meta(
+            ge=0.01,
+            le=1.0,
+            description="Two links at most this many torso lengths apart may be joined.",
         ),
-    )
-    round_ratio: float = field(
-        default=0.7,
-        metadata=_meta(
-            "A link whose box is at least this wide for its length has no reliable axis.",
-            0.3,
-            1.0,
+    ] = 0.22
+    parallel_angle: Annotated[
+        float,
+        Meta(
+            ge=0.0,
+            le=60.0,
+            description=(
+                "Links whose axes are within this many degrees of parallel join at the midpoint"
+                " of their nearest ends instead of where their axes cross."
+            ),
         ),
-    )
-    ground_tolerance: float = field(
-        default=0.12,
-        metadata=_meta(
-            "Both feet must end within this many standing heights of each other"
-            " (plus what a tilt of 6 degrees makes of the distance between them).",
-            0.01,
-            1.0,
+    ] = 20.0
+    round_ratio: Annotated[
+        float,
+        Meta(
+            ge=0.3,
+            le=1.0,
+            description=(
+                "A link whose box is at least this wide for its length has no reliable axis."
+            ),
         ),
-    )
-    annotation_inside: float = field(
-        default=0.6,
-        metadata=_meta(
-            "A stroke with at least this fraction of itself inside the head or torso box"
-            " is read as an annotation (ear, stripe, eye), not a link.",
-            0.1,
-            1.0,
+    ] = 0.7
+    ground_tolerance: Annotated[
+        float,
+        Meta(
+            ge=0.01,
+            le=1.0,
+            description=(
+                "Both feet must end within this many standing heights of each other"
+                " (plus what a tilt of 6 degrees makes of the distance between them)."
+            ),
         ),
-    )
-    spine_fractions: tuple[float, ...] = field(
-        default=(1.0 / 3.0, 2.0 / 3.0),
-        metadata={"doc": "Where spine_1 and spine_2 split the torso bone, root to spine_3."},
-    )
-    tail_fractions: tuple[float, ...] = field(
-        default=(0.25, 0.5, 0.75),
-        metadata={"doc": "Where tail_2, tail_3 and tail_4 split the tail bone."},
-    )
+    ] = 0.12
+    annotation_inside: Annotated[
+        float,
+        Meta(
+            ge=0.1,
+            le=1.0,
+            description=(
+                "A stroke with at least this fraction of itself inside the head or torso box"
+                " is read as an annotation (ear, stripe, eye), not a link."
+            ),
+        ),
+    ] = 0.6
+    spine_fractions: Annotated[
+        tuple[float, ...],
+        Meta(
+            description=(
+                "Where spine_1 and spine_2 split the torso bone, root to spine_3:"
+                " two increasing fractions between 0 and 1."
+            )
+        ),
+    ] = (1.0 / 3.0, 2.0 / 3.0)
+    tail_fractions: Annotated[
+        tuple[float, ...],
+        Meta(
+            description=(
+                "Where tail_2, tail_3 and tail_4 split the tail bone:"
+                " three increasing fractions between 0 and 1."
+            )
+        ),
+    ] = (0.25, 0.5, 0.75)
+
+    def __post_init__(self) -> None:
+        _check_fractions("spine_fractions", self.spine_fractions, 2)
+        _check_fractions("tail_fractions", self.tail_fractions, 3)

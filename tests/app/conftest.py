@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Iterator
 from pathlib import Path
 
+import msgspec
 import pygame
 import pytest
 
@@ -26,11 +26,11 @@ TEST_IDLE = {"warning_after": 4.0, "countdown": 3.0, "play_warning_after": 3.0}
 
 def small_config(**sections: dict[str, object]) -> KioskConfig:
     config = KioskConfig()
-    config = dataclasses.replace(config, idle=dataclasses.replace(config.idle, **TEST_IDLE))
+    config = msgspec.structs.replace(config, idle=msgspec.structs.replace(config.idle, **TEST_IDLE))
     changes = {}
     for name, values in sections.items():
-        changes[name] = dataclasses.replace(getattr(config, name), **values)
-    return dataclasses.replace(config, **changes)
+        changes[name] = msgspec.structs.replace(getattr(config, name), **values)
+    return msgspec.structs.replace(config, **changes)
 
 
 @pytest.fixture(autouse=True)

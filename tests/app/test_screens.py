@@ -118,7 +118,7 @@ def test_language_changes_the_texts(gallery: Gallery, surface: pygame.Surface) -
 
 
 def test_overlays(gallery: Gallery, surface: pygame.Surface, tmp_path: Path) -> None:
-    app = make_app(gallery, small_config(lockdown={"pin": "12"}))
+    app = make_app(gallery, small_config(lockdown={"pin": "1234"}))
     visitor = visitor_for(app, surface)
     plain = frame(visitor, surface, tmp_path, "plain")
     for _ in range(3):

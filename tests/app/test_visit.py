@@ -311,8 +311,24 @@ def test_hidden_gesture_and_pin_quit(gallery: Gallery) -> None:
     assert app.finished
 
 
+def test_repeated_wrong_pins_lock_the_keypad(gallery: Gallery) -> None:
+    lockdown = {"pin": "4711", "max_attempts": 2, "lockout_seconds": 120.0}
+    app = make_app(gallery, small_config(lockdown=lockdown))
+    visitor = visitor_for(app)
+    corner_taps(visitor)
+    for _ in range(2):
+        for key in "1234":
+            visitor.press(f"key:{key}")
+        visitor.press("key:ok")
+    assert app.keypad_message == app.texts.get("lockdown.locked", minutes=2)
+    for key in "4711":  # the right PIN, but locked
+        visitor.press(f"key:{key}")
+    visitor.press("key:ok")
+    assert not app.finished and app.keypad_message == app.texts.get("lockdown.locked", minutes=2)
+
+
 def test_keypad_closes_by_itself_and_without_pin_never_opens(gallery: Gallery) -> None:
-    app = make_app(gallery, small_config(lockdown={"pin": "1"}))
+    app = make_app(gallery, small_config(lockdown={"pin": "1234"}))
     visitor = visitor_for(app)
     corner_taps(visitor)
     assert app.keypad is not None

@@ -2,23 +2,23 @@
 
 from __future__ import annotations
 
-import dataclasses
-
 import pytest
 
+from drivers.schema import field_docs
 from kiosk.doodle.model import DoodleSettings
 from kiosk.settings import ConfigError, section_from_table, section_to_table
 
 
 def test_every_setting_is_documented_and_its_default_in_range() -> None:
-    for field in dataclasses.fields(DoodleSettings):
-        assert len(field.metadata.get("doc", "")) > 20, field.name
-        default = getattr(DoodleSettings(), field.name)
-        if "range" in field.metadata:
-            low, high = field.metadata["range"]
-            assert low <= default <= high, field.name
+    for field in field_docs(DoodleSettings):
+        assert len(field.description) > 20, field.name
+        if field.bounds:
+            low, high = (float(v) for v in field.bounds.removeprefix("Range ")[:-1].split(" to "))
+            assert low <= field.default <= high, field.name
         else:
-            assert isinstance(default, tuple), field.name
+            assert isinstance(field.default, tuple), field.name
+    # The schema's ranges are enforced: each default is also what a table without the key gives.
+    assert section_from_table(DoodleSettings, {}, "doodle") == DoodleSettings()
 
 
 def test_the_contract_defaults() -> None:
@@ -46,3 +46,13 @@ def test_a_ground_band_over_the_jump_line_is_refused() -> None:
         section_from_table(
             DoodleSettings, {"ground_tolerance": 0.6, "jump_line_factor": 0.5}, "doodle"
         )
+
+
+@pytest.mark.parametrize(
+    ("controllers", "key"),
+    [([], "doodle.controllers"), (["trot", "walk", "trot"], "doodle.controllers[2]")],
+)
+def test_controllers_must_be_a_list_without_repeats(controllers: list[str], key: str) -> None:
+    with pytest.raises(ConfigError) as caught:
+        section_from_table(DoodleSettings, {"controllers": controllers}, "doodle")
+    assert f"{key}:" in str(caught.value)

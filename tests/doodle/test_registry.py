@@ -24,7 +24,7 @@ def test_every_motion_of_the_contract_has_a_controller_of_that_name() -> None:
 
 
 def test_an_unknown_controller_is_a_configuration_error_naming_the_key() -> None:
-    with pytest.raises(ConfigError, match=r"doodle\.controllers.*'leap'"):
+    with pytest.raises(ValueError, match=r"controllers\[1\]: unknown controller 'leap'"):
         DoodleSettings(controllers=("stand", "leap"))
     with pytest.raises(ConfigError, match=r"doodle\.controllers"):
         section_from_table(DoodleSettings, {"controllers": ["trot", "nope"]}, "doodle")

@@ -9,6 +9,7 @@ import pytest
 from drivers.hotplug import NOTICE_UNPLUGGED, HotplugInput
 from drivers.sample import PenSample
 from drivers.selection import PointerSource
+from drivers.settings import InputSettings, TabletSettings
 from drivers.source import DeviceCandidate, PenSource, SampleSink, SourceGone
 
 
@@ -200,27 +201,10 @@ def test_monitor_thread_polls() -> None:
     assert not hotplug.alive
 
 
-class Section:
-    def __init__(self, **values: object) -> None:
-        self.__dict__.update(values)
-
-
-def test_built_from_a_kiosk_like_configuration() -> None:
-    from drivers.selection import DEFAULT_PREFERENCE
-
-    config = Section(
-        input=Section(
-            preference=DEFAULT_PREFERENCE,
-            serial_ports=(),
-            hid_backend="hidraw",
-            hotplug_interval=0.25,
-            pressure_gamma=1.0,
-            tip_threshold=0.02,
-        ),
-        tablet=Section(area=(0.0, 0.0, 1.0, 1.0), rotation=180, keep_aspect=True),
-        display=Section(width=800, height=600),
-    )
-    hotplug = HotplugInput(config, None, monitor=False)
+def test_built_from_the_typed_settings() -> None:
+    inputs = InputSettings(hotplug_interval=0.25)
+    tablet = TabletSettings(rotation=180)
+    hotplug = HotplugInput(inputs, (800, 600), tablet=tablet, monitor=False)
     assert hotplug.rescan_interval == 0.25
     hotplug.start(lambda sample: None)
     try:
@@ -405,21 +389,13 @@ def test_from_the_configuration_the_upgrade_rescan_runs_only_the_better_discover
         }
 
     monkeypatch.setattr(drivers.selection, "discoverers_by_kind", fake_discoverers)
-    config = Section(
-        input=Section(
-            preference=("evdev", "serial", "profiled-hid", "mouse"),
-            serial_ports=("/dev/ttyS0",),
-            hid_backend="hidraw",
-            hotplug_interval=0.5,
-            hotplug_upgrade_interval=2.0,
-            pressure_gamma=1.0,
-            tip_threshold=0.02,
-        ),
-        tablet=Section(area=(0.0, 0.0, 1.0, 1.0), rotation=0, keep_aspect=True),
-        display=Section(width=800, height=600),
+    inputs = InputSettings(
+        preference=("evdev", "serial", "profiled-hid", "mouse"),
+        serial_ports=("/dev/ttyS0",),
+        hotplug_upgrade_interval=2.0,
     )
     clock = World()
-    hotplug = HotplugInput(config, None, monitor=False, clock=clock.clock)
+    hotplug = HotplugInput(inputs, (800, 600), monitor=False, clock=clock.clock)
     assert hotplug.upgrade_interval == 2.0
     hotplug.start(lambda sample: None)
     assert hotplug.source is serial and sorted(calls) == ["evdev", "hid", "serial"]
@@ -487,12 +463,16 @@ def test_a_real_hid_source_unplugged_mid_stroke_and_plugged_back(shared_data: Pa
     hotplug.stop()
 
 
-def test_the_upgrade_interval_comes_from_the_configuration() -> None:
-    from dataclasses import replace
+def test_the_intervals_and_order_come_from_the_settings() -> None:
+    from msgspec.structs import replace
 
     from kiosk.config import KioskConfig
 
     config = KioskConfig()
     config = replace(config, input=replace(config.input, hotplug_upgrade_interval=7.5))
-    watcher = HotplugInput(config, (640, 480), discover=lambda: [], monitor=False)
+    watcher = HotplugInput(config.input, (640, 480), discover=lambda: [], monitor=False)
     assert watcher.upgrade_interval == 7.5
+    assert watcher.rescan_interval == config.input.hotplug_interval
+    assert watcher.preference == config.input.preference
+    defaults = HotplugInput(None, None, discover=lambda: [], monitor=False)
+    assert defaults.upgrade_interval == InputSettings().hotplug_upgrade_interval
