@@ -9,7 +9,7 @@ profiles are frozen :class:`msgspec.Struct` classes whose fields are written as
 ``msgspec.convert`` checks a TOML table against such a class (types, ranges,
 unknown keys). This module turns what it says into one line naming the key,
 and lists a class's fields with their documentation (for generating
-``kiosk/data/default.toml``). It imports msgspec only, so the drivers, the
+``config/default.toml``). It imports msgspec only, so the drivers, the
 kiosk and the pure core may all use it.
 
 Rules that span several values or need meaning (a list in increasing order,

@@ -3,7 +3,7 @@
 Every option is declared once, as a field of a frozen msgspec Struct with its
 type, range and description (:mod:`drivers.schema`). Sections owned by pure
 modules (``sketch``, ``doodle``) and by the drivers (``input``, ``tablet``) are
-defined there; the others here. ``kiosk/data/default.toml`` is generated from
+defined there; the others here. ``config/default.toml`` is generated from
 the schema (``python -m kiosk.config --write-defaults``).
 
 Layers, later ones winning: the schema's defaults, then the system file
@@ -416,7 +416,7 @@ _HEADER = """\
 
 
 def default_toml() -> str:
-    """``kiosk/data/default.toml``: every section and key with its default and documentation."""
+    """``config/default.toml``: every section and key with its default and documentation."""
     lines = _HEADER.splitlines()
     for name in SECTIONS:
         cls = _section_type(name)
@@ -453,14 +453,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--write-defaults",
         action="store_true",
-        help="rewrite kiosk/data/default.toml from the settings schema (else print it)",
+        help="rewrite config/default.toml from the settings schema (else print it)",
     )
     args = parser.parse_args(argv)
     text = default_toml()
     if args.write_defaults:
         path = package_data("kiosk", DEFAULTS_FILE)
         path.write_text(text, encoding="utf-8")
-        print(f"wrote {path}")
+        print(f"wrote {path.resolve()}")
     else:
         sys.stdout.write(text)
     return 0

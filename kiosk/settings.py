@@ -6,7 +6,7 @@ description=...)]``, see :mod:`drivers.schema`). Pure modules define their own
 sections (``RecognitionSettings`` in ``kiosk.sketch.model``, ``DoodleSettings``
 in ``kiosk.doodle.model``), the drivers theirs (``drivers.settings``);
 ``kiosk.config`` gathers them into the kiosk's configuration and generates
-``kiosk/data/default.toml`` from them.
+``config/default.toml`` from them.
 
 :func:`section_from_table` builds a section from a TOML table, rejecting
 unknown keys, wrong types, values out of range and values without meaning

@@ -1,4 +1,4 @@
-"""The configuration loader: layers, validation naming the key, and kiosk/data/default.toml."""
+"""The configuration loader: layers, validation naming the key, and config/default.toml."""
 
 from __future__ import annotations
 
@@ -98,7 +98,7 @@ def test_bad_override_is_reported() -> None:
 
 
 def test_default_toml_file_matches_the_schema() -> None:
-    path = REPO / "kiosk" / "data" / "default.toml"
+    path = REPO / "config" / "default.toml"
     text = path.read_text(encoding="utf-8")
     assert text == default_toml(), "regenerate: python -m kiosk.config --write-defaults"
     table = tomllib.loads(text)
@@ -286,7 +286,7 @@ def test_the_command_line_exits_2_naming_the_key(tmp_path: Path, text: str, key:
 
 def test_the_install_keeps_the_configuration_private() -> None:
     readme = (REPO / "systemd" / "README.md").read_text(encoding="utf-8")
-    assert "install -m 0600 kiosk/data/default.toml /etc/motion-doodles/config.toml" in readme
+    assert "install -m 0600 config/default.toml /etc/motion-doodles/config.toml" in readme
     assert "install -d -m 0700 /etc/motion-doodles" in readme
     for unit in ("motion-doodles.service", "motion-doodles-cage.service"):
         text = (REPO / "systemd" / unit).read_text(encoding="utf-8")
