@@ -19,7 +19,7 @@ import grimp
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
-CORE = ("kiosk/strokes.py", "kiosk/sketch", "kiosk/doodle", "kiosk/animation")
+CORE = ("kiosk/strokes.py", "kiosk/peaks.py", "kiosk/sketch", "kiosk/doodle", "kiosk/animation")
 
 #: Built-ins that reach files, the terminal or the interpreter.
 FORBIDDEN_CALLS = {"open", "print", "input", "exec", "eval", "compile", "breakpoint", "__import__"}
@@ -158,3 +158,36 @@ def test_the_cycle_finder_finds_a_cycle(tmp_path: Path, monkeypatch: pytest.Monk
     (package / "d.py").write_text("import loopy.a\n")
     monkeypatch.syspath_prepend(str(tmp_path))
     assert module_cycles("loopy") == [["loopy.a", "loopy.b", "loopy.c"]]
+
+
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["recognize", "examples/cat.inkml"],
+        ["interpret", "examples/cat.inkml", "examples/walk.inkml", "--json"],
+        ["animate", "examples/cat.inkml", "examples/walk.inkml", "--json"],
+    ],
+    ids=lambda c: c[0],
+)
+def test_the_command_line_imports_only_what_the_command_needs(command: list[str]) -> None:
+    # scipy.signal alone takes longer to import than the rest of such a call.
+    result = subprocess.run(
+        [sys.executable, "-X", "importtime", "-m", "kiosk", *command],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        env={**os.environ, "PYTHONPATH": str(REPO)},
+        timeout=120,
+    )
+    assert result.returncode == 0, result.stderr[-2000:]
+    imported = {line.rsplit("|", 1)[-1].strip() for line in result.stderr.splitlines()}
+    unwanted = ("scipy.signal", "pygame", "PIL", "kiosk.app", "kiosk.gallery")
+    assert (
+        sorted(
+            m
+            for m in imported
+            if m.split(".")[0] in ("scipy", "pygame", "PIL", "kiosk")
+            and any(m == u or m.startswith(u + ".") for u in unwanted)
+        )
+        == []
+    )

@@ -33,6 +33,7 @@ from kiosk.animation.plan import (
     smoothstep,
 )
 from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX
+from kiosk.peaks import find_peaks
 from kiosk.sketch.model import LEG_NAMES
 
 __all__ = ["Gait", "gait_for", "plan_gait", "predicted_frequency", "stride_limits"]
@@ -55,8 +56,6 @@ def count_arcs(context: SegmentContext) -> int:
         return 0
     height = -path[:, 1]
     prominence = 0.05 * context.skeleton.standing_height
-    from scipy.signal import find_peaks
-
     peaks, _ = find_peaks(height, prominence=prominence)
     return len(peaks)
 

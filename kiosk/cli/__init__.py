@@ -45,7 +45,24 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: {message}\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def _named_command(argv: Sequence[str]) -> str | None:
+    """The sub-command ``argv`` names (its first word that is not an option), if known."""
+    words = iter(argv)
+    for word in words:
+        if word == "--log-level":
+            next(words, None)
+        elif not word.startswith("-"):
+            return word if word in COMMANDS else None
+    return None
+
+
+def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The whole command line; with ``argv`` naming a command, only that command's module.
+
+    Importing just the command that runs keeps ``recognize`` from paying for
+    ``run`` (pygame) or ``render`` (Pillow); ``--help`` and mistakes load all.
+    """
+    named = _named_command(argv) if argv is not None else None
     parser = _Parser(
         prog="motion-doodles",
         description="Draw a quadruped in twelve strokes, doodle its motion, watch it move.",
@@ -58,13 +75,14 @@ def build_parser() -> argparse.ArgumentParser:
         help="how much to log on stderr (default WARNING)",
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for name in COMMANDS:
+    for name in COMMANDS if named is None else (named,):
         importlib.import_module(f"kiosk.cli.{name}").register(sub)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(argv)
     args = parser.parse_args(argv)
     logging.basicConfig(
         level=getattr(logging, args.log_level),

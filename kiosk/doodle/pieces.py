@@ -27,7 +27,6 @@ from typing import Literal
 
 import numpy as np
 from scipy.ndimage import maximum_filter1d, minimum_filter1d
-from scipy.signal import find_peaks
 
 from kiosk.doodle.context import DoodleContext
 from kiosk.doodle.geometry import (
@@ -37,6 +36,7 @@ from kiosk.doodle.geometry import (
     self_crossings,
 )
 from kiosk.doodle.path import Movement, PenPath, movements, prepare_path
+from kiosk.peaks import find_peaks
 from kiosk.strokes import Stroke
 
 __all__ = ["AnalysedDoodle", "Contact", "Piece", "analyse", "analyse_path"]
