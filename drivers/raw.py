@@ -3,7 +3,7 @@
 Every decoder (HID report formats, serial packets, evdev frames) produces
 these; :mod:`drivers.mapping` turns them into :class:`~drivers.sample.PenSample`
 on the drawing surface. ``convert`` of a device recording writes them
-unmapped (device units), as the contract asks.
+unmapped (device units), as the contract (``docs/contract.md``) asks.
 """
 
 from __future__ import annotations

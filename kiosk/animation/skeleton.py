@@ -1,6 +1,6 @@
 """The character's skeleton as a bone tree: rest angles, joint limits and forward kinematics.
 
-The 26 joints of the contract and the 6 free ends of the end links are the
+The 26 joints of the contract (``docs/contract.md``) and the 6 free ends of the end links are the
 32 *nodes* of one tree rooted at ``root`` (joints first, in
 :data:`~kiosk.sketch.model.JOINT_NAMES` order, then
 :data:`~kiosk.sketch.model.END_NAMES`). Every node but the root ends one

@@ -2,11 +2,11 @@
 
 Each sub-command lives in its own module here with ``register(subparsers)``,
 which adds its parser and sets ``handler`` to a function ``(args) -> int``.
-This module only dispatches and turns errors into the contract's exit codes:
-2 for unusable input (one line on stderr), 3 for a drawing that cannot be
-interpreted (one sentence; with ``--json`` also ``{"error", "code"}`` on
-stdout). No traceback ever reaches the shell: anything unexpected is one line
-and exit code 1.
+This module only dispatches and turns errors into the exit codes of
+``docs/contract.md``: 2 for unusable input (one line on stderr), 3 for a
+drawing that cannot be interpreted (one sentence; with ``--json`` also
+``{"error", "code"}`` on stdout). No traceback ever reaches the shell:
+anything unexpected is one line and exit code 1.
 """
 
 from __future__ import annotations

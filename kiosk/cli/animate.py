@@ -1,6 +1,6 @@
 """``motion-doodles animate CAT DOODLE [--fps 60] [--speed 1.0] [--json]``: the animation's poses.
 
-Reads both drawings (any format the contract lists), recognises the cat,
+Reads both drawings (any format the contract (``docs/contract.md``) lists), recognises the cat,
 interprets the doodle and animates it. With ``--json`` prints the contract's
 object (``fps``, ``duration``, ``ground_y``, ``bones`` and every frame's
 ``t``, ``segment``, 26 ``joints`` and four ``contacts``); otherwise one line

@@ -6,7 +6,7 @@ in device units, ``units="dev"``, is first mapped onto the nominal
 1920x1080 surface keeping its aspect, as :func:`~kiosk.files.drawing.read_drawing`
 does, and so is a device-unit session on its way to InkML), InkML T in
 ms from the session's first sample (or as it was, for a converted file). From a
-device recording (``.hid``, ``.events``, ``.ev``, ``.evemu``) the contract
+device recording (``.hid``, ``.events``, ``.ev``, ``.evemu``) the contract (``docs/contract.md``)
 asks for raw device units: to InkML one trace per pen-down stroke, one point
 per report frame while the tip is down, X and Y in device units with the
 channel ranges declared, F normalised to 0..1, T in ms from the first event;

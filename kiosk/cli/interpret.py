@@ -1,6 +1,6 @@
 """``motion-doodles interpret CAT DOODLE [--json]``: the segments a motion doodle is read into.
 
-Reads both drawings (any format the contract lists), recognises the
+Reads both drawings (any format the contract (``docs/contract.md``) lists), recognises the
 character in CAT, and prints the queue of segments (contract:
 ``{"segments": [...]}`` with ``--json``; one line per segment otherwise).
 ``--config FILE`` lays that file's ``[doodle]`` table over the defaults;

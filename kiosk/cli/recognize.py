@@ -1,4 +1,4 @@
-"""``motion-doodles recognize CAT... [--json]``: see the contract (``shared/spec/contract.md``).
+"""``motion-doodles recognize CAT... [--json]``: see ``docs/contract.md``.
 
 Reads each drawing file (any format :func:`kiosk.files.drawing.read_drawing`
 reads), recognises it and prints one JSON object per input (JSON Lines for

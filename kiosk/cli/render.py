@@ -6,7 +6,7 @@ on paper with the ground line, scaled to fit ``--width`` x ``--height``.
 whole centiseconds); ``OUT.png`` a still of the frame at ``--time`` seconds
 (default: the middle of the animation); any other ``OUT`` a folder of
 numbered PNG frames (``frame_00000.png`` ...), made if missing.
-``--skeleton`` draws the bones over the drawing. Exit codes as the contract
+``--skeleton`` draws the bones over the drawing. Exit codes as the contract (``docs/contract.md``)
 says.
 """
 

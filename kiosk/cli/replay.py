@@ -1,4 +1,4 @@
-"""``motion-doodles replay``: captured input through the kiosk's loop. See the contract.
+"""``motion-doodles replay``: captured input through the kiosk's loop (``docs/contract.md``).
 
 ``replay CAT [DOODLE] [--speed X] [--headless] [--frames-out DIR]
 [--stats]``, plus ``--config FILE``. CAT is drawn in the character phase;

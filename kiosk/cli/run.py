@@ -1,4 +1,4 @@
-"""``motion-doodles run``: the kiosk. See the contract (``shared/spec/contract.md``).
+"""``motion-doodles run``: the kiosk. See ``docs/contract.md``.
 
 ``run [--config FILE] [--input SOURCE] [--windowed] [--headless]
 [--frames-out DIR] [--exit-after SECONDS]``, plus ``--stats`` (print the

@@ -2,8 +2,8 @@
 
 :class:`DoodleContext` turns the character's few numbers and the
 :class:`~kiosk.doodle.model.DoodleSettings` factors into pixel thresholds,
-so that the parser and the controllers never repeat the contract's
-arithmetic. Pure; no drawing, no files.
+so that the parser and the controllers never repeat the arithmetic of
+``docs/contract.md``. Pure; no drawing, no files.
 """
 
 from __future__ import annotations

@@ -14,7 +14,7 @@ from msgspec import Meta
 
 __all__ = ["DEFAULT_CONTROLLERS", "MOTION_TYPES", "DoodleSettings", "Segment"]
 
-#: The motion types of the contract.
+#: The motion types of the contract (``docs/contract.md``).
 MOTION_TYPES: tuple[str, ...] = ("stand", "walk", "trot", "gallop", "jump", "sit")
 
 #: The order controllers are asked by default: the most specific shapes first.

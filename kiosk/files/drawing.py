@@ -1,4 +1,4 @@
-"""Read any drawing file the contract lists into strokes, choosing the reader by its name.
+"""Read any drawing file of ``docs/contract.md`` into strokes, choosing the reader by its name.
 
 ``.inkml`` -> :mod:`kiosk.files.inkml`; ``.jsonl`` -> :mod:`kiosk.files.session`
 (InkML or a session in device units, as ``convert`` makes from a device

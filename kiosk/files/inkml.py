@@ -1,6 +1,6 @@
 """W3C InkML (Recommendation of 20 September 2011): read drawings, write strokes and recordings.
 
-Reading (:func:`read_inkml`) follows the contract: the trace format comes
+Reading (:func:`read_inkml`) follows the contract (``docs/contract.md``): the trace format comes
 from a ``<traceFormat>`` directly in ``<ink>``, or from a ``<context>`` (in
 ``<definitions>`` or in the stream) through its ``<inkSource>``, its own
 ``<traceFormat>``, a ``traceFormatRef`` / ``inkSourceRef`` / ``contextRef``;

@@ -1,6 +1,6 @@
 """The vocabulary of a recognised drawing: part names, joint names, bones, :class:`Character`.
 
-Names are those of the outside contract (``shared/spec/contract.md``). A side
+Names are those of the contract (``docs/contract.md``). A side
 view shows one foreleg and one rear leg, the *near* legs; the *far* legs are
 made from them. Names do not depend on which way the animal faces.
 
