@@ -2,7 +2,7 @@
 
 Layout (data flows one way, top to bottom):
 
-- ``kiosk.strokes``: pen samples to strokes (pure).
+- ``kiosk.strokes``: pen samples to strokes (pure); ``kiosk.peaks``: peaks of a signal (pure).
 - ``kiosk.sketch``: twelve strokes to a labelled 26-joint skeleton (pure).
 - ``kiosk.doodle``: the motion doodle to a queue of controller segments (pure).
 - ``kiosk.animation``: key frames, splines, IK and skinning to poses (pure).
@@ -10,7 +10,10 @@ Layout (data flows one way, top to bottom):
 - ``kiosk.app``: the pygame loop, screens and rendering.
 - ``kiosk.cli``: the ``motion-doodles`` command.
 
-The pure packages import numpy and scipy only: no pygame, no files, no clocks.
+The pure packages import numpy and scipy (and msgspec, to declare their
+settings) only: no pygame, no files, no clocks. ``lint-imports`` checks this
+(the contracts are in ``pyproject.toml``). What scripts may rely on (formats,
+names, JSON, exit codes) is ``docs/contract.md``.
 """
 
 import os as _os

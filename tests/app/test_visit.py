@@ -282,6 +282,29 @@ def test_privacy_keeps_nothing(tmp_path: Path, surface: pygame.Surface) -> None:
     assert gallery.entries() == []
 
 
+@pytest.mark.parametrize("keep_failed_visits", ["auto", True])
+def test_privacy_covers_failed_visits(
+    tmp_path: Path, surface: pygame.Surface, keep_failed_visits: object
+) -> None:
+    settings = {"keep_visitor_drawings": False, "keep_failed_visits": keep_failed_visits}
+    config = small_config(gallery={**settings, "directory": str(tmp_path)})
+    gallery = Gallery.from_settings(config.gallery)
+    app = make_app(gallery, config, pipeline=_BrokenController(CAT_SCALE, CAT_OFFSET))
+    visitor = visitor_for(app, surface)
+    visitor.draw_cat()
+    visitor.press("make_it_move")
+    visitor.draw_walk()
+    visitor.press("play")
+    visitor.wait(1.0)
+    assert app.phase is Phase.ATTRACT and app.failures == 1
+    gallery.wait()
+    kept = sorted(p.relative_to(tmp_path).parts[0] for p in tmp_path.rglob("*") if p.is_file())
+    if keep_failed_visits is True:  # asked for explicitly: the failed visit is kept for diagnosis
+        assert app.last_diagnostic is not None and set(kept) == {"diagnostics"}
+    else:  # "auto" follows keep_visitor_drawings = false: nothing at all
+        assert app.last_diagnostic is None and kept == []
+
+
 def test_idle_reset_deletes_an_unfinished_recording(visitor: Visitor) -> None:
     app = visitor.app
     visitor.draw_cat()
