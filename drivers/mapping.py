@@ -18,10 +18,9 @@ visitor expects:
   normalised (linear) pressure is over the tip threshold, so a feather-light
   touch does not draw.
 
-The numbers come from ``kiosk.config.InputSettings`` (``tip_threshold``,
+The numbers come from ``drivers.settings.InputSettings`` (``tip_threshold``,
 ``pressure_gamma``) and ``TabletSettings`` (``area``, ``rotation``,
-``keep_aspect``), but this module never imports ``kiosk``: the caller passes
-them. It must not touch devices, clocks or pygame.
+``keep_aspect``); the caller passes them. It must not touch devices, clocks or pygame.
 """
 
 from __future__ import annotations
