@@ -110,8 +110,10 @@ class KioskApp:
     has played through (replays).
 
     The app owns what serves the screens: its :class:`~kiosk.app.screens.common.Painter`
-    (text and ink caches), a :class:`~kiosk.app.recorder.GifRecorder` for the
-    gallery, the :class:`~kiosk.app.keypad.Keypad` and the :class:`~kiosk.app.cursor.Cursor`.
+    (text and ink caches), the :class:`~kiosk.app.keypad.Keypad` and the
+    :class:`~kiosk.app.cursor.Cursor`. A finished animation goes to the gallery as
+    what it is made of (:class:`~kiosk.gallery.GalleryAnimation`), to be rendered
+    from the skeleton there, not captured off the screen.
     It sets up no logging: that is the command line's job.
     """
 

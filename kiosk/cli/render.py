@@ -19,7 +19,8 @@ cores. A long render shows its progress on a terminal. Files are written
 under a temporary name and moved into place, so a failed write leaves
 nothing half-written. ``--skeleton`` draws the bones over the drawing.
 Bad arguments (unknown format, size out of range, a folder that cannot be
-written) exit 2 with one line; other exit codes as the contract says.
+written) exit 2 with one line; other exit codes as the contract
+(``docs/contract.md``) says.
 """
 
 from __future__ import annotations
