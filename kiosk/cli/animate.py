@@ -1,6 +1,6 @@
 """``motion-doodles animate CAT DOODLE [--fps 60] [--speed 1.0] [--json]``: the animation's poses.
 
-Reads both drawings (any format the contract lists), recognises the cat,
+Reads both drawings (any format the contract (``docs/contract.md``) lists), recognises the cat,
 interprets the doodle and animates it. With ``--json`` prints the contract's
 object (``fps``, ``duration``, ``ground_y``, ``bones`` and every frame's
 ``t``, ``segment``, 26 ``joints`` and four ``contacts``); otherwise one line
@@ -9,7 +9,10 @@ table over the defaults. The animal moves as the species the drawing looks
 like (:mod:`kiosk.bodyplans`), or as ``--species NAME`` (a species or a form:
 ``cat``, ``kitten``, ``dog``, ``dachshund``, ``horse``), or as a blend,
 ``--mix cat:0.3,horse:0.7``; the JSON then adds ``species`` (the name, or
-the mix's weights) and ``metres_per_pixel``. Exit codes as the contract says.
+the mix's weights) and ``metres_per_pixel``. Several doodles, a folder of
+them, or a folder of visit recordings animate each one on all cores
+(:mod:`kiosk.cli.batch`), with ``--json`` one object per line in input
+order. Exit codes as the contract says.
 """
 
 from __future__ import annotations
@@ -44,7 +47,13 @@ def positive(text: str) -> float:
 def add_inputs(parser: argparse.ArgumentParser, fps: float) -> None:
     """The arguments ``animate`` and ``render`` share."""
     parser.add_argument("cat", metavar="CAT", help="the character drawing")
-    parser.add_argument("doodle", metavar="DOODLE", help="the motion doodle drawing")
+    parser.add_argument(
+        "doodles",
+        metavar="DOODLE",
+        nargs="*",
+        help="the motion doodle (several, or a folder, for a batch; none: CAT is a visit "
+        "recording or a folder of them)",
+    )
     parser.add_argument(
         "--fps", type=positive, default=fps, help=f"frames per second (default {fps:g})"
     )
@@ -116,8 +125,10 @@ def load_with_body(args: argparse.Namespace) -> tuple[Character, Animation, Body
 
     check_species(args)
     settings = doodle_settings(args.config)
-    character = recognize(read_drawing(args.cat), jump_line_factor=settings.jump_line_factor)
-    segments = interpret(read_drawing(args.doodle), character, settings)
+    cat = read_drawing(args.cat, getattr(args, "cat_phase", None))
+    doodle = read_drawing(args.doodle, getattr(args, "doodle_phase", None))
+    character = recognize(cat, jump_line_factor=settings.jump_line_factor)
+    segments = interpret(doodle, character, settings)
     if not segments:
         raise UnusableInput(f"{args.doodle}: the doodle gave no motion to play")
     body = body_of(args, character)
@@ -125,7 +136,8 @@ def load_with_body(args: argparse.Namespace) -> tuple[Character, Animation, Body
     return character, animation, body
 
 
-def run(args: argparse.Namespace) -> int:
+def animate_one(args: argparse.Namespace) -> str:
+    """The output for the one animation ``args`` names: its JSON, or a summary."""
     from kiosk.bodyplans import mix_json
 
     character, animation, body = load_with_body(args)
@@ -135,16 +147,26 @@ def run(args: argparse.Namespace) -> int:
         out["species"] = mix_json(body)
         out["species_form"] = body.form
         out["metres_per_pixel"] = metres_per_pixel
-        print(json.dumps(out))
-        return 0
+        return json.dumps(out)
     counts: dict[int, int] = {}
     for pose in animation.frames:
         counts[pose.segment] = counts.get(pose.segment, 0) + 1
-    print(
+    lines = [
         f"{len(animation.frames)} frames at {animation.fps:g} fps, "
         f"{animation.duration:.2f} s, ground at y {animation.ground_y:.1f}, "
         f"moving as {body.label} ({1000.0 * metres_per_pixel:.3f} mm per pixel)"
-    )
-    for index, count in sorted(counts.items()):
-        print(f"segment {index}: {count} frames")
-    return 0
+    ]
+    lines += [f"segment {index}: {count} frames" for index, count in sorted(counts.items())]
+    if getattr(args, "batch", False):
+        lines = [f"{args.doodle}:", *(f"  {line}" for line in lines)]
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    """One animation, or a batch (one JSON object per line with ``--json``) on all cores."""
+    from kiosk.cli.batch import jobs_for, run_jobs
+
+    check_species(args)  # once, before any drawing is read
+    jobs = jobs_for(args.cat, args.doodles)
+    args.batch = len(jobs) > 1
+    return run_jobs(animate_one, args, jobs, "animate", label="animating")

@@ -58,7 +58,8 @@ def test_whole_visit(visitor: Visitor, gallery: Gallery) -> None:
     gallery.wait()
     entries = gallery.entries()
     assert len(entries) == 1
-    assert (entries[0] / "animation.gif").stat().st_size > 1000
+    kept = gallery.animation_file(entries[0])
+    assert kept is not None and kept.suffix == ".webp" and kept.stat().st_size > 1000
     lines = (entries[0] / "session.jsonl").read_text().splitlines()
     assert len(lines) > 200 and json.loads(lines[0])  # a header, then the samples
     # Walk away: the countdown shows first, then attract, the drawing gone.
@@ -282,6 +283,29 @@ def test_privacy_keeps_nothing(tmp_path: Path, surface: pygame.Surface) -> None:
     assert gallery.entries() == []
 
 
+@pytest.mark.parametrize("keep_failed_visits", ["auto", True])
+def test_privacy_covers_failed_visits(
+    tmp_path: Path, surface: pygame.Surface, keep_failed_visits: object
+) -> None:
+    settings = {"keep_visitor_drawings": False, "keep_failed_visits": keep_failed_visits}
+    config = small_config(gallery={**settings, "directory": str(tmp_path)})
+    gallery = Gallery.from_settings(config.gallery)
+    app = make_app(gallery, config, pipeline=_BrokenController(CAT_SCALE, CAT_OFFSET))
+    visitor = visitor_for(app, surface)
+    visitor.draw_cat()
+    visitor.press("make_it_move")
+    visitor.draw_walk()
+    visitor.press("play")
+    visitor.wait(1.0)
+    assert app.phase is Phase.ATTRACT and app.failures == 1
+    gallery.wait()
+    kept = sorted(p.relative_to(tmp_path).parts[0] for p in tmp_path.rglob("*") if p.is_file())
+    if keep_failed_visits is True:  # asked for explicitly: the failed visit is kept for diagnosis
+        assert app.last_diagnostic is not None and set(kept) == {"diagnostics"}
+    else:  # "auto" follows keep_visitor_drawings = false: nothing at all
+        assert app.last_diagnostic is None and kept == []
+
+
 def test_idle_reset_deletes_an_unfinished_recording(visitor: Visitor) -> None:
     app = visitor.app
     visitor.draw_cat()
@@ -312,8 +336,24 @@ def test_hidden_gesture_and_pin_quit(gallery: Gallery) -> None:
     assert app.finished
 
 
+def test_repeated_wrong_pins_lock_the_keypad(gallery: Gallery) -> None:
+    lockdown = {"pin": "4711", "max_attempts": 2, "lockout_seconds": 120.0}
+    app = make_app(gallery, small_config(lockdown=lockdown))
+    visitor = visitor_for(app)
+    corner_taps(visitor)
+    for _ in range(2):
+        for key in "1234":
+            visitor.press(f"key:{key}")
+        visitor.press("key:ok")
+    assert app.keypad.message == app.texts.get("lockdown.locked", minutes=2)
+    for key in "4711":  # the right PIN, but locked
+        visitor.press(f"key:{key}")
+    visitor.press("key:ok")
+    assert not app.finished and app.keypad.message == app.texts.get("lockdown.locked", minutes=2)
+
+
 def test_keypad_closes_by_itself_and_without_pin_never_opens(gallery: Gallery) -> None:
-    app = make_app(gallery, small_config(lockdown={"pin": "1"}))
+    app = make_app(gallery, small_config(lockdown={"pin": "1234"}))
     visitor = visitor_for(app)
     corner_taps(visitor)
     assert app.keypad.is_open
