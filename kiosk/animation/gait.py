@@ -75,7 +75,7 @@ TOUCH_HURRY = 1.55
 PAD = 0.06
 #: Most of a segment's time the planner may leave standing at its two ends together, so that
 #: a whole number of cycles keeps the period the body's size asks for.
-MOST_STANDING = 0.25
+MOST_STANDING = 0.12
 
 
 def predicted_frequency(context: SegmentContext) -> float:
@@ -394,7 +394,7 @@ def _plan_cycles(
     body_y = skeleton.body_centre[1] + (crouch + dip - rise) * fade
     plan.body[:, 0] = progress
     plan.body[:, 1] = body_y
-    _lower_to_reach(context, plan)
+    _lower_smoothly(context, plan, period)
 
     plan.add_angle("neck", gait.head_nod * np.sin(2.0 * np.pi * gait.bobs_per_cycle * phase) * fade)
     plan.add_angle("neck", body.head_carriage * fade)
@@ -411,6 +411,67 @@ def _plan_cycles(
     plan.end_body_x = float(body_x_of(np.array([duration]))[0])
     plan.notes.update(period=period, stride=distance / cycles, cycles=float(cycles))
     return plan
+
+
+def _lower_smoothly(context: SegmentContext, plan: MotionPlan, period: float) -> None:
+    """Lower (or raise) the shoulders and the hips where their own legs need it, smoothly.
+
+    Each girdle's need is what its planted legs ask to reach their feet (and
+    what any leg asks to fold); it jumps whenever a foot lifts or lands, so
+    it is spread with a running maximum and a moving average over a fifth
+    of a cycle (which never gives less than the need) and faded in and out
+    over the segment's first and last frames. The body drops by the mean of the two needs and
+    pitches by their difference, so a far hind foot does not crouch the
+    forelegs; what is still out of reach is taken last
+    (:func:`_lower_to_reach`).
+    """
+    skeleton = context.skeleton
+    if len(plan.body) > 2:
+        angles, roots = posed_angles(skeleton, plan)
+        nodes = skeleton.forward(roots, angles)
+        dt = max(float(context.times[1] - context.times[0]), 1e-6)
+        width = max(1, round(0.1 * period / dt))
+        frame = np.arange(len(plan.body), dtype=np.float64)
+        ends = smoothstep(frame / (2 * width)) * smoothstep((frame[-1] - frame) / (2 * width))
+        needs = []
+        for legs in (LEG_NAMES[:2], LEG_NAMES[2:]):
+            down = np.zeros(len(plan.body))
+            up = np.zeros(len(plan.body))
+            for leg in legs:
+                k = LEG_NAMES.index(leg)
+                base = nodes[:, NODE_INDEX[LEG_CHAINS[leg][0]]]
+                length = skeleton.leg_length(leg)
+                horizontal = np.abs(plan.goals[:, k, 0] - base[:, 0])
+                vertical = np.sqrt(np.maximum((REACH * length) ** 2 - horizontal**2, 0.0))
+                folded = np.sqrt(np.maximum((FOLD * length) ** 2 - horizontal**2, 0.0))
+                reach_need = (plan.goals[:, k, 1] - vertical) - base[:, 1]
+                fold_need = (plan.goals[:, k, 1] - folded) - base[:, 1]
+                down = np.maximum(down, np.where(plan.contacts[:, k], reach_need, 0.0))
+                up = np.minimum(up, np.minimum(fold_need, 0.0))
+            smooth_down = _box(_running(down, width, np.max), width)
+            smooth_up = _box(_running(up, width, np.min), width)
+            needs.append((smooth_down + smooth_up) * ends)
+        front, rear = needs
+        chord = max(
+            float(context.base_offset("fore_near")[0] - context.base_offset("rear_near")[0]), 1e-6
+        )
+        plan.body[:, 1] += (front + rear) / 2.0
+        plan.pitch += np.arctan2(front - rear, chord)
+    _lower_to_reach(context, plan)
+
+
+def _running(values: np.ndarray, width: int, reduce: Callable[..., np.ndarray]) -> np.ndarray:
+    """``reduce`` (np.max or np.min) over a window ``2 * width + 1`` frames wide (ends held)."""
+    padded = np.pad(values, (width, width), mode="edge")
+    windows = np.lib.stride_tricks.sliding_window_view(padded, 2 * width + 1)
+    return np.asarray(reduce(windows, axis=1))
+
+
+def _box(values: np.ndarray, width: int) -> np.ndarray:
+    """Mean over a window ``2 * width + 1`` frames wide (ends held)."""
+    padded = np.pad(values, (width, width), mode="edge")
+    kernel = np.ones(2 * width + 1) / (2 * width + 1)
+    return np.convolve(padded, kernel, mode="valid")
 
 
 def _spine_wave(plan: MotionPlan, offsets: np.ndarray, amplitude: float) -> np.ndarray:
