@@ -36,7 +36,9 @@ from kiosk.sketch.species import MEASURES, Look, SpeciesGuess, classify
 __all__ = [
     "Species",
     "body_for",
+    "choice_of",
     "choose",
+    "for_choice",
     "guess",
     "looks",
     "mix_json",
@@ -241,6 +243,36 @@ def choose(
     if like is None:
         return body_for("cat")
     return body_for(like.form)
+
+
+#: The choices the kiosk's play screen offers, in order.
+KIOSK_CHOICES: tuple[str, ...] = ("guess", "cat", "dog", "horse", "mix")
+
+
+def for_choice(choice: str, like: SpeciesGuess | None) -> BodyPlan:
+    """The body plan for a kiosk choice: ``guess`` (the drawing's), a species or form name,
+    ``mix`` (the guess half and half with a horse, or a horse's with a cat), or
+    ``mix=NAME:W,...``."""
+    if choice == "guess":
+        return choose(like=like)
+    if choice == "mix":
+        species = like.species if like is not None else "cat"
+        other = "cat" if species == "horse" else "horse"
+        return blend([(body_for(species, like), 0.5), (body_for(other), 0.5)])
+    if choice.startswith("mix="):
+        return choose(mix=choice[4:], like=like)
+    return body_for(choice, like)
+
+
+def choice_of(species: str | None, mix: str | None) -> str:
+    """The kiosk choice for a command line's ``--species`` and ``--mix`` (checked here)."""
+    if mix is not None:
+        parse_mix(mix)
+        return f"mix={mix}"
+    if species is not None:
+        body_for(species)
+        return species.strip().lower()
+    return "guess"
 
 
 def mix_json(body: BodyPlan) -> str | dict[str, float]:

@@ -28,13 +28,15 @@ def make_application(
     finish_after_play: bool = False,
     source: str = "",
     use_gallery: bool = True,
+    species: str = "guess",
 ) -> KioskApp:
     """The kiosk for ``config`` on a ``surface_size`` surface, at simulated ``now``.
 
     ``finish_after_play`` makes the application report ``finished`` once an
     animation has played through (replays); ``source`` names the pen device;
     ``use_gallery`` False keeps nothing and shows no earlier visitors' work
-    (replays: their frames must not depend on what earlier runs left behind).
+    (replays: their frames must not depend on what earlier runs left behind);
+    ``species`` the play screen's first choice of how the animal moves.
     """
     return KioskApp(
         config,
@@ -46,4 +48,5 @@ def make_application(
         finish_after_play=finish_after_play,
         source=source,
         use_gallery=use_gallery,
+        species=species,
     )

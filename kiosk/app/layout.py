@@ -121,6 +121,25 @@ class Layout:
             ]
         )
 
+    def species_buttons(self, choices: tuple[str, ...], selected: str) -> list[Button]:
+        """The animal to move as, one big button each along the top of the stage (the chosen
+        one drawn as the primary)."""
+        canvas = self.canvas
+        height = self.px(100)
+        gap = self.px(18)
+        width = min(self.px(230), (self.width - (len(choices) + 1) * gap) // max(1, len(choices)))
+        x = self.width - gap - len(choices) * (width + gap) + gap
+        top = canvas.top + gap
+        return [
+            Button(
+                f"species_{name}",
+                f"play.species_{name}",
+                pygame.Rect(x + i * (width + gap), top, width, height),
+                name == selected,
+            )
+            for i, name in enumerate(choices)
+        ]
+
     @property
     def keypad_panel(self) -> pygame.Rect:
         key = self.px(120)

@@ -19,7 +19,9 @@ from pathlib import Path
 from typing import Protocol
 
 from drivers.sample import PenSample
+from kiosk import bodyplans
 from kiosk.animation import animate
+from kiosk.animation.body import BodyPlan
 from kiosk.animation.model import Animation
 from kiosk.animation.skinning import Skin, bind
 from kiosk.doodle.interpret import interpret, interpret_partial
@@ -28,6 +30,7 @@ from kiosk.files.session import SessionWriter
 from kiosk.sketch.model import Character, RecognitionSettings
 from kiosk.sketch.progress import SketchProgress, describe_progress
 from kiosk.sketch.recognize import recognize
+from kiosk.sketch.species import SpeciesGuess
 from kiosk.strokes import Stroke, StrokeSegmenter
 
 __all__ = ["Pipeline", "SessionRecorder", "Stages", "StrokeFeeder"]
@@ -98,9 +101,22 @@ class Stages(Protocol):
         ...
 
     def animate(
-        self, character: Character, segments: Sequence[Segment], fps: float, speed: float
+        self,
+        character: Character,
+        segments: Sequence[Segment],
+        fps: float,
+        speed: float,
+        body: BodyPlan | None = None,
     ) -> Animation:
-        """The animation of ``segments`` played by ``character``."""
+        """The animation of ``segments`` played by ``character`` moving as ``body``."""
+        ...
+
+    def species(self, character: Character) -> SpeciesGuess:
+        """The species the drawing looks like (:mod:`kiosk.sketch.species`)."""
+        ...
+
+    def body_plan(self, choice: str, guess: SpeciesGuess | None) -> BodyPlan:
+        """The body plan for a play-screen choice (:func:`kiosk.bodyplans.for_choice`)."""
         ...
 
     def open_session(self, path: Path, device: str, surface: tuple[int, int]) -> SessionRecorder:
@@ -149,9 +165,20 @@ class Pipeline:
         return list(interpret_partial(list(doodle), character, settings, surface=surface).segments)
 
     def animate(
-        self, character: Character, segments: Sequence[Segment], fps: float, speed: float
+        self,
+        character: Character,
+        segments: Sequence[Segment],
+        fps: float,
+        speed: float,
+        body: BodyPlan | None = None,
     ) -> Animation:
-        return animate(character, list(segments), fps, speed)
+        return animate(character, list(segments), fps, speed, body=body)
+
+    def species(self, character: Character) -> SpeciesGuess:
+        return bodyplans.guess(character)
+
+    def body_plan(self, choice: str, guess: SpeciesGuess | None) -> BodyPlan:
+        return bodyplans.for_choice(choice, guess)
 
     def open_session(self, path: Path, device: str, surface: tuple[int, int]) -> SessionRecorder:
         return SessionWriter(path, {"name": device}, surface)

@@ -107,3 +107,5 @@ class VisitView:
     keypad: KeypadView | None
     gallery: Gallery | None
     show_gallery: bool
+    #: What the play screen says about the animal: the guess and how it moves.
+    species_text: str | None = None

@@ -37,6 +37,7 @@ import numpy as np
 import pygame
 
 from drivers.sample import PenSample
+from kiosk.animation.body import BodyPlan
 from kiosk.animation.model import Animation, Pose
 from kiosk.animation.skinning import Skin
 from kiosk.app import screens
@@ -50,6 +51,7 @@ from kiosk.app.screens.common import Painter
 from kiosk.app.state import PenTarget, Phase, StageView, VisitView
 from kiosk.app.texts import Texts, load_texts
 from kiosk.app.widgets import Button, button_at
+from kiosk.bodyplans import KIOSK_CHOICES
 from kiosk.config import KioskConfig
 from kiosk.doodle.model import Segment
 from kiosk.errors import MotionDoodlesError, NotInterpretable
@@ -58,6 +60,7 @@ from kiosk.lockdown import CornerGesture, event_requests_quit
 from kiosk.service import Notifier
 from kiosk.sketch.model import PART_NAMES, Character
 from kiosk.sketch.progress import SketchProgress
+from kiosk.sketch.species import SpeciesGuess
 from kiosk.strokes import Stroke
 
 __all__ = ["KioskApp", "Phase"]
@@ -101,7 +104,10 @@ class KioskApp:
     recordings in progress are written.
     ``pipeline`` replaces the real stages (tests: any :class:`~kiosk.app.pipeline.Stages`);
     ``source`` names the pen device (for the recording and the cursor);
-    ``kiosk_mode`` defaults to ``display.fullscreen``; with
+    ``species`` is the play screen's first choice of how the animal moves
+    (``guess``, a species or ``mix=NAME:W,...``; see
+    :func:`kiosk.bodyplans.for_choice`). ``kiosk_mode`` defaults to
+    ``display.fullscreen``; with
     ``finish_after_play`` :attr:`finished` becomes true once an animation
     has played through (replays).
 
@@ -126,6 +132,7 @@ class KioskApp:
         kiosk_mode: bool | None = None,
         finish_after_play: bool = False,
         use_gallery: bool = True,
+        species: str = "guess",
     ) -> None:
         self.config = config
         if gallery is None and use_gallery:
@@ -140,6 +147,7 @@ class KioskApp:
         self.source = source
         self.kiosk_mode = config.display.fullscreen if kiosk_mode is None else kiosk_mode
         self.finish_after_play = finish_after_play
+        self.default_species = species
         self.gesture = CornerGesture.from_settings(config.lockdown)
         self.painter = Painter(self.layout)
         self.gif = GifRecorder(config.gallery.gif_width, config.gallery.gif_fps)
@@ -198,6 +206,10 @@ class KioskApp:
         self.play_started = 0.0
         self.played_through = False
         self._saved_this_animation = False
+        self.species_guess: SpeciesGuess | None = None
+        self._guess_of: Character | None = None
+        self.species_choice = self.default_species
+        self.body: BodyPlan | None = None
         self.gif.clear()
         self.live = []
         self._recorder: SessionRecorder | None = None
@@ -399,7 +411,21 @@ class KioskApp:
             keypad=self.keypad.view(),
             gallery=self.gallery,
             show_gallery=self.attract_gallery_ok,
+            species_text=self._species_text(),
         )
+
+    def _species_text(self) -> str | None:
+        """``I think it's a cat. Moving as: a horse`` (play screen), else ``None``."""
+        if self.phase is not Phase.PLAY or self.species_guess is None or self.body is None:
+            return None
+        guess = self.texts.get(f"species.{self.species_guess.form}")
+        moving = self.texts.get(f"species.{self.body.form}")
+        if len(self.body.mix) > 1:
+            moving = " + ".join(
+                f"{round(100 * w)}% {self.texts.get(f'species.{n}')}"
+                for n, w in self.body.mix.items()
+            )
+        return self.texts.get("play.species", guess=guess, moving=moving)
 
     # --- commands -----------------------------------------------------------------------
 
@@ -466,8 +492,13 @@ class KioskApp:
         if self.phase is Phase.MOTION:
             return self.layout.motion_buttons(bool(self.segments), bool(self.doodle or self.live))
         if self.phase is Phase.PLAY:
-            return self.layout.play_buttons()
+            return self.layout.play_buttons() + self.layout.species_buttons(
+                KIOSK_CHOICES, self._selected_choice()
+            )
         return []
+
+    def _selected_choice(self) -> str:
+        return "mix" if self.species_choice.startswith("mix") else self.species_choice
 
     def _button_named(self, name: str, x: float, y: float) -> bool:
         return any(b.name == name and b.contains(x, y) for b in self.buttons())
@@ -587,6 +618,10 @@ class KioskApp:
         elif name == "play_again" and self.animation is not None:
             self.play_started = self.now
             self.played_through = False
+        elif name.startswith("species_") and self.phase is Phase.PLAY:
+            # Replays at once, moving as the chosen animal.
+            self.species_choice = name.removeprefix("species_")
+            self._start_play()
 
     # --- drawing the animal -------------------------------------------------------------
 
@@ -668,8 +703,12 @@ class KioskApp:
         assert self.character is not None
         animation = self.config.animation
         self.play_at = None
+        if self.species_guess is None or self._guess_of is not self.character:
+            self.species_guess = self.pipeline.species(self.character)
+            self._guess_of = self.character
+        self.body = self.pipeline.body_plan(self.species_choice, self.species_guess)
         self.animation = self.pipeline.animate(
-            self.character, self.segments, animation.fps, animation.speed
+            self.character, self.segments, animation.fps, animation.speed, body=self.body
         )
         self.stage = self._stage_view(self.animation)
         self.play_started = self.now

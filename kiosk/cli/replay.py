@@ -1,8 +1,10 @@
 """``motion-doodles replay``: captured input through the kiosk's loop. See the contract.
 
 ``replay CAT [DOODLE] [--speed X] [--headless] [--frames-out DIR]
-[--stats]``, plus ``--config FILE``. CAT is drawn in the character phase;
-with DOODLE that is drawn in the motion phase and then the animation plays.
+[--stats]``, plus ``--config FILE`` and ``--species NAME`` or ``--mix
+NAME:W,...`` (how the animal moves on the play screen; see ``animate``).
+CAT is drawn in the character phase; with DOODLE that is drawn in the
+motion phase and then the animation plays.
 ``--headless`` runs on a simulated clock as fast as possible, and the same
 input gives byte-identical frames every time. A thin shell over
 :mod:`kiosk.app.replay` and :mod:`kiosk.app.runner`.
@@ -11,6 +13,7 @@ input gives byte-identical frames every time. A thin shell over
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -18,6 +21,7 @@ from kiosk.app.application import Application
 from kiosk.app.factory import make_application
 from kiosk.app.replay import ReplayDirector, ReplayFeed, load_parts, load_samples
 from kiosk.app.runner import RunOptions, run_application
+from kiosk.cli.animate import add_species
 from kiosk.config import KioskConfig, load_config
 
 _CLOCK_NOTE = {
@@ -40,13 +44,22 @@ def _speed(text: str) -> float:
 
 
 def _replayed_application(
-    config: KioskConfig, surface_size: tuple[int, int], now: float
-) -> Application:
-    # No gallery: a replay must neither add to the kiosk's gallery nor show what earlier
-    # runs left there, or the same input would not give the same frames.
-    return make_application(
-        config, surface_size, now, finish_after_play=True, source="replay", use_gallery=False
-    )
+    species: str,
+) -> Callable[[KioskConfig, tuple[int, int], float], Application]:
+    def make(config: KioskConfig, surface_size: tuple[int, int], now: float) -> Application:
+        # No gallery: a replay must neither add to the kiosk's gallery nor show what earlier
+        # runs left there, or the same input would not give the same frames.
+        return make_application(
+            config,
+            surface_size,
+            now,
+            finish_after_play=True,
+            source="replay",
+            use_gallery=False,
+            species=species,
+        )
+
+    return make
 
 
 def register(sub: Any) -> None:
@@ -64,10 +77,14 @@ def register(sub: Any) -> None:
     )
     parser.add_argument("--stats", action="store_true", help="print latency and frame figures")
     parser.add_argument("--config", type=Path, metavar="FILE", help="configuration file (TOML)")
+    add_species(parser)
     parser.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    from kiosk.bodyplans import choice_of
+
+    species = choice_of(args.species, args.mix)  # exit 2 for a bad name or mix, before anything
     config = load_config(args.config, {"display.fullscreen": False})
     if args.doodle is not None:
         parts = [load_samples(args.cat), load_samples(args.doodle)]
@@ -107,14 +124,14 @@ def run(args: argparse.Namespace) -> int:
             None,
             wrap=direct,
             before_tick=lambda now, queue: feed.feed_until(now, queue.put),
-            application=_replayed_application,
+            application=_replayed_application(species),
         )
     else:
         from kiosk.app.inputs import InputPlan
 
         plan = InputPlan(description="replay", sources=[feed], pointer=False)
         result = run_application(
-            config, options, plan, wrap=direct, application=_replayed_application
+            config, options, plan, wrap=direct, application=_replayed_application(species)
         )
     if args.stats:
         print(result.stats.format())

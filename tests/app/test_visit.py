@@ -186,8 +186,8 @@ class _Boom(RuntimeError):
 class _BrokenController(CatPipeline):
     """A pipeline whose animation controller fails in the middle of playing."""
 
-    def animate(self, character, segments, fps, speed):  # type: ignore[no-untyped-def]
-        animation = super().animate(character, segments, fps, speed)
+    def animate(self, character, segments, fps, speed, body=None):  # type: ignore[no-untyped-def]
+        animation = super().animate(character, segments, fps, speed, body)
 
         class Frames(list):  # type: ignore[type-arg]
             def __getitem__(self, index):  # type: ignore[no-untyped-def]

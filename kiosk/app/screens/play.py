@@ -26,8 +26,21 @@ def render(surface: pygame.Surface, view: VisitView, painter: Painter) -> None:
                 texts.motion(kind),
                 painter.px(40),
                 MOTION_COLORS.get(kind, INK),
-                (layout.width // 2, layout.canvas.top + painter.px(40)),
+                (layout.width // 2, layout.canvas.top + painter.px(170)),
                 bold=True,
+            )
+        if view.species_text:
+            # Left of the species buttons, on the first line of the stage.
+            left = min(
+                (b.rect.left for b in view.buttons if b.name.startswith("species_")),
+                default=layout.width,
+            )
+            painter.texts.blit_centered(
+                surface,
+                view.species_text,
+                painter.px(34),
+                INK,
+                (left // 2, layout.canvas.top + painter.px(68)),
             )
     # The bars again on top: a jump may carry the drawing over them.
     painter.title_bar(surface, texts.get("play.title"))
