@@ -14,8 +14,12 @@ frame, then, over all frames at once where it can:
    ground line;
 4. adds the tail's follow-through: the tail joints turn with the body's
    vertical speed, each a little later than the one before;
-5. mirrors each segment into the drawing: an animal moving toward -x turns
-   round and faces -x.
+5. places each segment into the drawing: an animal moving toward -x faces
+   -x. When the way it goes reverses (or the first segment goes against the
+   drawing's facing) it turns round over :data:`TURN_TIME` seconds or more about
+   its body centre: seen from the side, the body foreshortens (x scaled by
+   the cosine of the turn angle, :attr:`Pose.yaw`) and swings round, the
+   planted feet pivoting in place.
 
 Joint angles are held inside the limits throughout, and bone lengths are
 those of the drawing because every pose comes from forward kinematics.
@@ -32,6 +36,7 @@ import numpy as np
 
 from kiosk.animation import controllers as _controllers  # noqa: F401  (registers them)
 from kiosk.animation.body import DEFAULT_BODY, BodyPlan
+from kiosk.animation.controllers.sit import plan_held
 from kiosk.animation.ik import solve_ccd
 from kiosk.animation.model import Animation, Pose
 from kiosk.animation.plan import (
@@ -54,6 +59,11 @@ _TAIL = [NODE_INDEX[n] for n in ("tail_1", "tail_2", "tail_3", "tail_4", "tail_e
 _ROOT = NODE_INDEX["root"]
 _JOINTS = len(JOINT_NAMES)
 
+#: Shortest turn round, seconds (the issue asks for at least 0.25 s); a long animal takes
+#: longer, up to 1 s, so that its head does not swing more than 0.3 H a frame at 60 fps.
+TURN_TIME = 0.4
+#: Seconds a sitting animal takes to get up at the start of the next segment.
+GET_UP_TIME = 0.4
 #: Seconds each tail joint lags the one before it.
 TAIL_LAG = 0.05
 #: Radians a tail joint turns per standing height per second of body vertical speed.
@@ -129,7 +139,14 @@ def animate(
             metres_per_pixel,
             body,
         )
-        plan = CONTROLLERS[segment.type](context)
+        seated = bool(plans) and not plans[-1].end_standing
+        if seated and segment.type == "stand":
+            # The pen held still after a sit: the animal stays sitting.
+            plan = plan_held(context)
+        else:
+            plan = CONTROLLERS[segment.type](context)
+            if seated:
+                _get_up(plans[-1], plan, context.times)
         plans.append(plan)
         placements.append((body_x, direction))
         body_x += direction * plan.end_body_x
@@ -156,8 +173,26 @@ def animate(
     origin = np.repeat(np.array([p[0] for p in placements]), frame_counts)
     directions = np.repeat(np.array([p[1] for p in placements]), frame_counts)
     nodes = _solve(skeleton, plan, fps)
+    # Long enough that no joint swings more than about 0.3 H a frame at 60 fps.
+    rest_x = skeleton.rest[:, 0] - skeleton.rest[_ROOT, 0]
+    turn_time = float(
+        np.clip(
+            1.5 * math.pi * np.abs(rest_x).max() / (0.3 * skeleton.standing_height * 60.0),
+            TURN_TIME,
+            1.0,
+        )
+    )
+    yaw = _yaw(times, directions, np.array(frame_counts), character.direction, turn_time)
+    # The body centre travels the way the segment goes; the animal is seen turned by yaw
+    # about it: foreshortened by cos(yaw), mirrored once it has turned past side-on.
+    centre_x = plan.body[:, 0][:, None]
     world = nodes.copy()
-    world[..., 0] = origin[:, None] + directions[:, None] * nodes[..., 0]
+    world[..., 0] = (
+        origin[:, None]
+        + directions[:, None] * centre_x
+        + np.cos(yaw)[:, None] * (nodes[..., 0] - centre_x)
+    )
+    facing_now = np.where(np.abs(np.cos(yaw)) > 1e-9, np.sign(np.cos(yaw)), directions)
 
     poses = [
         Pose(
@@ -167,11 +202,50 @@ def animate(
             ends=world[f, _JOINTS:],
             contacts={leg: bool(plan.contacts[f, k]) for k, leg in enumerate(LEG_NAMES)},
             angles=plan.angles[f],
-            direction=float(directions[f]),
+            direction=float(facing_now[f]),
+            yaw=float(yaw[f]),
         )
         for f in range(len(times))
     ]
     return Animation(fps=fps, duration=total, ground_y=float(character.ground_y), frames=poses)
+
+
+def _yaw(
+    times: np.ndarray,
+    directions: np.ndarray,
+    counts: np.ndarray,
+    facing: float,
+    turn_time: float = 0.4,
+) -> np.ndarray:
+    """``(F,)`` radians the animal is turned about the vertical axis: 0 faces +x, pi faces -x.
+
+    Each segment that goes the other way from the way the animal faces (the
+    first one too, against the drawing's facing) starts with a turn round of
+    ``turn_time`` seconds, eased in and out. Only the past is looked at,
+    so a frame does not change when segments are added after it.
+    """
+    yaw = np.zeros(len(times))
+    current = 0.0 if facing >= 0 else math.pi
+    starts = np.concatenate([[0], np.cumsum(counts)])
+    turn_from, turn_to, turn_start = current, current, -math.inf
+    for index in range(len(counts)):
+        first, last = int(starts[index]), int(starts[index + 1])
+        if last <= first:
+            continue
+        target = 0.0 if directions[first] >= 0 else math.pi
+        if target != turn_to:
+            # Turn from wherever the animal is now (maybe half-way through a turn).
+            progress = (times[first] - turn_start) / turn_time
+            turn_from = turn_from + (turn_to - turn_from) * float(_ease01(progress))
+            turn_to, turn_start = target, float(times[first])
+        progress = (times[first:last] - turn_start) / turn_time
+        yaw[first:last] = turn_from + (turn_to - turn_from) * _ease01(progress)
+    return yaw
+
+
+def _ease01(s: np.ndarray | float) -> np.ndarray:
+    s = np.clip(s, 0.0, 1.0)
+    return s * s * (3.0 - 2.0 * s)
 
 
 def _context(
@@ -214,10 +288,61 @@ def _context(
     )
 
 
+def _get_up(previous: MotionPlan, plan: MotionPlan, times: np.ndarray) -> None:
+    """Blend the start of ``plan`` from the last pose of ``previous`` (a sit) over
+    :data:`GET_UP_TIME`: the body rises, the hind feet step back to where ``plan`` has them.
+
+    Both plans are canonical and relative to the same body centre, so this holds
+    whichever way the next segment goes (a turn round plays over it).
+    """
+    last = -1
+    weight = 1.0 - _ease01(times / GET_UP_TIME)
+    rows = np.flatnonzero(weight > 0.0)
+    if len(rows) == 0:
+        return
+    w = weight[rows]
+    plan.body[rows] = w[:, None] * previous.body[last] + (1.0 - w[:, None]) * plan.body[rows]
+    for name in ("pitch", "spine_bend"):
+        values = getattr(plan, name)
+        values[rows] = w * getattr(previous, name)[last] + (1.0 - w) * values[rows]
+    plan.angles[rows] = w[:, None] * previous.angles[last] + (1.0 - w[:, None]) * plan.angles[rows]
+    plan.toes_flex[rows] = (
+        w[:, None] * previous.toes_flex[last] + (1.0 - w[:, None]) * plan.toes_flex[rows]
+    )
+    old_heel, old_weight = _heels(previous)
+    heel, heel_weight = _heels(plan)
+    heel, heel_weight = heel.copy(), heel_weight.copy()
+    named = np.isfinite(old_heel[last])
+    heel[np.ix_(rows, np.flatnonzero(named))] = old_heel[last][named]
+    heel_weight[rows] = np.where(
+        named, np.maximum(w[:, None] * old_weight[last], heel_weight[rows]), heel_weight[rows]
+    )
+    plan.heel, plan.heel_weight = heel, heel_weight
+    for k in range(len(LEG_NAMES)):
+        start = previous.goals[last, k]
+        moved = np.hypot(*(plan.goals[rows, k] - start).T) > 0.25
+        if not moved.any():
+            continue
+        # A foot that is somewhere else in the next motion steps there, lifted a little.
+        length = float(np.hypot(*(plan.goals[rows[-1], k] - start)))
+        plan.goals[rows, k] = w[:, None] * start + (1.0 - w[:, None]) * plan.goals[rows, k]
+        plan.goals[rows, k, 1] -= 0.15 * length * np.sin(np.pi * (1.0 - w))
+        plan.contacts[rows, k] = False
+
+
+def _heels(plan: MotionPlan) -> tuple[np.ndarray, np.ndarray]:
+    """The plan's ``(F, 4)`` heel angles and weights (zero weight where it names none)."""
+    shape = plan.contacts.shape
+    heel = plan.heel if plan.heel is not None else np.full(shape, np.nan)
+    weight = plan.heel_weight if plan.heel_weight is not None else np.zeros(shape)
+    return heel, weight
+
+
 def _concatenate(plans: list[MotionPlan]) -> MotionPlan:
     first = plans[0]
     if len(plans) == 1:
         return first
+    heels = [_heels(p) for p in plans]
     return MotionPlan(
         body=np.concatenate([p.body for p in plans]),
         pitch=np.concatenate([p.pitch for p in plans]),
@@ -235,6 +360,8 @@ def _concatenate(plans: list[MotionPlan]) -> MotionPlan:
                 for p in plans
             ]
         ),
+        heel=np.concatenate([h[0] for h in heels]),
+        heel_weight=np.concatenate([h[1] for h in heels]),
     )
 
 
@@ -308,6 +435,10 @@ def _solve_legs(
             + np.clip(0.5 * wrap_angle(tilt), -0.5, 0.5)
             + fold * plan.toes_flex[rows, k]
         )
+        # Where the plan asks for a heel angle (a seated hock flat on the ground), blend to it.
+        wanted, weight = (h[rows, k] for h in _heels(plan))
+        named = np.isfinite(wanted) & (weight > 0.0)
+        heel = np.where(named, heel + np.nan_to_num(wrap_angle(wanted - heel)) * weight, heel)
         wrist = goal - heel_len * np.c_[np.cos(heel), np.sin(heel)]
         to_wrist = wrist - base
         reach = np.clip(
