@@ -83,7 +83,7 @@ class InputPlan:
     #: Where pointer samples go (None: straight into the loop's queue).
     pointer_sink: SampleSink | None = None
     #: Notices for the screen (a tablet unplugged or connected), as text keys
-    #: of ``kiosk/data/locale`` with their values; filled by reader threads.
+    #: of ``config/locale`` with their values; filled by reader threads.
     notices: deque[tuple[str, dict[str, str]]] = field(default_factory=lambda: deque(maxlen=8))
 
     def drain_notices(self) -> list[tuple[str, dict[str, str]]]:
@@ -283,11 +283,11 @@ class WatchedInput:
 
     def start(self, put: SampleSink) -> None:
         self._hotplug = self._hotplug_class(
-            self._config,
+            self._config.input,
             None,
+            tablet=self._config.tablet,
             discover=self._discover,
             fallback=self._make_pointer,
-            rescan_interval=self._config.input.hotplug_interval,
             discover_kinds=self._discover_kinds,
             preference=self._preference,
             on_notice=self._notice,

@@ -45,7 +45,6 @@ from kiosk.app.cursor import Cursor
 from kiosk.app.keypad import Keypad
 from kiosk.app.layout import Layout
 from kiosk.app.pipeline import Pipeline, SessionRecorder, Stages, StrokeFeeder
-from kiosk.app.recorder import GifRecorder
 from kiosk.app.render import stage_view
 from kiosk.app.screens.common import Painter
 from kiosk.app.state import PenTarget, Phase, StageView, VisitView
@@ -55,7 +54,7 @@ from kiosk.bodyplans import KIOSK_CHOICES
 from kiosk.config import KioskConfig
 from kiosk.doodle.model import Segment
 from kiosk.errors import MotionDoodlesError, NotInterpretable
-from kiosk.gallery import Gallery
+from kiosk.gallery import Gallery, GalleryAnimation
 from kiosk.lockdown import CornerGesture, event_requests_quit
 from kiosk.service import Notifier
 from kiosk.sketch.model import PART_NAMES, Character
@@ -117,8 +116,10 @@ class KioskApp:
     has played through (replays).
 
     The app owns what serves the screens: its :class:`~kiosk.app.screens.common.Painter`
-    (text and ink caches), a :class:`~kiosk.app.recorder.GifRecorder` for the
-    gallery, the :class:`~kiosk.app.keypad.Keypad` and the :class:`~kiosk.app.cursor.Cursor`.
+    (text and ink caches), the :class:`~kiosk.app.keypad.Keypad` and the
+    :class:`~kiosk.app.cursor.Cursor`. A finished animation goes to the gallery as
+    what it is made of (:class:`~kiosk.gallery.GalleryAnimation`), to be rendered
+    from the skeleton there, not captured off the screen.
     It sets up no logging: that is the command line's job.
     """
 
@@ -155,7 +156,6 @@ class KioskApp:
         self.default_species = species
         self.gesture = CornerGesture.from_settings(config.lockdown)
         self.painter = Painter(self.layout)
-        self.gif = GifRecorder(config.gallery.gif_width, config.gallery.gif_fps)
         self.keypad = Keypad(config.lockdown, self.texts)
         self.cursor = Cursor(config.lockdown.hide_cursor, self.kiosk_mode)
 
@@ -215,7 +215,6 @@ class KioskApp:
         self._guess_of: Character | None = None
         self.species_choice = self.default_species
         self.body: BodyPlan | None = None
-        self.gif.clear()
         self.live = []
         self._recorder: SessionRecorder | None = None
         self.recording: Path | None = None
@@ -378,7 +377,6 @@ class KioskApp:
     def render(self, surface: pygame.Surface) -> None:
         try:
             screens.render(surface, self.view(), self.painter)
-            self._capture(surface)
         except Exception as error:
             self._fail("render", error)
             try:
@@ -731,7 +729,6 @@ class KioskApp:
         self.play_started = self.now
         self.played_through = False
         self._saved_this_animation = False
-        self.gif.clear()
         self._set_phase(Phase.PLAY)
 
     def _stage_view(self, animation: Animation) -> StageView:
@@ -769,27 +766,17 @@ class KioskApp:
             if self.finish_after_play:
                 self.quit_requested = True
 
-    def _capture(self, surface: pygame.Surface) -> None:
-        """Keep a small copy of the stage for the gallery GIF during the first play-through."""
-        if (
-            self.phase is Phase.PLAY
-            and not self._saved_this_animation
-            and self.gallery is not None
-            and self.gallery.keeps_animations
-        ):
-            self.gif.capture(surface, self.layout.canvas, self.now)
-
     def _save_to_gallery(self) -> None:
-        if self.gallery is None or not self.gallery.keeps_animations:
-            self.gif.clear()
+        """Hand the finished animation to the gallery, which renders it from the skeleton."""
+        if self.gallery is None or not self.gallery.keeps_animations or self.character is None:
             return
         copy: Path | None = None
         if self.recording is not None and self.recording.exists():
             copy = self.recording.with_name(self.recording.stem + "-kept.jsonl")
             shutil.copyfile(self.recording, copy)
-        frames = self.gif.take()
-        if frames.frames:
-            self.gallery.save_async(frames, copy)
+        if self.segments:
+            speed = self.config.animation.speed
+            self.gallery.save_async(GalleryAnimation(self.character, self.segments, speed), copy)
         elif copy is not None:
             copy.unlink(missing_ok=True)
 

@@ -2,13 +2,13 @@
 
 Each sub-command lives in its own module here with ``register(subparsers)``,
 which adds its parser and sets ``handler`` to a function ``(args) -> int``.
-This module only dispatches and turns errors into the contract's exit codes:
-2 for unusable input (one line on stderr), 3 for a drawing that cannot be
-interpreted (one sentence; with ``--json`` also ``{"error", "code"}`` on
-stdout). Running out of memory or stack on a hostile input is exit 2 too (the
-readers bound what a file may ask for; this is the net under them). No
-traceback ever reaches the shell: anything unexpected is one line and exit
-code 1.
+This module only dispatches and turns errors into the exit codes of
+``docs/contract.md``: 2 for unusable input (one line on stderr), 3 for a
+drawing that cannot be interpreted (one sentence; with ``--json`` also
+``{"error", "code"}`` on stdout). Running out of memory or stack on a hostile
+input is exit 2 too (the readers bound what a file may ask for; this is the
+net under them). No traceback ever reaches the shell: anything unexpected is
+one line and exit code 1.
 """
 
 from __future__ import annotations
@@ -47,7 +47,24 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: {message}\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def _named_command(argv: Sequence[str]) -> str | None:
+    """The sub-command ``argv`` names (its first word that is not an option), if known."""
+    words = iter(argv)
+    for word in words:
+        if word == "--log-level":
+            next(words, None)
+        elif not word.startswith("-"):
+            return word if word in COMMANDS else None
+    return None
+
+
+def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The whole command line; with ``argv`` naming a command, only that command's module.
+
+    Importing just the command that runs keeps ``recognize`` from paying for
+    ``run`` (pygame) or ``render`` (Pillow); ``--help`` and mistakes load all.
+    """
+    named = _named_command(argv) if argv is not None else None
     parser = _Parser(
         prog="motion-doodles",
         description="Draw a quadruped in twelve strokes, doodle its motion, watch it move.",
@@ -60,13 +77,14 @@ def build_parser() -> argparse.ArgumentParser:
         help="how much to log on stderr (default WARNING)",
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for name in COMMANDS:
+    for name in COMMANDS if named is None else (named,):
         importlib.import_module(f"kiosk.cli.{name}").register(sub)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(argv)
     args = parser.parse_args(argv)
     logging.basicConfig(
         level=getattr(logging, args.log_level),
