@@ -7,7 +7,9 @@ frame of a segment depends only on that segment and those before it, and on
 whether another follows (a sitting cat stands up again only then), so the
 frames before the last segment, and before the first segment that changed,
 stay exactly as they were: those are *settled* and can be shown while the
-visitor keeps drawing. :meth:`StreamingAnimator.pose` gives the pose to show
+visitor keeps drawing; so are the last segment's when the reading says it
+is settled (``last_settled``: the pen has moved on), unless it is a sit.
+:meth:`StreamingAnimator.pose` gives the pose to show
 at a playback time, holding the last settled pose when playback has caught
 up with the drawing.
 
@@ -48,6 +50,7 @@ class StreamingAnimator:
         self.fps = fps
         self.speed = speed
         self.finished = False
+        self.last_settled = False
         self._signatures: list[tuple[object, ...]] = []
         self._segments: list[Segment] = []
         self.animation: Animation = animate(character, [], fps, speed)
@@ -55,10 +58,21 @@ class StreamingAnimator:
         #: Playback time from which the last update changed frames (inf: nothing changed).
         self.changed_from = float("inf")
 
-    def update(self, segments: Sequence[Segment], finished: bool = False) -> bool:
-        """Take the segments read so far; returns whether the animation changed."""
+    def update(
+        self, segments: Sequence[Segment], finished: bool = False, last_settled: bool = False
+    ) -> bool:
+        """Take the segments read so far; returns whether the animation changed.
+
+        ``last_settled`` says the reading of the last segment will not change
+        as more is drawn (the pen has moved on from it), so its frames are
+        settled too, unless it is a sit (which stays down only while last).
+        """
         signatures = [_signature(s) for s in segments]
-        if signatures == self._signatures and finished == self.finished:
+        if (
+            signatures == self._signatures
+            and finished == self.finished
+            and last_settled == self.last_settled
+        ):
             return False
         first_change = next(
             (
@@ -72,15 +86,22 @@ class StreamingAnimator:
         # down while last): its frames change too.
         if first_change == len(self._signatures) and first_change > 0:
             first_change -= 1
+        reanimate = signatures != self._signatures or finished != self.finished
         self._signatures = signatures
         self._segments = list(segments)
         self.finished = finished
-        self.animation = animate(self.character, self._segments, self.fps, self.speed)
-        self.changed_from = sum(s.duration for s in self._segments[:first_change]) / self.speed
+        self.last_settled = last_settled
+        self.changed_from = float("inf")
+        if reanimate:
+            self.animation = animate(self.character, self._segments, self.fps, self.speed)
+            self.changed_from = sum(s.duration for s in self._segments[:first_change]) / self.speed
         if finished or not self._segments:
             self.settled_frames = len(self.animation.frames) if finished else 0
         else:
-            last_start = sum(s.duration for s in self._segments[:-1]) / self.speed
+            playable = self._segments
+            if not (last_settled and self._segments[-1].type != "sit"):
+                playable = self._segments[:-1]
+            last_start = sum(s.duration for s in playable) / self.speed
             self.settled_frames = sum(1 for p in self.animation.frames if p.t < last_start - 1e-9)
         return True
 

@@ -28,13 +28,16 @@ def make_application(
     finish_after_play: bool = False,
     source: str = "",
     use_gallery: bool = True,
+    live_in_thread: bool = True,
 ) -> KioskApp:
     """The kiosk for ``config`` on a ``surface_size`` surface, at simulated ``now``.
 
     ``finish_after_play`` makes the application report ``finished`` once an
     animation has played through (replays); ``source`` names the pen device;
     ``use_gallery`` False keeps nothing and shows no earlier visitors' work
-    (replays: their frames must not depend on what earlier runs left behind).
+    (replays: their frames must not depend on what earlier runs left behind);
+    ``live_in_thread`` False plays the doodle while it is drawn without a worker
+    thread (a replay on a simulated clock: the same input, the same frames).
     """
     return KioskApp(
         config,
@@ -46,4 +49,5 @@ def make_application(
         finish_after_play=finish_after_play,
         source=source,
         use_gallery=use_gallery,
+        live_in_thread=live_in_thread,
     )

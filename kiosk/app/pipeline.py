@@ -22,7 +22,7 @@ from drivers.sample import PenSample
 from kiosk.animation import animate
 from kiosk.animation.model import Animation
 from kiosk.animation.skinning import Skin, bind
-from kiosk.doodle.interpret import interpret, interpret_partial
+from kiosk.doodle.interpret import PartialInterpretation, interpret, interpret_partial
 from kiosk.doodle.model import DoodleSettings, Segment
 from kiosk.files.session import SessionWriter
 from kiosk.sketch.model import Character, RecognitionSettings
@@ -93,8 +93,9 @@ class Stages(Protocol):
         character: Character,
         settings: DoodleSettings,
         surface: tuple[int, int] | None = None,
-    ) -> list[Segment]:
-        """Segments of an unfinished doodle, for colouring it while it is drawn; never raises."""
+    ) -> PartialInterpretation:
+        """An unfinished doodle's reading (its segments colour it while it is drawn; whether
+        the last one may still grow); never raises for the drawing."""
         ...
 
     def animate(
@@ -145,8 +146,8 @@ class Pipeline:
         character: Character,
         settings: DoodleSettings,
         surface: tuple[int, int] | None = None,
-    ) -> list[Segment]:
-        return list(interpret_partial(list(doodle), character, settings, surface=surface).segments)
+    ) -> PartialInterpretation:
+        return interpret_partial(list(doodle), character, settings, surface=surface)
 
     def animate(
         self, character: Character, segments: Sequence[Segment], fps: float, speed: float

@@ -43,6 +43,7 @@ from kiosk.app import screens
 from kiosk.app.cursor import Cursor
 from kiosk.app.keypad import Keypad
 from kiosk.app.layout import Layout
+from kiosk.app.live import LivePlayer, Reading
 from kiosk.app.pipeline import Pipeline, SessionRecorder, Stages, StrokeFeeder
 from kiosk.app.render import stage_view
 from kiosk.app.screens.common import Painter
@@ -71,6 +72,8 @@ STROKE_SETTLE = 0.15
 PARTIAL_INTERVAL = 0.1
 #: Seconds a device notice stays on screen.
 NOTICE_SECONDS = 4.0
+#: Seconds over which the play screen's view eases in from the motion screen's.
+VIEW_EASE_SECONDS = 0.6
 #: The view of an animation that fits the stage as drawn.
 IDENTITY_VIEW: StageView = (1.0, (0.0, 0.0))
 
@@ -104,10 +107,19 @@ class KioskApp:
     ``finish_after_play`` :attr:`finished` becomes true once an animation
     has played through (replays).
 
+    While the doodle is drawn the motion screen plays it a short way behind
+    the pen (:class:`~kiosk.app.live.LivePlayer`; ``live_in_thread`` reads and
+    re-animates on a worker thread, off the loop's; replays on a simulated
+    clock do it in line so their frames do not depend on the machine), and
+    the play screen takes over from where that playback is, without a jump.
+    A finished animation goes to the gallery as what it is made of
+    (:class:`~kiosk.gallery.GalleryAnimation`), rendered there from the
+    skeleton, not captured off the screen.
+
     The app owns what serves the screens: its :class:`~kiosk.app.screens.common.Painter`
-    (text and ink caches), a :class:`~kiosk.app.recorder.GifRecorder` for the
-    gallery, the :class:`~kiosk.app.keypad.Keypad` and the :class:`~kiosk.app.cursor.Cursor`.
-    It sets up no logging: that is the command line's job.
+    (text and ink caches), the :class:`~kiosk.app.keypad.Keypad` and the
+    :class:`~kiosk.app.cursor.Cursor`. It sets up no logging: that is the command
+    line's job.
     """
 
     def __init__(
@@ -125,6 +137,7 @@ class KioskApp:
         kiosk_mode: bool | None = None,
         finish_after_play: bool = False,
         use_gallery: bool = True,
+        live_in_thread: bool = True,
     ) -> None:
         self.config = config
         if gallery is None and use_gallery:
@@ -139,6 +152,8 @@ class KioskApp:
         self.source = source
         self.kiosk_mode = config.display.fullscreen if kiosk_mode is None else kiosk_mode
         self.finish_after_play = finish_after_play
+        self.live_in_thread = live_in_thread
+        self.live_player: LivePlayer | None = None
         self.gesture = CornerGesture.from_settings(config.lockdown)
         self.painter = Painter(self.layout)
         self.keypad = Keypad(config.lockdown, self.texts)
@@ -193,6 +208,10 @@ class KioskApp:
         self.play_at: float | None = None
         self.animation: Animation | None = None
         self.stage: StageView = IDENTITY_VIEW
+        self._drop_live_player()
+        self._live_now: float | None = None
+        #: When the play screen took over from the live playback (its view eases in).
+        self._takeover_at: float | None = None
         self.play_started = 0.0
         self.played_through = False
         self._saved_this_animation = False
@@ -387,7 +406,7 @@ class KioskApp:
             playing_soon=self.play_at is not None,
             animation=self.animation,
             pose=self.current_pose(),
-            stage=self.stage,
+            stage=self._shown_stage(),
             ink_version=self.ink_version,
             notice=self.notice,
             message=self.message,
@@ -583,6 +602,8 @@ class KioskApp:
         elif name == "play_again" and self.animation is not None:
             self.play_started = self.now
             self.played_through = False
+            self._drop_live_player()
+            self._takeover_at = None
 
     # --- drawing the animal -------------------------------------------------------------
 
@@ -632,6 +653,16 @@ class KioskApp:
         self.stage = IDENTITY_VIEW
         self.hint = None
         self.ink_version += 1
+        self._drop_live_player()
+        if self.character is not None:
+            animation = self.config.animation
+            self.live_player = LivePlayer(
+                self.character,
+                self._read_live,
+                fps=animation.fps,
+                speed=animation.speed,
+                threaded=self.live_in_thread,
+            )
         self._set_phase(Phase.MOTION)
 
     def _interpret_doodle(self) -> None:
@@ -648,15 +679,40 @@ class KioskApp:
             self.play_at = self.now + self.config.animation.play_delay
         else:
             self.hint = self.texts.get("motion.nothing")
+        if self.live_player is not None:
+            self.live_player.submit(self.doodle)
 
     def _interpret_live(self) -> None:
-        if self.character is None or len(self.live) < 3:
+        """Hand the doodle so far, the stroke being drawn included, to the live player."""
+        if self.character is None or len(self.live) < 3 or self.live_player is None:
             return
         live = np.array(self.live)
         stroke = Stroke.from_points(live[:, :2], live[:, 3], live[:, 2])
-        self.partial_segments = self.pipeline.interpret_partial(
-            [*self.doodle, stroke], self.character, self.config.doodle, self.size
-        )
+        self.live_player.submit([*self.doodle, stroke])
+
+    def _read_live(self, strokes: list[Stroke]) -> Reading:
+        """The live colouring's reading of ``strokes`` (on the live player's thread)."""
+        character = self.character
+        if character is None:
+            return Reading()
+        reading = self.pipeline.interpret_partial(strokes, character, self.config.doodle, self.size)
+        return Reading(tuple(reading.segments), reading.last_may_grow)
+
+    def _advance_live(self, now: float) -> None:
+        """One tick of the live playback; its reading colours the stroke being drawn."""
+        player = self.live_player
+        dt = 0.0 if self._live_now is None else now - self._live_now
+        self._live_now = now
+        if player is None:
+            return
+        player.advance(dt)
+        self.partial_segments = list(player.reading.segments)
+
+    def _drop_live_player(self) -> None:
+        player = getattr(self, "live_player", None)
+        if player is not None:
+            player.close()
+        self.live_player = None
 
     # --- playing ------------------------------------------------------------------------
 
@@ -669,9 +725,26 @@ class KioskApp:
         )
         self.stage = self._stage_view(self.animation)
         self.play_started = self.now
+        self._takeover_at = None
+        player = self.live_player
+        if player is not None and player.playing:
+            # Go on from where the live playback is, easing away any difference.
+            self.play_started = self.now - player.take_over(self.animation)
+            self._takeover_at = self.now
+        else:
+            self._drop_live_player()
         self.played_through = False
         self._saved_this_animation = False
         self._set_phase(Phase.PLAY)
+
+    def _shown_stage(self) -> StageView:
+        """The stage view, eased in from the motion screen's (as drawn) after a takeover."""
+        if self._takeover_at is None or self.phase is not Phase.PLAY:
+            return self.stage
+        x = min(max((self.now - self._takeover_at) / VIEW_EASE_SECONDS, 0.0), 1.0)
+        w = x * x * (3.0 - 2.0 * x)
+        scale, (dx, dy) = self.stage
+        return (1.0 + (scale - 1.0) * w, (dx * w, dy * w))
 
     def _stage_view(self, animation: Animation) -> StageView:
         """How to show ``animation`` so the animal stays on the stage (identity if it does)."""
@@ -682,12 +755,21 @@ class KioskApp:
         return stage_view(self.character, self.skin, animation, stage)
 
     def current_pose(self) -> Pose | None:
-        """The animation's pose now (the last one once it has played ``loops`` times)."""
+        """The pose on screen now: the live playback's while doodling, else the animation's.
+
+        The animation's is the last one once it has played ``loops`` times;
+        during the first play-through after the live playback, eased from it.
+        """
+        player = self.live_player
+        if self.phase is Phase.MOTION:
+            return player.pose() if player is not None and player.playing else None
         animation = self.animation
         if animation is None or not animation.frames:
             return None
         elapsed = self.now - self.play_started
         duration = max(animation.duration, len(animation.frames) / animation.fps)
+        if player is not None and 0.0 <= elapsed < duration:
+            return player.pose_in(animation, elapsed)
         loops = self.config.animation.loops
         if elapsed >= duration * loops:
             return animation.frames[-1]
@@ -753,6 +835,7 @@ class KioskApp:
             ):
                 self._partial_at = now
                 self._interpret_live()
+            self._advance_live(now)
             if self.play_at is not None and not self._pen_down and now >= self.play_at:
                 self._flush_stroke()
                 if self.play_at is not None and self.segments:

@@ -11,6 +11,7 @@ input gives byte-identical frames every time. A thin shell over
 from __future__ import annotations
 
 import argparse
+import functools
 from pathlib import Path
 from typing import Any
 
@@ -40,12 +41,19 @@ def _speed(text: str) -> float:
 
 
 def _replayed_application(
-    config: KioskConfig, surface_size: tuple[int, int], now: float
+    config: KioskConfig, surface_size: tuple[int, int], now: float, headless: bool = False
 ) -> Application:
     # No gallery: a replay must neither add to the kiosk's gallery nor show what earlier
-    # runs left there, or the same input would not give the same frames.
+    # runs left there, or the same input would not give the same frames. Headless runs
+    # on a simulated clock, so the live playback reads in line, not on a thread.
     return make_application(
-        config, surface_size, now, finish_after_play=True, source="replay", use_gallery=False
+        config,
+        surface_size,
+        now,
+        finish_after_play=True,
+        source="replay",
+        use_gallery=False,
+        live_in_thread=not headless,
     )
 
 
@@ -107,7 +115,7 @@ def run(args: argparse.Namespace) -> int:
             None,
             wrap=direct,
             before_tick=lambda now, queue: feed.feed_until(now, queue.put),
-            application=_replayed_application,
+            application=functools.partial(_replayed_application, headless=True),
         )
     else:
         from kiosk.app.inputs import InputPlan

@@ -54,3 +54,25 @@ def test_a_last_sit_stands_up_once_more_follows() -> None:
     assert stream.changed_from == 0.0
     at_end_of_sit = stream.animation.frames[int(1.5 * 60) - 1].joints
     assert not np.allclose(at_end_of_sit, down)
+
+
+def test_a_settled_last_segment_plays_unless_it_is_a_sit() -> None:
+    cat = make_cat()
+    walk = Segment("walk", 0.0, 1.0, 650.0, 900.0)
+    stream = StreamingAnimator(cat, fps=30.0)
+    stream.update([walk])
+    assert stream.settled_frames == 0
+    # The pen moved on: the walk's reading is settled, so its frames are too, and
+    # they are the frames of the whole doodle's.
+    assert stream.update([walk], last_settled=True)
+    assert stream.changed_from == float("inf")  # nothing re-animated
+    assert stream.settled_frames == 30
+    stand = Segment("stand", 1.0, 1.5, 900.0, 900.0)
+    whole = animate(cat, [walk, stand], fps=30.0)
+    stream.update([walk, stand])
+    for mine, theirs in zip(stream.animation.frames[:30], whole.frames, strict=False):
+        assert np.array_equal(mine.joints, theirs.joints)
+    sit = Segment("sit", 0.0, 1.5, 650.0, 650.0)
+    stream = StreamingAnimator(cat, fps=30.0)
+    stream.update([sit], last_settled=True)
+    assert stream.settled_frames == 0  # a last sit may still stand up again

@@ -1,4 +1,5 @@
-"""Draw the motion: the animal, its ground and jump lines, the doodle coloured by segment."""
+"""Draw the motion: the animal (moving along the doodle as it is drawn), its ground and
+jump lines, the doodle coloured by segment."""
 
 from __future__ import annotations
 
@@ -56,13 +57,17 @@ def render(surface: pygame.Surface, view: VisitView, painter: Painter) -> None:
         painter.line_label(surface, texts.get("motion.ground"), GROUND, ground_y)
         painter.dashed_line(surface, JUMP_LINE, jump_y, 0, layout.width, painter.px(3))
         painter.line_label(surface, texts.get("motion.jump_line"), JUMP_LINE, jump_y)
-        painter.ink_layer(surface, view, character.strokes, "character")
+        if view.pose is None:
+            painter.ink_layer(surface, view, character.strokes, "character")
     for stroke in view.doodle:
         draw_stroke(surface, stroke.points, None, FAINT, view.config.display.stroke_width)
     draw_segments(surface, view, painter, view.segments)
     if view.live:
         painter.live_ink(surface, view)
         draw_segments(surface, view, painter, view.partial_segments)
+    if character is not None and view.pose is not None:
+        # Played along the doodle while it is drawn, over the ink.
+        painter.animal(surface, view)
     canvas = layout.canvas
     message = view.hint or (texts.get("motion.soon") if view.playing_soon else None)
     if message is None and not view.doodle and not view.live:
