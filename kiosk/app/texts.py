@@ -1,4 +1,4 @@
-"""On-screen texts in the configured language, from ``kiosk/data/locale/<language>.toml``.
+"""On-screen texts in the configured language, from ``config/locale/<language>.toml``.
 
 Keys are ``section.name`` (``draw.counter``); values may hold ``{placeholders}``
 filled by :meth:`Texts.get`. A key missing in a language falls back to English,
@@ -19,7 +19,7 @@ from kiosk.settings import ConfigError
 
 __all__ = ["LOCALE_DIR", "Texts", "load_texts"]
 
-#: ``kiosk/data/locale`` of the installed package (see ``drivers.datafiles``).
+#: ``config/locale`` (``kiosk/data/locale`` in the package) (see ``drivers.datafiles``).
 LOCALE_DIR = package_data("kiosk", "locale")
 
 

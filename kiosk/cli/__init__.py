@@ -2,11 +2,13 @@
 
 Each sub-command lives in its own module here with ``register(subparsers)``,
 which adds its parser and sets ``handler`` to a function ``(args) -> int``.
-This module only dispatches and turns errors into the contract's exit codes:
-2 for unusable input (one line on stderr), 3 for a drawing that cannot be
-interpreted (one sentence; with ``--json`` also ``{"error", "code"}`` on
-stdout). No traceback ever reaches the shell: anything unexpected is one line
-and exit code 1.
+This module only dispatches and turns errors into the exit codes of
+``docs/contract.md``: 2 for unusable input (one line on stderr), 3 for a
+drawing that cannot be interpreted (one sentence; with ``--json`` also
+``{"error", "code"}`` on stdout). Running out of memory or stack on a hostile
+input is exit 2 too (the readers bound what a file may ask for; this is the
+net under them). No traceback ever reaches the shell: anything unexpected is
+one line and exit code 1.
 """
 
 from __future__ import annotations
@@ -45,7 +47,24 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: {message}\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def _named_command(argv: Sequence[str]) -> str | None:
+    """The sub-command ``argv`` names (its first word that is not an option), if known."""
+    words = iter(argv)
+    for word in words:
+        if word == "--log-level":
+            next(words, None)
+        elif not word.startswith("-"):
+            return word if word in COMMANDS else None
+    return None
+
+
+def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The whole command line; with ``argv`` naming a command, only that command's module.
+
+    Importing just the command that runs keeps ``recognize`` from paying for
+    ``run`` (pygame) or ``render`` (Pillow); ``--help`` and mistakes load all.
+    """
+    named = _named_command(argv) if argv is not None else None
     parser = _Parser(
         prog="motion-doodles",
         description="Draw a quadruped in twelve strokes, doodle its motion, watch it move.",
@@ -58,13 +77,14 @@ def build_parser() -> argparse.ArgumentParser:
         help="how much to log on stderr (default WARNING)",
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for name in COMMANDS:
+    for name in COMMANDS if named is None else (named,):
         importlib.import_module(f"kiosk.cli.{name}").register(sub)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(argv)
     args = parser.parse_args(argv)
     logging.basicConfig(
         level=getattr(logging, args.log_level),
@@ -84,6 +104,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 3
     except UnusableInput as error:
         print(f"motion-doodles {args.command}: {error.message}", file=sys.stderr)
+        return 2
+    except MemoryError:
+        # Readers bound what a file can ask for; this is the net under anything they miss.
+        print(f"motion-doodles {args.command}: the input is too large to handle", file=sys.stderr)
+        return 2
+    except RecursionError:
+        print(f"motion-doodles {args.command}: the input is nested too deeply", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         return 130

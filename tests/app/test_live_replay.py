@@ -7,6 +7,7 @@ the loop renders is recorded (phase, pose, stage view, the pen's progress).
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -122,7 +123,7 @@ def test_the_play_screen_takes_over_without_a_jump(visit: Visit) -> None:
     # Across the takeover and while the play screen's view eases in, nothing moves
     # further per frame than the animation itself does.
     window = frames[first_play - 1 : first_play + 40]
-    for a, b in zip(window, window[1:], strict=False):
+    for a, b in itertools.pairwise(window):
         assert a.screen is not None and b.screen is not None
         assert float(np.hypot(*(b.screen - a.screen).T).max()) <= 1.2 * natural
 
