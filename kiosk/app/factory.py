@@ -29,6 +29,7 @@ def make_application(
     source: str = "",
     use_gallery: bool = True,
     live_in_thread: bool = True,
+    species: str = "guess",
 ) -> KioskApp:
     """The kiosk for ``config`` on a ``surface_size`` surface, at simulated ``now``.
 
@@ -38,6 +39,7 @@ def make_application(
     (replays: their frames must not depend on what earlier runs left behind);
     ``live_in_thread`` False plays the doodle while it is drawn without a worker
     thread (a replay on a simulated clock: the same input, the same frames).
+    ``species`` the play screen's first choice of how the animal moves.
     """
     return KioskApp(
         config,
@@ -50,4 +52,5 @@ def make_application(
         source=source,
         use_gallery=use_gallery,
         live_in_thread=live_in_thread,
+        species=species,
     )
