@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import socket
 import subprocess
@@ -12,6 +13,8 @@ from pathlib import Path
 
 import pytest
 
+from drivers.udev_rules import main as udev_main
+from drivers.udev_rules import render_rules, serial_rule, tablet_ids
 from kiosk.service import Notifier
 
 
@@ -128,19 +131,71 @@ def test_unit_has_the_required_directives(name: str) -> None:
         assert unit.get(key) == [value], key
     assert int(unit["WatchdogSec"][0]) > 0
     assert "StartLimitIntervalSec" in unit and "StartLimitBurst" in unit
-    assert {"input", "dialout"} <= set(unit["SupplementaryGroups"][0].split())
+    groups = set(unit.get("SupplementaryGroups", [""])[0].split()) | set(unit.get("Group", []))
+    # The kiosk's own group owns the pen nodes; "input" would read every keyboard.
+    assert "motion-doodles" in groups and "input" not in groups and "dialout" not in groups
+    assert unit["DevicePolicy"] == ["closed"]
+    assert unit["CapabilityBoundingSet"] == [""]
+    assert "@system-service" in unit["SystemCallFilter"]
+    assert "MemoryMax" in unit and "TasksMax" in unit
     assert "User" in unit or unit.get("DynamicUser") == ["yes"]
     assert any(v.startswith("SDL_VIDEODRIVER=") for v in unit["Environment"])
 
 
-def test_udev_rules_cover_the_supported_tablets() -> None:
+def test_udev_rules_are_the_generated_ones_for_the_known_tablets() -> None:
+    """The committed rules are ``python -m drivers.udev_rules``'s output: regenerate them."""
     rules = (SYSTEMD / "70-motion-doodles.rules").read_text()
-    for vendor in ("056a", "256c", "5543", "28bd", "1b96"):
-        assert f'SUBSYSTEM=="hidraw", ATTRS{{idVendor}}=="{vendor}"' in rules
-    assert 'SUBSYSTEM=="tty"' in rules and 'GROUP="dialout"' in rules
+    assert rules == render_rules(tablet_ids()), "run: python -m drivers.udev_rules -o " + str(
+        SYSTEMD / "70-motion-doodles.rules"
+    )
+    for vendor, product, _ in tablet_ids():
+        assert f'ATTRS{{idVendor}}=="{vendor:04x}", ATTRS{{idProduct}}=="{product:04x}"' in rules
     for line in rules.splitlines():
         if line and not line.startswith("#"):
             assert line.count('"') % 2 == 0, line
+            assert 'GROUP="motion-doodles"' in line and 'GROUP="input"' not in line
+            # Never a whole vendor, never every USB-serial adapter.
+            assert ("idVendor" not in line) or ("idProduct" in line), line
+            assert "ttyUSB[" not in line and "ttyACM[" not in line, line
+    assert 'SUBSYSTEM=="tty"' in rules
+
+
+def test_configured_serial_ports_get_a_rule_each(tmp_path: Path) -> None:
+    config = tmp_path / "config.toml"
+    config.write_text('[input]\nserial_ports = ["/dev/ttyUSB3", "/dev/serial/by-id/usb-W-if00"]\n')
+    out = tmp_path / "rules"
+    assert udev_main(["--config", str(config), "-o", str(out)]) == 0
+    text = out.read_text()
+    assert 'KERNEL=="ttyUSB3", GROUP="motion-doodles"' in text
+    assert 'SYMLINK=="serial/by-id/usb-W-if00", GROUP="motion-doodles"' in text
+    with pytest.raises(ValueError):
+        serial_rule('/dev/tty"; RUN+="/bin/sh')
+    config.write_text('[input]\nserial_ports = ["COM3"]\n')
+    assert udev_main(["--config", str(config), "-o", str(out)]) == 2
+
+
+def test_sysusers_declares_the_kiosk_group() -> None:
+    lines = (SYSTEMD / "motion-doodles.sysusers").read_text().splitlines()
+    assert "g motion-doodles -" in lines
+
+
+#: What ``systemd-analyze security --offline=yes`` may rate each unit at most (issue 14).
+EXPOSURE_LIMITS = {"motion-doodles.service": 3.0, "motion-doodles-cage.service": 4.5}
+
+
+@pytest.mark.skipif(shutil.which("systemd-analyze") is None, reason="no systemd-analyze")
+@pytest.mark.parametrize("name", sorted(EXPOSURE_LIMITS))
+def test_systemd_analyze_security_rates_the_unit_low(name: str) -> None:
+    result = subprocess.run(
+        ["systemd-analyze", "security", "--offline=yes", "--no-pager", str(SYSTEMD / name)],
+        capture_output=True,
+        text=True,
+    )
+    match = re.search(r"Overall exposure level for \S+: (\d+\.\d+)", result.stdout)
+    if match is None and "--offline" in result.stderr:
+        pytest.skip("this systemd-analyze has no --offline")
+    assert match is not None, result.stdout[-500:] + result.stderr[-500:]
+    assert float(match.group(1)) <= EXPOSURE_LIMITS[name], result.stdout
 
 
 @pytest.mark.skipif(shutil.which("systemd-analyze") is None, reason="no systemd-analyze")
