@@ -14,7 +14,10 @@ the end of a warm-up of a tenth of the visits, at most 100, while caches
 fill); start-up to the first frame at most 2 s (measured in a fresh process, against the bare
 ``import pygame`` start-up of the same interpreter as the baseline).
 
-    .venv/bin/python benchmarks/kiosk_soak.py [--visits 1000] [--render-every 30]
+Also (issue 14): what syncing the session file (``os.fsync`` at every pen-up
+and phase change) costs per pen-up; ``--sync-only`` prints just that.
+
+    .venv/bin/python benchmarks/kiosk_soak.py [--visits 1000] [--render-every 30] [--sync-only]
 """
 
 from __future__ import annotations
@@ -196,11 +199,64 @@ def startup() -> None:
     )
 
 
+def session_sync_cost(strokes: int = 200, points: int = 60) -> None:
+    """What ``os.fsync`` at every pen-up and phase change costs the session writer.
+
+    The same visit (``strokes`` strokes of ``points`` samples, a phase change
+    every 20 strokes) written to a session file in a temporary folder on the
+    gallery's kind of disk, with and without the sync; the cost per pen-up
+    is the difference, and the worst single pen-up with the sync is what one
+    tick can be held by it.
+    """
+    from drivers.sample import PenSample
+    from kiosk.files.session import SessionWriter
+
+    folder = Path(tempfile.mkdtemp(prefix="motion-doodles-sync-"))
+    figures = {}
+    for sync in (False, True):
+        worst = 0.0
+        started = time.perf_counter()
+        with SessionWriter(folder / f"s{sync}.jsonl", "bench", (1920, 1080), fsync=sync) as out:
+            clock = 0.0
+            for stroke in range(strokes):
+                if stroke % 20 == 0:
+                    out.phase("character" if stroke % 40 == 0 else "motion", clock)
+                for k in range(points):
+                    clock += 0.005
+                    out.sample(PenSample(clock, 100.0 + k, 200.0 + stroke, 0.5, True, True))
+                clock += 0.005
+                lift = time.perf_counter()
+                out.sample(PenSample(clock, 100.0, 200.0, 0.0, False, True))
+                worst = max(worst, time.perf_counter() - lift)
+        figures[sync] = (time.perf_counter() - started, worst)
+        if sync:
+            started = time.perf_counter()
+            inline = folder / "inline.jsonl"
+            with inline.open("w") as handle:
+                for _ in range(strokes):
+                    handle.write("x" * 60 * points + "\n")
+                    handle.flush()
+                    os.fsync(handle.fileno())
+            figures["inline"] = (time.perf_counter() - started, 0.0)
+    print(
+        f"session file, {strokes} strokes of {points} samples, a phase change every 20:"
+        f" {figures[False][0] * 1e3:.0f} ms written without fsync, {figures[True][0] * 1e3:.0f} ms"
+        f" with it (on the writer's sync thread); worst pen-up seen by the caller"
+        f" {figures[False][1] * 1e3:.2f} ms without, {figures[True][1] * 1e3:.2f} ms with;"
+        f" one fsync on this disk costs {figures['inline'][0] / strokes * 1e3:.2f} ms"
+        " (what a pen-up would wait for in line)"
+    )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--visits", type=int, default=1000)
     parser.add_argument("--render-every", type=int, default=30, help="ticks between frames")
+    parser.add_argument("--sync-only", action="store_true", help="only the session fsync cost")
     args = parser.parse_args()
+    session_sync_cost()
+    if args.sync_only:
+        return
     startup()
     soak(args.visits, args.render_every)
 

@@ -28,6 +28,7 @@ def make_application(
     finish_after_play: bool = False,
     source: str = "",
     use_gallery: bool = True,
+    background_reading: bool = False,
 ) -> KioskApp:
     """The kiosk for ``config`` on a ``surface_size`` surface, at simulated ``now``.
 
@@ -35,6 +36,8 @@ def make_application(
     animation has played through (replays); ``source`` names the pen device;
     ``use_gallery`` False keeps nothing and shows no earlier visitors' work
     (replays: their frames must not depend on what earlier runs left behind).
+    ``background_reading`` reads the drawing off the loop thread (the live
+    kiosk on the real clock; a simulated clock reads in line, deterministically).
     """
     return KioskApp(
         config,
@@ -46,4 +49,5 @@ def make_application(
         finish_after_play=finish_after_play,
         source=source,
         use_gallery=use_gallery,
+        background_reading=background_reading,
     )

@@ -99,7 +99,13 @@ def run_application(
     if application is not None:
         app: Application = application(config, surface_size, start_time)
     else:
-        app = make_application(config, surface_size, start_time, notifier=notifier)
+        app = make_application(
+            config,
+            surface_size,
+            start_time,
+            notifier=notifier,
+            background_reading=not options.simulated,
+        )
     if wrap is not None:
         app = wrap(app)
 

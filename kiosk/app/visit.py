@@ -26,10 +26,11 @@ kept, and only when ``gallery.keep_visitor_drawings`` allows.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import logging
 import shutil
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TypeVar
 
@@ -44,6 +45,7 @@ from kiosk.app.cursor import Cursor
 from kiosk.app.keypad import Keypad
 from kiosk.app.layout import Layout
 from kiosk.app.pipeline import Pipeline, SessionRecorder, Stages, StrokeFeeder
+from kiosk.app.reader import SketchReader
 from kiosk.app.recorder import GifRecorder
 from kiosk.app.render import stage_view
 from kiosk.app.screens.common import Painter
@@ -70,6 +72,7 @@ log = logging.getLogger(__name__)
 #: plenty of ears, whiskers and stripes); a stroke past it is not kept.
 MAX_VISIT_STROKES = 40
 TOO_MANY_STROKES = "That is plenty of strokes: undo a few, or start over."
+TOO_SLOW = "That drawing is too busy to read: undo a few strokes."
 
 #: Seconds the pen may be up before a stroke the segmenter still holds is taken as done.
 STROKE_SETTLE = 0.15
@@ -131,6 +134,7 @@ class KioskApp:
         kiosk_mode: bool | None = None,
         finish_after_play: bool = False,
         use_gallery: bool = True,
+        background_reading: bool = False,
     ) -> None:
         self.config = config
         if gallery is None and use_gallery:
@@ -182,12 +186,20 @@ class KioskApp:
         self.last_input = now
         self.live: list[tuple[float, float, float, float]] = []  # x, y, pressure, time
 
+        # Reading the drawing: off the loop thread for the live kiosk (a tick never waits
+        # for it), in line for tests and headless replays (the same input, the same frames).
+        self._reader = SketchReader(self._read) if background_reading else None
+        self._reading_version = 0
+        self._read_failure: BaseException | None = None
+        self._read_skin: Skin | None = None
+
         self._wipe()
 
     # --- the visit's state ---------------------------------------------------------------
 
     def _wipe(self) -> None:
         """Forget everything the visitor drew (screen and memory)."""
+        self._reading_version += 1  # a reading still under way is of a drawing gone
         self.strokes: list[Stroke] = []
         self.progress = _no_progress()
         self.character: Character | None = None
@@ -608,12 +620,56 @@ class KioskApp:
     # --- drawing the animal -------------------------------------------------------------
 
     def _after_strokes_changed(self) -> None:
-        self.progress = self.pipeline.progress(self.strokes, self.config.sketch)
+        self._reading_version += 1
+        if self._reader is not None:
+            self._reader.submit(self._reading_version, self.strokes)  # taken up in _update
+            return
+        self._show_progress(self.pipeline.progress(self.strokes, self.config.sketch))
+        self._recognize(force=False)
+
+    def _read(
+        self, strokes: Sequence[Stroke]
+    ) -> tuple[SketchProgress, BaseException | None, Skin | None]:
+        """The worker's job: the live reading, the recognition and the animal's skin."""
+        progress = self.pipeline.progress(strokes, self.config.sketch)
+        if progress.character is None and len(strokes) >= len(PART_NAMES):
+            try:
+                character = self.pipeline.recognize(
+                    strokes, self.config.sketch, self.config.doodle.jump_line_factor
+                )
+            except MotionDoodlesError as failure:
+                return progress, failure, None
+            progress = dataclasses.replace(progress, character=character)
+        skin = None if progress.character is None else self.pipeline.skin(progress.character)
+        return progress, None, skin
+
+    def _take_reading(self) -> None:
+        """Apply the worker's reading of the current strokes, once it is there."""
+        assert self._reader is not None
+        reading = self._reader.poll()
+        if reading is None or reading.version != self._reading_version:
+            return
+        if self.phase not in (Phase.DRAW, Phase.DECORATE):
+            return
+        if reading.timed_out or reading.progress is None:
+            failure = reading.failure
+            if isinstance(failure, BaseException) and not isinstance(failure, Exception):
+                raise failure
+            if failure is not None and not isinstance(failure, MotionDoodlesError):
+                raise failure  # a bug in a stage: the visit's guard recovers
+            self.hint = self.texts.reason("too_many_parts", TOO_SLOW)
+            return
+        self._show_progress(reading.progress)
+        self._read_failure = reading.failure
+        self._read_skin = reading.extra if isinstance(reading.extra, Skin) else None
+        self._recognize(force=False)
+
+    def _show_progress(self, progress: SketchProgress) -> None:
+        self.progress = progress
         # The progress reader's hints are English sentences; other languages show the checklist.
         self.hint = None
         if self.progress.hint and (self.progress.hint_code or self.texts.language == "en"):
             self.hint = self.texts.reason(self.progress.hint_code, self.progress.hint)
-        self._recognize(force=False)
 
     def _recognize(self, force: bool) -> None:
         if len(self.strokes) < len(PART_NAMES) and not force:
@@ -624,10 +680,15 @@ class KioskApp:
             return
         if not self.strokes:
             return
+        failure, self._read_failure = self._read_failure, None
         try:
-            character = self.progress.character or self.pipeline.recognize(
-                self.strokes, self.config.sketch, self.config.doodle.jump_line_factor
-            )
+            character = self.progress.character
+            if character is None and failure is not None and not force:
+                raise failure  # the worker already tried: its reason, not a second try
+            if character is None:
+                character = self.pipeline.recognize(
+                    self.strokes, self.config.sketch, self.config.doodle.jump_line_factor
+                )
         except MotionDoodlesError as reason:
             code = reason.code if isinstance(reason, NotInterpretable) else None
             self.hint = self.texts.reason(code, reason.message)
@@ -636,8 +697,11 @@ class KioskApp:
             self.character = None
             self._set_phase(Phase.DRAW)
             return
+        skin, self._read_skin = self._read_skin, None
+        if character is not self.progress.character:
+            skin = None  # the worker bound the animal it recognised, not this one
         self.character = character
-        self.skin = self.pipeline.skin(character)
+        self.skin = skin if skin is not None else self.pipeline.skin(character)
         self.hint = None
         if self.phase is Phase.DRAW:
             self._set_phase(Phase.DECORATE)
@@ -757,6 +821,8 @@ class KioskApp:
     # --- the tick -----------------------------------------------------------------------
 
     def _update(self, now: float) -> None:
+        if self._reader is not None:
+            self._take_reading()
         if self._input_seen:
             self._input_seen = False
             self.last_input = now

@@ -42,10 +42,12 @@ This module must not import pygame; it knows nothing of the loop.
 
 from __future__ import annotations
 
+import contextlib
 import datetime
 import json
 import math
 import os
+import threading
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -116,7 +118,9 @@ class SessionWriter:
     pen-up (a sample with the tip up after one with it down), at every phase
     change, on :meth:`close`, and during a long stroke every
     ``flush_interval`` seconds of sample time, so a power cut loses at most
-    the stroke in progress. Use as a context manager or call :meth:`close`.
+    the stroke in progress. The flush happens at once; the sync on a thread of
+    the writer's own right after it (:meth:`sync` waits for one), so a slow
+    disk never holds the caller. Use as a context manager or call :meth:`close`.
     """
 
     def __init__(
@@ -143,6 +147,16 @@ class SessionWriter:
             ) from None
         self._tip_down = False
         self._last_time: float | None = None
+        #: The sync runs on a thread of its own: a slow disk (an SD card: tens of ms)
+        #: never holds the loop's tick, and the pen-up's lines are on the disk moments later.
+        self._sync_wanted = threading.Event()
+        self._syncing = threading.Lock()
+        self._sync_thread: threading.Thread | None = None
+        if fsync:
+            self._sync_thread = threading.Thread(
+                target=self._sync_loop, name="session fsync", daemon=True
+            )
+            self._sync_thread.start()
         described = {"name": device} if isinstance(device, str) else device
         self._file.write(_header(described, surface, header))
         self._flush()
@@ -152,7 +166,25 @@ class SessionWriter:
             return
         self._file.flush()
         if self.fsync:
-            os.fsync(self._file.fileno())
+            self._sync_wanted.set()
+
+    def _sync_loop(self) -> None:
+        while True:
+            self._sync_wanted.wait()
+            with self._syncing:
+                if self._file is None:
+                    return
+                self._sync_wanted.clear()
+                # A full or vanished disk: the lines stay flushed, the visit goes on.
+                with contextlib.suppress(OSError, ValueError):
+                    os.fsync(self._file.fileno())
+
+    def sync(self) -> None:
+        """Wait until everything flushed so far is on the disk (``os.fsync`` now)."""
+        with self._syncing:
+            if self._file is not None:
+                self._file.flush()
+                os.fsync(self._file.fileno())
 
     def sample(self, sample: PenSample) -> None:
         """Record one sample; flushes when it is a pen-up."""
@@ -186,9 +218,16 @@ class SessionWriter:
     def close(self) -> None:
         if self._file is None:
             return
-        self._flush()
-        self._file.close()
-        self._file = None
+        self._file.flush()
+        with self._syncing:
+            if self.fsync:
+                with contextlib.suppress(OSError):
+                    os.fsync(self._file.fileno())
+            self._file.close()
+            self._file = None
+        self._sync_wanted.set()  # the sync thread sees the file closed and ends
+        if self._sync_thread is not None:
+            self._sync_thread.join(timeout=1.0)
 
     def __enter__(self) -> SessionWriter:
         return self

@@ -417,3 +417,33 @@ def test_convert_of_every_small_recording_reads_back(
             again = tmp_path / f"{source.stem}.again.{'inkml' if target == 'jsonl' else 'jsonl'}"
             code, err = one_line_exit(capsys, "convert", out, "--to", again.suffix[1:], "-o", again)
             assert code == 0, err
+
+
+def test_the_session_is_synced_at_pen_up_and_phase_change(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from drivers.sample import PenSample
+    from kiosk.files import session as session_module
+
+    synced: list[int] = []
+    real_fsync = os.fsync
+
+    def counting(fd: int) -> None:
+        synced.append(fd)
+        real_fsync(fd)
+
+    monkeypatch.setattr(session_module.os, "fsync", counting)
+    path = tmp_path / "visit.jsonl"
+    writer = session_module.SessionWriter(path, "test", (1920, 1080))
+    writer.sync()
+    before = len(synced)
+    writer.sample(PenSample(0.0, 1.0, 2.0, 0.5, True, True))
+    writer.sample(PenSample(0.01, 2.0, 2.0, 0.5, True, True))
+    writer.sample(PenSample(0.02, 2.0, 2.0, 0.0, False, True))  # pen-up: flushed, then synced
+    writer.sync()
+    assert len(synced) > before
+    assert len(read_session(path).samples) == 3  # on the disk while the writer is open
+    writer.phase("motion")
+    writer.close()
+    assert len(read_session(path).phases) == 1
+    writer.close()  # twice is harmless
