@@ -3,17 +3,21 @@
 :class:`Keypad` opens on the corner gesture (only when a PIN is configured),
 takes the keys the pen taps, closes by itself after
 ``lockdown.keypad_timeout`` seconds without a tap, and says when the right
-PIN was entered. The digits themselves live in :class:`kiosk.lockdown.PinPad`.
+PIN was entered. The digits themselves live in :class:`kiosk.lockdown.PinPad`;
+wrong PINs are counted across openings by one :class:`kiosk.lockdown.PinGuard`,
+which locks the keypad for ``lockdown.lockout_seconds`` after
+``lockdown.max_attempts`` wrong ones in a row.
 """
 
 from __future__ import annotations
 
 import logging
+import math
 
 from kiosk.app.state import KeypadView
 from kiosk.app.texts import Texts
 from kiosk.config import LockdownSettings
-from kiosk.lockdown import PinOutcome, PinPad
+from kiosk.lockdown import PinGuard, PinOutcome, PinPad
 
 __all__ = ["Keypad"]
 
@@ -28,6 +32,7 @@ class Keypad:
         self.texts = texts
         self.pad: PinPad | None = None
         self.message: str | None = None
+        self.guard = PinGuard.from_settings(settings)
 
     @property
     def is_open(self) -> bool:
@@ -37,8 +42,14 @@ class Keypad:
         """Show the keypad; nothing happens without a configured PIN."""
         if not self.settings.pin:
             return
-        self.pad = PinPad(self.settings.pin, now, self.settings.keypad_timeout)
-        self.message = None
+        self.pad = PinPad(self.settings.pin, now, self.settings.keypad_timeout, guard=self.guard)
+        self.message = self._locked_message(now)
+
+    def _locked_message(self, now: float) -> str | None:
+        seconds = self.guard.locked_for(now)
+        if seconds <= 0:
+            return None
+        return self.texts.get("lockdown.locked", minutes=max(1, math.ceil(seconds / 60)))
 
     def close(self) -> None:
         self.pad = None
@@ -55,6 +66,8 @@ class Keypad:
             return True
         if outcome is PinOutcome.WRONG:
             self.message = self.texts.get("lockdown.wrong")
+        elif outcome is PinOutcome.LOCKED:
+            self.message = self._locked_message(now)
         elif outcome is PinOutcome.CANCELLED:
             self.close()
         else:
