@@ -29,13 +29,15 @@ def make_application(
     source: str = "",
     use_gallery: bool = True,
     background_reading: bool = False,
+    species: str = "guess",
 ) -> KioskApp:
     """The kiosk for ``config`` on a ``surface_size`` surface, at simulated ``now``.
 
     ``finish_after_play`` makes the application report ``finished`` once an
     animation has played through (replays); ``source`` names the pen device;
     ``use_gallery`` False keeps nothing and shows no earlier visitors' work
-    (replays: their frames must not depend on what earlier runs left behind).
+    (replays: their frames must not depend on what earlier runs left behind);
+    ``species`` the play screen's first choice of how the animal moves;
     ``background_reading`` reads the drawing off the loop thread (the live
     kiosk on the real clock; a simulated clock reads in line, deterministically).
     """
@@ -50,4 +52,5 @@ def make_application(
         source=source,
         use_gallery=use_gallery,
         background_reading=background_reading,
+        species=species,
     )

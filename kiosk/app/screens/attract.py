@@ -178,17 +178,21 @@ def demo_duration() -> float:
     return PART_SECONDS * len(DEMO_ORDER) + DOODLE_SECONDS + HOLD_SECONDS
 
 
-def _gallery_frames(painter: Painter, gallery: Gallery, entry: Path) -> list[pygame.Surface]:
-    """A gallery animation as pygame surfaces; a few are cached (memory stays bounded)."""
+def _gallery_frames(
+    painter: Painter, gallery: Gallery, entry: Path
+) -> tuple[list[pygame.Surface], float]:
+    """A gallery animation as pygame surfaces and its frame rate; a few are cached."""
     cache = painter.gallery_frames
     if entry not in cache:
         loaded = gallery.load(entry)
         surfaces = []
+        fps = 25.0
         if loaded is not None:
             surfaces = [pygame.image.frombytes(f, loaded.size, "RGB") for f in loaded.frames]
+            fps = loaded.fps
         while len(cache) >= 3:
             cache.pop(next(iter(cache)))
-        cache[entry] = surfaces
+        cache[entry] = (surfaces, fps)
     return cache[entry]
 
 
@@ -207,10 +211,10 @@ def _draw_gallery(
         return False
     seconds = view.config.gallery.attract_seconds
     entry = entries[int(t / seconds) % len(entries)]
-    frames = _gallery_frames(painter, gallery, entry)
+    frames, fps = _gallery_frames(painter, gallery, entry)
     if not frames:
         return False
-    frame = frames[int(t * view.config.gallery.gif_fps) % len(frames)]
+    frame = frames[int(t * fps) % len(frames)]
     scale = min(box.width / frame.get_width(), box.height / frame.get_height())
     size = (max(1, int(frame.get_width() * scale)), max(1, int(frame.get_height() * scale)))
     shown = pygame.transform.scale(frame, size)

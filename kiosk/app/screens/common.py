@@ -62,7 +62,7 @@ class Painter:
         #: Attract mode's gallery: (gallery version, its newest entries).
         self.gallery_entries: tuple[int, list[Path]] | None = None
         #: Attract mode's gallery animations as surfaces, a few at a time.
-        self.gallery_frames: dict[Path, list[pygame.Surface]] = {}
+        self.gallery_frames: dict[Path, tuple[list[pygame.Surface], float]] = {}
 
     def px(self, value: float) -> int:
         return self.layout.px(value)
