@@ -1,4 +1,4 @@
-"""No import cycles inside ``kiosk.app``.
+"""No import cycles inside ``kiosk.app`` and ``kiosk.doodle``.
 
 The import graph is read from the source with :mod:`ast`: every ``import``
 and ``from ... import`` anywhere in a module counts, also inside functions
@@ -17,7 +17,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 
-PACKAGES = ("kiosk.app",)
+PACKAGES = ("kiosk.app", "kiosk.doodle")
 
 
 def _modules(package: str) -> dict[str, Path]:

@@ -30,6 +30,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from kiosk import motions
 from kiosk.animation import controllers as _controllers  # noqa: F401  (registers them)
 from kiosk.animation.ik import solve_ccd
 from kiosk.animation.model import Animation, Pose
@@ -47,7 +48,6 @@ from kiosk.sketch.model import JOINT_NAMES, LEG_NAMES, Character
 
 __all__ = ["animate"]
 
-_MOVING = frozenset({"walk", "trot", "gallop", "jump"})
 _SPINE = [NODE_INDEX[n] for n in ("spine_1", "spine_2", "spine_3")]
 _TAIL = [NODE_INDEX[n] for n in ("tail_1", "tail_2", "tail_3", "tail_4", "tail_end")]
 _ROOT = NODE_INDEX["root"]
@@ -106,7 +106,7 @@ def animate(
         frames = np.flatnonzero(owner == index)
         direction = facing
         delta = float(segment.x_end - segment.x_start)
-        if segment.type in _MOVING:
+        if motions.travels(segment.type):
             if abs(delta) > 1e-6:
                 direction = 1.0 if delta > 0 else -1.0
             elif segment.direction in (1.0, -1.0):
@@ -180,7 +180,7 @@ def _context(
     metres_per_pixel: float,
 ) -> SegmentContext:
     """The segment seen from its local frame: x from where it starts, toward its direction."""
-    moving = segment.type in _MOVING
+    moving = motions.travels(segment.type)
     distance = abs(float(segment.x_end - segment.x_start)) if moving else 0.0
     footholds = direction * (np.asarray(segment.footholds, dtype=np.float64) - segment.x_start)
     footholds = footholds[(footholds > 0.0) & (footholds < distance)] if moving else footholds[:0]

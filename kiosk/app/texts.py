@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from drivers.datafiles import config_directory
+from kiosk import motions
 from kiosk.settings import ConfigError
 
 __all__ = ["LOCALE_DIR", "Texts", "load_texts"]
@@ -65,7 +66,11 @@ class Texts:
         return self.get(f"parts.{name}") if f"parts.{name}" in self else name
 
     def motion(self, name: str) -> str:
-        return self.get(f"motions.{name}") if f"motions.{name}" in self else name
+        """The label of motion ``name`` (its key in the table of motions), else the name."""
+        entry = motions.motion(name)
+        if entry is None:
+            return name
+        return self.get(entry.label) if entry.label in self else entry.text
 
     def reason(self, code: str | None, sentence: str) -> str:
         """What to tell the visitor about a drawing that cannot be read.

@@ -17,6 +17,7 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
+from kiosk import motions
 from kiosk.doodle.model import DoodleSettings, Segment
 from kiosk.errors import UnusableInput
 
@@ -24,7 +25,7 @@ from kiosk.errors import UnusableInput
 def register(sub: Any) -> None:
     parser = sub.add_parser(
         "interpret",
-        help="read a motion doodle into segments (walk, trot, gallop, jump, sit, stand)",
+        help=f"read a motion doodle into segments ({', '.join(motions.names())})",
         description="Read a motion doodle drawn for a character into its queue of segments.",
     )
     parser.add_argument("cat", metavar="CAT", help="the character drawing")
@@ -80,7 +81,7 @@ def _describe(segment: Segment) -> str:
     )
     if segment.type == "jump" and segment.apex_height is not None:
         text += f"   apex {segment.apex_height:.1f} px at x {segment.apex_x:.1f}"
-    if segment.type in ("trot", "gallop"):
+    if motions.footholds(segment.type):
         text += "   footholds " + " ".join(f"{x:.1f}" for x in segment.footholds)
     return text
 

@@ -10,15 +10,16 @@ from typing import Any
 
 import numpy as np
 
+from kiosk import motions
 from kiosk.settings import ConfigError
 
 __all__ = ["DEFAULT_CONTROLLERS", "MOTION_TYPES", "DoodleSettings", "Segment"]
 
-#: The motion types of the contract.
-MOTION_TYPES: tuple[str, ...] = ("stand", "walk", "trot", "gallop", "jump", "sit")
+#: The motion types, from the table of motions (:data:`kiosk.motions.MOTIONS`).
+MOTION_TYPES: tuple[str, ...] = motions.names()
 
-#: The order controllers are asked by default: the most specific shapes first.
-DEFAULT_CONTROLLERS: tuple[str, ...] = ("stand", "sit", "jump", "gallop", "trot", "walk")
+#: The order controllers are asked by default: the table's (the most specific shapes first).
+DEFAULT_CONTROLLERS: tuple[str, ...] = motions.names()
 
 
 @dataclass(frozen=True, eq=False)
@@ -63,7 +64,7 @@ class Segment:
         if self.type == "jump" and self.apex_height is not None:
             out["apex_height"] = float(self.apex_height)
             out["apex_x"] = float(self.apex_x if self.apex_x is not None else self.x_start)
-        if self.type in ("trot", "gallop"):
+        if motions.footholds(self.type):
             out["footholds"] = [float(x) for x in self.footholds]
         return out
 
@@ -103,7 +104,7 @@ class DoodleSettings:
         metadata={
             "doc": (
                 "Controllers that read the doodle, in the order they are asked; names from "
-                "kiosk.doodle.registry (stand sit jump gallop trot walk)."
+                "the table of motions, kiosk.motions (stand sit jump gallop trot walk)."
             )
         },
     )
@@ -162,16 +163,14 @@ class DoodleSettings:
     def __post_init__(self) -> None:
         # Checked here so that a configuration naming an unknown controller fails at start
         # (exit 2, naming the key) instead of when the first visitor doodles.
-        from kiosk.doodle.registry import CONTROLLER_MODULES
-
         if self.ground_tolerance >= self.jump_line_factor:
             raise ConfigError(
                 "config: doodle.ground_tolerance must be below doodle.jump_line_factor "
                 "(the ground band would reach over the jump line)"
             )
-        unknown = [name for name in self.controllers if name not in CONTROLLER_MODULES]
+        unknown = [name for name in self.controllers if motions.motion(name) is None]
         if unknown:
-            known = " ".join(CONTROLLER_MODULES)
+            known = " ".join(motions.names())
             raise ConfigError(
                 f"config: doodle.controllers names unknown controller {unknown[0]!r} "
                 f"(known: {known})"

@@ -1,11 +1,10 @@
-"""Which controller modules exist, by name, and loading them in the configured order.
+"""Loading the doodle controllers the settings name, in the configured order.
 
-A new motion is one module under :mod:`kiosk.doodle.controllers` exposing
-``CONTROLLER``, one line in :data:`CONTROLLER_MODULES`, and its name in the
-``doodle.controllers`` setting (the order controllers are asked in).
-
-Imports nothing at module level, so that settings can check names against
-it without pulling the controllers in.
+Which module defines a motion's controller is written in the one table of
+motions, :data:`kiosk.motions.MOTIONS` (its ``doodle`` module exposes
+``CONTROLLER``); the ``doodle.controllers`` setting says which are asked and
+in what order. Imports no controller at module level, so that settings can
+check names without pulling the controllers in.
 """
 
 from __future__ import annotations
@@ -14,41 +13,40 @@ import importlib
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
+from kiosk import motions
 from kiosk.errors import UnusableInput
 
 if TYPE_CHECKING:
     from kiosk.doodle.controllers.base import Controller
 
-__all__ = ["CONTROLLER_MODULES", "load_controllers"]
+__all__ = ["controller_module", "load_controllers"]
 
-#: Controller name -> module that defines ``CONTROLLER``.
-CONTROLLER_MODULES: dict[str, str] = {
-    "stand": "kiosk.doodle.controllers.stand",
-    "sit": "kiosk.doodle.controllers.sit",
-    "jump": "kiosk.doodle.controllers.jump",
-    "gallop": "kiosk.doodle.controllers.gallop",
-    "trot": "kiosk.doodle.controllers.trot",
-    "walk": "kiosk.doodle.controllers.walk",
-}
+#: Controllers loaded so far, by (name, module).
+_loaded: dict[tuple[str, str], Controller] = {}
 
-_loaded: dict[str, Controller] = {}
+
+def controller_module(name: str) -> str:
+    """The module defining the doodle controller of motion ``name`` (``UnusableInput``: none)."""
+    entry = motions.motion(name)
+    if entry is None:
+        known = " ".join(motions.names())
+        raise UnusableInput(f"unknown doodle controller {name!r} (known: {known})")
+    return entry.doodle
 
 
 def load_controllers(names: Sequence[str]) -> tuple[Controller, ...]:
     """The controllers called ``names``, in that order (``UnusableInput`` for an unknown name)."""
     out = []
     for name in names:
-        if name not in _loaded:
-            module_name = CONTROLLER_MODULES.get(name)
-            if module_name is None:
-                known = " ".join(CONTROLLER_MODULES)
-                raise UnusableInput(f"unknown doodle controller {name!r} (known: {known})")
+        module_name = controller_module(name)
+        key = (name, module_name)
+        if key not in _loaded:
             controller = importlib.import_module(module_name).CONTROLLER
             if controller.name != name:
                 raise UnusableInput(
                     f"doodle controller module {module_name} is called {controller.name!r}, "
                     f"not {name!r}"
                 )
-            _loaded[name] = controller
-        out.append(_loaded[name])
+            _loaded[key] = controller
+        out.append(_loaded[key])
     return tuple(out)

@@ -1,13 +1,17 @@
 """How the kiosk shows each recognised segment along the doodle: a colour and a label key.
 
-Pure data; the kiosk looks the label key up in its translated texts.
+Read from the one table of motions (:data:`kiosk.motions.MOTIONS`): its
+colour-blind-safe palette and its label keys. Pure data; the kiosk looks
+the label key up in its translated texts.
 """
 
 from __future__ import annotations
 
 from typing import NamedTuple
 
-__all__ = ["SEGMENT_STYLE", "SegmentStyle", "segment_style"]
+from kiosk import motions
+
+__all__ = ["SegmentStyle", "segment_style", "segment_styles"]
 
 
 class SegmentStyle(NamedTuple):
@@ -19,20 +23,17 @@ class SegmentStyle(NamedTuple):
     text: str
 
 
-#: Segment type -> style. Colours are distinct for colour-blind visitors too (no red/green
-#: pair carries meaning alone: the label says the motion).
-SEGMENT_STYLE: dict[str, SegmentStyle] = {
-    "stand": SegmentStyle((150, 150, 150), "doodle.segment.stand", "stand"),
-    "walk": SegmentStyle((0, 158, 115), "doodle.segment.walk", "walk"),
-    "trot": SegmentStyle((0, 114, 178), "doodle.segment.trot", "trot"),
-    "gallop": SegmentStyle((204, 121, 167), "doodle.segment.gallop", "gallop"),
-    "jump": SegmentStyle((230, 159, 0), "doodle.segment.jump", "jump"),
-    "sit": SegmentStyle((213, 94, 0), "doodle.segment.sit", "sit"),
-}
-
-_UNKNOWN = SegmentStyle((90, 90, 90), "doodle.segment.other", "other")
+_UNKNOWN = SegmentStyle((90, 90, 90), "motions.other", "other")
 
 
 def segment_style(kind: str) -> SegmentStyle:
-    """The style of segment type ``kind``; a neutral one for a motion added later without one."""
-    return SEGMENT_STYLE.get(kind, _UNKNOWN)
+    """The style of segment type ``kind``; a neutral one for a type not in the table."""
+    entry = motions.motion(kind)
+    if entry is None:
+        return _UNKNOWN
+    return SegmentStyle(entry.colour, entry.label, entry.text)
+
+
+def segment_styles() -> dict[str, SegmentStyle]:
+    """Every motion's style, by name."""
+    return {name: segment_style(name) for name in motions.names()}

@@ -17,7 +17,7 @@ CAT = make_cat()
 
 
 def test_every_motion_of_the_contract_has_a_controller_of_that_name() -> None:
-    assert set(MOTION_TYPES) == set(registry.CONTROLLER_MODULES) == set(DEFAULT_CONTROLLERS)
+    assert set(MOTION_TYPES) == set(DEFAULT_CONTROLLERS)
     for controller in registry.load_controllers(MOTION_TYPES):
         assert isinstance(controller, Controller)
     assert [c.name for c in registry.load_controllers(MOTION_TYPES)] == list(MOTION_TYPES)
@@ -42,7 +42,10 @@ def test_the_configured_controllers_and_their_order_decide() -> None:
 
 
 def test_a_new_motion_is_one_module_and_a_line_of_configuration(monkeypatch) -> None:
-    monkeypatch.setitem(registry.CONTROLLER_MODULES, "hop", "tests.doodle.hop_controller")
+    from kiosk import motions
+    from tests.test_motions import HOP
+
+    monkeypatch.setattr(motions, "MOTIONS", (*motions.MOTIONS, HOP))
     settings = DoodleSettings(controllers=("hop", *DEFAULT_CONTROLLERS))
     doodle = DoodleBuilder().trot(steps=1, lift=0.3).jump(apex=0.8).trot(steps=1, lift=0.3).build()
     assert [s.type for s in interpret(doodle.strokes, CAT)] == ["trot"]
@@ -50,7 +53,12 @@ def test_a_new_motion_is_one_module_and_a_line_of_configuration(monkeypatch) -> 
 
 
 def test_a_module_whose_controller_has_another_name_is_refused(monkeypatch) -> None:
-    monkeypatch.setitem(registry.CONTROLLER_MODULES, "skip", "tests.doodle.hop_controller")
-    monkeypatch.delitem(registry._loaded, "skip", raising=False)
+    import dataclasses
+
+    from kiosk import motions
+    from tests.test_motions import HOP
+
+    skip = dataclasses.replace(HOP, name="skip")
+    monkeypatch.setattr(motions, "MOTIONS", (*motions.MOTIONS, skip))
     with pytest.raises(UnusableInput, match="is called 'hop'"):
         registry.load_controllers(["skip"])

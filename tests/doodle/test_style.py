@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from kiosk.doodle.model import MOTION_TYPES
-from kiosk.doodle.style import SEGMENT_STYLE, segment_style
+from kiosk.doodle.style import segment_style, segment_styles
 
 
 def test_every_motion_has_a_distinct_colour_and_label() -> None:
@@ -16,5 +16,5 @@ def test_every_motion_has_a_distinct_colour_and_label() -> None:
 
 
 def test_a_motion_added_later_gets_a_neutral_style() -> None:
-    assert "hop" not in SEGMENT_STYLE
-    assert segment_style("hop").colour not in {s.colour for s in SEGMENT_STYLE.values()}
+    assert "hop" not in segment_styles()
+    assert segment_style("hop").colour not in {s.colour for s in segment_styles().values()}

@@ -15,7 +15,15 @@ import numpy as np
 import pygame
 
 from kiosk.app.draw import draw_stroke
-from kiosk.app.screens.common import BACKGROUND, BAR, GROUND, INK, LIVE_INK, MOTION_COLORS, Painter
+from kiosk.app.screens.common import (
+    BACKGROUND,
+    BAR,
+    GROUND,
+    INK,
+    LIVE_INK,
+    Painter,
+    motion_colour,
+)
 from kiosk.app.state import VisitView
 from kiosk.gallery import Gallery
 from kiosk.sketch.model import PART_NAMES
@@ -143,7 +151,7 @@ def _draw_demo(
         doodle = _demo_doodle(box, ground_y, 0.3 * scale)
         fraction = min(1.0, (t - parts_time) / DOODLE_SECONDS)
         count = max(2, int(len(doodle) * fraction))
-        draw_stroke(surface, doodle[:count], None, MOTION_COLORS["walk"], width)
+        draw_stroke(surface, doodle[:count], None, motion_colour("walk"), width)
         caption = view.texts.get("attract.demo_motion")
     painter.texts.blit_centered(
         surface, caption, painter.px(38), INK, (box.centerx, box.top - painter.px(10))

@@ -18,6 +18,7 @@ from kiosk.app.layout import Layout
 from kiosk.app.render import render_frame
 from kiosk.app.state import VisitView
 from kiosk.app.widgets import TextCache, draw_button
+from kiosk.doodle.style import segment_style
 from kiosk.strokes import Stroke
 
 Color = tuple[int, int, int]
@@ -34,18 +35,14 @@ HINT: Color = (200, 60, 40)
 GOOD: Color = (40, 150, 70)
 PANEL: Color = (236, 236, 228)
 
-#: Doodle segments by motion type.
-MOTION_COLORS: dict[str, Color] = {
-    "stand": (120, 120, 130),
-    "walk": (40, 150, 70),
-    "trot": (230, 140, 20),
-    "gallop": (210, 50, 50),
-    "jump": (60, 110, 230),
-    "sit": (150, 70, 190),
-}
 
 # The ink layer's transparent colour: next to the paper's, so anti-aliased edges blend as on paper.
 _KEY: Color = (BACKGROUND[0], BACKGROUND[1], BACKGROUND[2] + 1)
+
+
+def motion_colour(kind: str) -> Color:
+    """The colour of motion ``kind`` (the table of motions' colour-blind-safe palette)."""
+    return segment_style(kind).colour
 
 
 class Painter:

@@ -15,8 +15,8 @@ from kiosk.app.screens.common import (
     HINT,
     INK,
     JUMP_LINE,
-    MOTION_COLORS,
     Painter,
+    motion_colour,
 )
 from kiosk.app.state import VisitView
 from kiosk.doodle.model import Segment
@@ -28,7 +28,7 @@ def draw_segments(
     """Each segment's part of the doodle in its motion's colour, with a small label."""
     width = view.config.display.stroke_width + 2
     for segment in segments:
-        color = MOTION_COLORS.get(segment.type, INK)
+        color = motion_colour(segment.type)
         path = segment.path
         if len(path) >= 2:
             draw_stroke(surface, path, None, color, width)

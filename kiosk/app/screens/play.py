@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pygame
 
-from kiosk.app.screens.common import BACKGROUND, GROUND, INK, MOTION_COLORS, Painter
+from kiosk.app.screens.common import BACKGROUND, GROUND, Painter, motion_colour
 from kiosk.app.state import VisitView
 
 
@@ -25,7 +25,7 @@ def render(surface: pygame.Surface, view: VisitView, painter: Painter) -> None:
                 surface,
                 texts.motion(kind),
                 painter.px(40),
-                MOTION_COLORS.get(kind, INK),
+                motion_colour(kind),
                 (layout.width // 2, layout.canvas.top + painter.px(40)),
                 bold=True,
             )
