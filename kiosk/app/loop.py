@@ -52,7 +52,7 @@ from types import FrameType
 
 import pygame
 
-from drivers.mouse import POINTER_EVENT_TYPES, PointerInput
+from drivers.mouse import POINTER_EVENT_TYPES, PointerInput, SurfaceMapping
 from drivers.queue import SampleQueue
 from drivers.sample import PenSample
 from kiosk.app.application import Application
@@ -67,6 +67,8 @@ __all__ = [
     "LoopResult",
     "SimulatedClock",
     "WindowDisplay",
+    "WindowPlan",
+    "plan_window",
     "stop_on_signals",
 ]
 
@@ -130,6 +132,10 @@ class Display:
     """
 
     vsync: bool = False
+    #: The window size mouse and finger events arrive in when they must be mapped onto
+    #: the surface (:class:`~drivers.mouse.SurfaceMapping`); None when they arrive in
+    #: surface coordinates already (no window, a window of the surface's size, SDL scaling).
+    pointer_window: tuple[int, int] | None = None
 
     def __init__(self, surface: pygame.Surface) -> None:
         self.surface = surface
@@ -149,14 +155,77 @@ class Display:
         """Release the window. Idempotent."""
 
 
-class WindowDisplay(Display):
-    """A pygame window showing the logical surface.
+#: Share of the desktop a window may take (the rest is for its title bar and the panels).
+WINDOW_SHARE = 0.9
+#: The bars beside a surface shown letterboxed.
+LETTERBOX = (0, 0, 0)
 
-    On a screen the window uses pygame's ``SCALED`` mode: SDL scales the
-    surface to the window (aspect kept, letterboxed) on the GPU, maps mouse
-    and finger coordinates back onto the surface, and paces ``flip`` by vsync.
-    ``headless`` (SDL's dummy driver) opens a plain window of exactly the
-    surface size and no vsync. Call ``pygame.init()`` first.
+
+@dataclass(frozen=True)
+class WindowPlan:
+    """How the drawing surface is shown on a desktop of a given size.
+
+    ``size`` is the window's size (the desktop's when fullscreen);
+    ``sdl_scaled`` says SDL's ``SCALED`` mode shows it (the surface fits, SDL
+    scales up by whole numbers on the GPU and maps the mouse); otherwise the
+    loop renders to an off-screen surface and :class:`WindowDisplay` scales
+    it down into the window, letterboxed, and maps the mouse back itself.
+    """
+
+    size: tuple[int, int]
+    fullscreen: bool
+    sdl_scaled: bool
+
+
+def plan_window(
+    surface_size: tuple[int, int], desktop_size: tuple[int, int] | None, fullscreen: bool
+) -> WindowPlan:
+    """The window for ``surface_size`` on ``desktop_size`` (None: unknown, take the surface's).
+
+    Fullscreen: SDL's scaling when the surface fits the desktop, else the
+    desktop's size scaled down into. Windowed: the surface's size when it fits
+    in :data:`WINDOW_SHARE` of the desktop, else the largest window of the
+    surface's shape that does.
+    """
+    width, height = surface_size
+    if desktop_size is None or min(desktop_size) <= 0:
+        return WindowPlan(surface_size, fullscreen, True)
+    desktop_width, desktop_height = desktop_size
+    if fullscreen:
+        fits = width <= desktop_width and height <= desktop_height
+        return WindowPlan(surface_size if fits else desktop_size, True, fits)
+    room_width, room_height = desktop_width * WINDOW_SHARE, desktop_height * WINDOW_SHARE
+    if width <= room_width and height <= room_height:
+        return WindowPlan(surface_size, False, True)
+    scale = min(room_width / width, room_height / height)
+    size = (max(1, math.floor(width * scale)), max(1, math.floor(height * scale)))
+    return WindowPlan(size, False, False)
+
+
+def desktop_size() -> tuple[int, int] | None:
+    """The first desktop's size in pixels, when the video driver knows it."""
+    try:
+        sizes = pygame.display.get_desktop_sizes()
+    except pygame.error:
+        return None
+    return (int(sizes[0][0]), int(sizes[0][1])) if sizes else None
+
+
+class WindowDisplay(Display):
+    """A pygame window showing the logical surface, always all of it.
+
+    When the surface fits the desktop, the window uses pygame's ``SCALED``
+    mode: SDL scales the surface to the window (aspect kept, letterboxed) on
+    the GPU, maps mouse and finger coordinates back onto the surface, and
+    paces ``flip`` by vsync. On a desktop smaller than the surface (a
+    1920x1080 surface on a 1280x720 laptop) ``SCALED`` would only keep it at
+    whole multiples and run off the screen, so the application renders to an
+    off-screen surface of the configured size and :meth:`present` scales it
+    down into the window (see :func:`plan_window`), letterboxed; mouse and
+    finger events are mapped back through :attr:`mapping`
+    (:attr:`pointer_window`). ``headless`` (SDL's dummy driver) opens a plain
+    window of exactly the surface size and no vsync. ``desktop`` overrides the
+    desktop size found. Call ``pygame.init()`` first.
     """
 
     def __init__(
@@ -166,34 +235,79 @@ class WindowDisplay(Display):
         fullscreen: bool = False,
         headless: bool = False,
         title: str = "Motion Doodles",
+        desktop: tuple[int, int] | None = None,
     ) -> None:
         pygame.display.set_caption(title)
-        window: pygame.Surface | None = None
+        self.mapping: SurfaceMapping | None = None
+        self._window: pygame.Surface | None = None
+        self._scaled: pygame.Surface | None = None
         if headless:
+            self.plan = WindowPlan(surface_size, False, True)
             window = pygame.display.set_mode(surface_size)
             self.vsync = False
+            super().__init__(window)
         else:
-            flags = pygame.SCALED | (pygame.FULLSCREEN if fullscreen else pygame.RESIZABLE)
-            try:
-                window = pygame.display.set_mode(surface_size, flags, vsync=1)
-                self.vsync = bool(pygame.display.is_vsync())
-            except pygame.error as error:
-                log.info("no vsync (%s); frames are paced by the loop", error)
-                window = pygame.display.set_mode(surface_size, flags)
-                self.vsync = False
-        super().__init__(window)
+            self.plan = plan_window(surface_size, desktop or desktop_size(), fullscreen)
+            flags = pygame.FULLSCREEN if fullscreen else pygame.RESIZABLE
+            if self.plan.sdl_scaled:
+                flags |= pygame.SCALED
+            window = self._open_window(self.plan.size, flags)
+            if self.plan.sdl_scaled:
+                super().__init__(window)
+            else:
+                log.info(
+                    "the %dx%d surface is shown scaled into a %dx%d window",
+                    *surface_size,
+                    *window.get_size(),
+                )
+                self._window = window
+                super().__init__(pygame.Surface(surface_size).convert())
+                self._fit(window)
         self._open = True
 
+    def _open_window(self, size: tuple[int, int], flags: int) -> pygame.Surface:
+        try:
+            window = pygame.display.set_mode(size, flags, vsync=1)
+            self.vsync = bool(pygame.display.is_vsync())
+        except pygame.error as error:
+            log.info("no vsync (%s); frames are paced by the loop", error)
+            window = pygame.display.set_mode(size, flags)
+            self.vsync = False
+        return window
+
+    def _fit(self, window: pygame.Surface) -> None:
+        """Map the surface into ``window`` as it is now (opened, resized)."""
+        self._window = window
+        self.mapping = SurfaceMapping.fit(self.surface.get_size(), window.get_size())
+        self.pointer_window = window.get_size()
+        self._scaled = None
+        window.fill(LETTERBOX)
+
     def present(self) -> None:
+        window, mapping = self._window, self.mapping
+        if window is not None and mapping is not None:
+            rect = mapping.rect
+            if rect.size == self.surface.get_size():
+                window.blit(self.surface, rect.topleft)
+            else:
+                if self._scaled is None or self._scaled.get_size() != rect.size:
+                    self._scaled = pygame.Surface(rect.size, 0, self.surface)
+                pygame.transform.smoothscale(self.surface, rect.size, self._scaled)
+                window.blit(self._scaled, rect.topleft)
         pygame.display.flip()
 
     def handle_event(self, event: pygame.event.Event) -> bool:
-        return event.type in (
+        changed = event.type in (
             pygame.VIDEOEXPOSE,
             pygame.VIDEORESIZE,
             pygame.WINDOWSIZECHANGED,
             pygame.WINDOWEXPOSED,
         )
+        if changed and self._window is not None:
+            window = pygame.display.get_surface()
+            if window is not None:
+                self._fit(window)
+        return changed
 
     def close(self) -> None:
         if self._open:
@@ -405,6 +519,9 @@ class FixedRateLoop:
                 self.request_stop("window closed")
             if self.display.handle_event(event):
                 self._force_frame = True
+                window = self.display.pointer_window
+                if self.pointer is not None and window is not None:
+                    self.pointer.set_window_size(window)
             self.app.handle_event(event)
 
     def tick(self) -> int:

@@ -130,7 +130,7 @@ def run_application(
     pointer_enabled = _never
     pointer_sink = None
     if plan is not None and plan.pointer:
-        pointer = PointerInput(surface_size)
+        pointer = PointerInput(surface_size, display.pointer_window)
         pointer_enabled = plan.pointer_enabled
         pointer_sink = plan.pointer_sink
 

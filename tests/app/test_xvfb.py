@@ -1,17 +1,18 @@
 """The kiosk in a real X window under Xvfb, drawn on with xdotool mouse moves, checked on screen.
 
 Skips cleanly when Xvfb or xdotool is missing (``.ci/run`` installs them).
-Runs ``python -m kiosk run --windowed`` when the loop is part of the build,
-else the small stand-in ``tests/app/window_runner.py``. The screenshot is
-taken from the X server itself (``XGetImage`` through ctypes and libX11, or
-``xwd`` when installed), and the app's own last frame is checked too.
+Runs ``python -m kiosk run``: an 800x600 surface in a window on a 1024x768
+screen (SDL's own scaling), and the default 1920x1080 surface on a 1280x720
+screen, windowed and fullscreen, and fullscreen on 1600x1000 (letterboxed),
+where the kiosk must scale it down itself and map the mouse back. The
+screenshot is taken from the X server itself (``XGetImage`` through ctypes
+and libX11), and the app's own last frame is checked too.
 """
 
 from __future__ import annotations
 
 import ctypes
 import ctypes.util
-import importlib.util
 import os
 import shutil
 import subprocess
@@ -43,12 +44,22 @@ def free_display() -> int:
     pytest.skip("no free X display number")
 
 
+SCREEN = (1024, 768)
+
+
 @pytest.fixture
-def xserver() -> Iterator[str]:
+def screen_size(request: pytest.FixtureRequest) -> tuple[int, int]:
+    """The Xvfb screen's size: ``SCREEN`` unless the test is parametrized indirectly."""
+    return tuple(getattr(request, "param", SCREEN))  # type: ignore[return-value]
+
+
+@pytest.fixture
+def xserver(screen_size: tuple[int, int]) -> Iterator[str]:
     number = free_display()
     display = f":{number}"
+    geometry = f"{screen_size[0]}x{screen_size[1]}x24"
     server = subprocess.Popen(
-        ["Xvfb", display, "-screen", "0", "1024x768x24", "-nolisten", "tcp"],
+        ["Xvfb", display, "-screen", "0", geometry, "-nolisten", "tcp"],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
@@ -84,7 +95,7 @@ class _XImage(ctypes.Structure):
     ]
 
 
-def screenshot(display: str) -> np.ndarray | None:
+def screenshot(display: str, size: tuple[int, int] = SCREEN) -> np.ndarray | None:
     """The X screen as ``(H, W, 3) uint8`` RGB, from the server (None when we cannot)."""
     library = ctypes.util.find_library("X11")
     if library is None:
@@ -106,7 +117,7 @@ def screenshot(display: str) -> np.ndarray | None:
         return None
     try:
         root = x11.XDefaultRootWindow(connection)
-        image = x11.XGetImage(connection, root, 0, 0, 1024, 768, 0xFFFFFFFF, 2)  # ZPixmap
+        image = x11.XGetImage(connection, root, 0, 0, size[0], size[1], 0xFFFFFFFF, 2)  # ZPixmap
         if not image:
             return None
         info = image.contents
@@ -131,17 +142,53 @@ def xdotool(display: str, *args: str) -> str:
     return result.stdout
 
 
-def window_origin(display: str, pid: int) -> tuple[int, int] | None:
-    for _ in range(100):
+def window_geometry(display: str, pid: int) -> tuple[int, int, int, int] | None:
+    """The kiosk window's ``(x, y, width, height)`` on the screen, once it shows."""
+    for _ in range(300):
         found = xdotool(display, "search", "--onlyvisible", "--pid", str(pid)).split()
         if not found:
             found = xdotool(display, "search", "--onlyvisible", "--name", "Motion Doodles").split()
         if found:
             geometry = xdotool(display, "getwindowgeometry", "--shell", found[-1])
             values = dict(line.split("=", 1) for line in geometry.splitlines() if "=" in line)
-            return int(values.get("X", 0)), int(values.get("Y", 0))
+            return (
+                int(values.get("X", 0)),
+                int(values.get("Y", 0)),
+                int(values.get("WIDTH", 0)),
+                int(values.get("HEIGHT", 0)),
+            )
         time.sleep(0.1)
     return None
+
+
+def window_origin(display: str, pid: int) -> tuple[int, int] | None:
+    geometry = window_geometry(display, pid)
+    return None if geometry is None else geometry[:2]
+
+
+def kiosk_env(display: str, tmp_path: Path) -> dict[str, str]:
+    env = {
+        **os.environ,
+        "DISPLAY": display,
+        "SDL_VIDEODRIVER": "x11",
+        "SDL_AUDIODRIVER": "dummy",
+        "XDG_DATA_HOME": str(tmp_path / "data"),
+        "PYTHONPATH": str(REPO),
+    }
+    env.pop("STATE_DIRECTORY", None)
+    return env
+
+
+def drag(display: str, points: list[tuple[int, int]]) -> None:
+    """Mouse down at the first point, through the others, up at the last (screen pixels).
+
+    One xdotool process runs the whole chain: on a busy machine forty processes
+    would take longer than the kiosk runs.
+    """
+    chain = ["mousemove", str(points[0][0]), str(points[0][1]), "sleep", "0.2", "mousedown", "1"]
+    for x, y in points[1:]:
+        chain += ["mousemove", str(x), str(y), "sleep", "0.02"]
+    xdotool(display, *chain, "mouseup", "1")
 
 
 def test_draw_with_the_mouse_in_a_real_window(xserver: str, tmp_path: Path) -> None:
@@ -149,30 +196,14 @@ def test_draw_with_the_mouse_in_a_real_window(xserver: str, tmp_path: Path) -> N
     config.write_text(f"[display]\nwidth = {WIDTH}\nheight = {HEIGHT}\nfullscreen = false\n")
     frame_out = tmp_path / "frames"
     frame_out.mkdir()
-    env = {
-        **os.environ,
-        "DISPLAY": xserver,
-        "SDL_VIDEODRIVER": "x11",
-        "SDL_AUDIODRIVER": "dummy",
-        "XDG_DATA_HOME": str(tmp_path / "data"),
-        "PYTHONPATH": str(REPO),
-    }
-    env.pop("STATE_DIRECTORY", None)
-    exit_after = "8"
-    if importlib.util.find_spec("kiosk.app.loop") is not None:
-        command = [
-            sys.executable, "-m", "kiosk", "run", "--config", str(config), "--windowed",
-            "--input", "mouse", "--exit-after", exit_after, "--frames-out", str(frame_out),
-        ]  # fmt: skip
-    else:
-        command = [
-            sys.executable, str(REPO / "tests" / "app" / "window_runner.py"),
-            "--config", str(config), "--exit-after", exit_after,
-            "--frame-out", str(frame_out / "last.png"),
-        ]  # fmt: skip
+    command = [
+        sys.executable, "-m", "kiosk", "run", "--config", str(config), "--windowed",
+        "--input", "mouse", "--exit-after", "12", "--frames-out", str(frame_out),
+    ]  # fmt: skip
     app = subprocess.Popen(
-        command, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
-    )
+        command, env=kiosk_env(xserver, tmp_path), stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
     try:
         origin = window_origin(xserver, app.pid)
         if origin is None:
@@ -183,15 +214,7 @@ def test_draw_with_the_mouse_in_a_real_window(xserver: str, tmp_path: Path) -> N
         time.sleep(1.0)  # the first frames
         # A diagonal stroke across the canvas: pen down, moves, pen up.
         start = (200, 200)
-        xdotool(xserver, "mousemove", str(ox + start[0]), str(oy + start[1]))
-        time.sleep(0.2)
-        xdotool(xserver, "mousedown", "1")
-        for step in range(1, 41):
-            xdotool(
-                xserver, "mousemove", str(ox + start[0] + 8 * step), str(oy + start[1] + 4 * step)
-            )
-            time.sleep(0.02)
-        xdotool(xserver, "mouseup", "1")
+        drag(xserver, [(ox + start[0] + 8 * s, oy + start[1] + 4 * s) for s in range(41)])
         xdotool(xserver, "mousemove", str(ox + 700), str(oy + 80))
         time.sleep(1.0)
         shot = screenshot(xserver)
@@ -220,3 +243,116 @@ def test_draw_with_the_mouse_in_a_real_window(xserver: str, tmp_path: Path) -> N
         Image = pytest.importorskip("PIL.Image")
         Image.fromarray(shot).save(tmp_path / "screenshot.png")
         check(shot[oy : oy + HEIGHT, ox : ox + WIDTH], "the X screenshot")
+
+
+#: The default drawing surface, bigger than the small screens below.
+SURFACE = (1920, 1080)
+BAR = (40, 60, 90)
+PAPER = (250, 248, 240)
+
+
+#: Points along the stroke the larger-screen test draws, in surface pixels.
+STROKE_PROBES = [(600 + 10 * s, 500 + 5 * s) for s in range(4, 37, 4)]
+
+
+def _near(pixel: np.ndarray, colour: tuple[int, int, int], tolerance: int = 12) -> bool:
+    return bool(np.all(np.abs(pixel.astype(int) - np.array(colour)) <= tolerance))
+
+
+def inked(image: np.ndarray, points: list[tuple[int, int]]) -> bool:
+    """Ink (live or finished, not paper) at all but two of ``points`` (x, y) of ``image``."""
+    return sum(int(image[y, x].min()) < 200 for x, y in points) >= len(points) - 2
+
+
+@pytest.mark.parametrize(
+    ("screen_size", "fullscreen"),
+    [((1280, 720), False), ((1280, 720), True), ((1600, 1000), True)],
+    indirect=["screen_size"],
+    ids=["1280x720-windowed", "1280x720-fullscreen", "1600x1000-fullscreen"],
+)
+def test_the_whole_surface_shows_on_a_smaller_screen(
+    xserver: str, screen_size: tuple[int, int], fullscreen: bool, tmp_path: Path
+) -> None:
+    """A 1920x1080 surface on a smaller screen: scaled down, all of it on screen, mouse mapped."""
+    config = tmp_path / "config.toml"
+    config.write_text(f"[display]\nfullscreen = {str(fullscreen).lower()}\n")
+    frame_out = tmp_path / "frames"
+    frame_out.mkdir()
+    command = [
+        sys.executable, "-m", "kiosk", "run", "--config", str(config), "--input", "mouse",
+        "--exit-after", "12", "--frames-out", str(frame_out),
+        *([] if fullscreen else ["--windowed"]),
+    ]  # fmt: skip
+    app = subprocess.Popen(
+        command, env=kiosk_env(xserver, tmp_path), stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    try:
+        geometry = window_geometry(xserver, app.pid)
+        if geometry is None:
+            app.kill()
+            _, err = app.communicate()
+            pytest.fail(f"no window appeared: {err[-2000:]}")
+        wx, wy, ww, wh = geometry
+        time.sleep(1.5)  # the first frames
+        # Where the surface shows in the window: scaled to fit, centred, aspect kept.
+        scale = min(ww / SURFACE[0], wh / SURFACE[1])
+        left = wx + (ww - SURFACE[0] * scale) / 2
+        top = wy + (wh - SURFACE[1] * scale) / 2
+
+        def on_screen(x: float, y: float) -> tuple[int, int]:
+            return round(left + x * scale), round(top + y * scale)
+
+        # A stroke across the canvas, in surface pixels (600, 500) -> (1000, 700).
+        drag(xserver, [on_screen(600 + 10 * s, 500 + 5 * s) for s in range(41)])
+        xdotool(xserver, "mousemove", *map(str, on_screen(1500, 160)))
+        # A busy machine draws the stroke a little late: look until it is all there.
+        shot = screenshot(xserver, screen_size)
+        for _ in range(20):
+            if shot is None or inked(shot, [on_screen(*p) for p in STROKE_PROBES]):
+                break
+            time.sleep(0.4)
+            shot = screenshot(xserver, screen_size)
+        _, err = app.communicate(timeout=60)
+    finally:
+        if app.poll() is None:
+            app.kill()
+            app.communicate()
+    assert app.returncode == 0, err[-2000:]
+    assert "Traceback" not in err
+    # The window fits the screen, and the surface is scaled down into it.
+    assert wx >= 0 and wy >= 0 and wx + ww <= screen_size[0] and wy + wh <= screen_size[1]
+    assert scale < 1.0
+    if fullscreen:
+        assert (ww, wh) == screen_size
+
+    # The app's own frame is the full 1920x1080 surface, with the stroke where it was drawn.
+    frames = sorted(frame_out.glob("*.png"))
+    assert frames, "the app saved no frame"
+    last = pygame.surfarray.array3d(pygame.image.load(str(frames[-1]))).transpose(1, 0, 2)
+    assert last.shape[:2] == (SURFACE[1], SURFACE[0])
+    ink = [last[y, x] for x, y in STROKE_PROBES]
+    assert sum(int(p.max()) < 120 for p in ink) >= len(ink) - 2, f"no ink on the stroke: {ink}"
+    assert tuple(last[10, 100]) == BAR
+
+    assert shot is not None, "no screenshot from the X server"
+    Image = pytest.importorskip("PIL.Image")
+    Image.fromarray(shot).save(tmp_path / "screenshot.png")
+    # Every edge of the surface is on the screen: the title bar's top corners and the
+    # bottom bar's corners show, as does the paper in the middle; the stroke too.
+    inset = 6
+    for x, y, colour in [
+        (inset, inset, BAR),
+        (SURFACE[0] - inset, inset, BAR),
+        (inset, SURFACE[1] - inset, (225, 222, 212)),
+        (SURFACE[0] - inset, SURFACE[1] - inset, (225, 222, 212)),
+        (300, 800, PAPER),
+    ]:
+        sx, sy = on_screen(x, y)
+        assert _near(shot[sy, sx], colour), f"surface ({x}, {y}) at screen ({sx}, {sy})"
+    # The stroke shows where the mouse drew it: the mouse was mapped back onto the surface.
+    points = [on_screen(*p) for p in STROKE_PROBES]
+    assert inked(shot, points), f"no ink on screen: {[shot[y, x] for x, y in points]}"
+    if top - wy >= 2:  # letterboxed: black bars above and below the surface
+        assert shot[wy + 1, wx + ww // 2].max() < 20
+        assert shot[wy + wh - 2, wx + ww // 2].max() < 20
