@@ -424,3 +424,35 @@ def default_toml() -> str:
             lines.append(f"# {comment}".rstrip())
             lines.append(f"{sf.name} = {_toml_value(table[sf.name])}")
     return "\n".join(lines) + "\n"
+
+
+#: The generated file, shipped as package data (``drivers.datafiles.package_data``).
+DEFAULTS_FILE = "default.toml"
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m kiosk.config [--write-defaults]``: print or rewrite ``config/default.toml``."""
+    import argparse
+    import sys
+
+    from drivers.datafiles import package_data
+
+    parser = argparse.ArgumentParser(prog="python -m kiosk.config", description=main.__doc__)
+    parser.add_argument(
+        "--write-defaults",
+        action="store_true",
+        help="rewrite config/default.toml from the settings schema (else print it)",
+    )
+    args = parser.parse_args(argv)
+    text = default_toml()
+    if args.write_defaults:
+        path = package_data("kiosk", DEFAULTS_FILE)
+        path.write_text(text, encoding="utf-8")
+        print(f"wrote {path}")
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
