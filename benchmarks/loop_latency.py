@@ -30,6 +30,7 @@ os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 import numpy as np
 import pygame
 
+from drivers.notice import Notice
 from drivers.queue import SampleQueue
 from drivers.sample import PenSample
 from kiosk.app.draw import draw_stroke
@@ -99,6 +100,13 @@ class NullApp:
 
     def command(self, name: str) -> None:
         pass
+
+    def show_notice(self, notice: Notice) -> None:
+        pass
+
+    @property
+    def kiosk_mode(self) -> bool:
+        return False
 
     def update(self, now: float, dt: float) -> None:
         pass

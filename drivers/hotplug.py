@@ -8,13 +8,13 @@ thread, every 0.1 s by default, or from the caller) checks it:
   :class:`~drivers.source.SourceGone`): if the pen was down, a pen-up is
   synthesised at the last position so the stroke in progress ends cleanly
   and nothing drawn is lost; the source is stopped; the fallback (the
-  mouse) takes over and a notice ("Tablet unplugged: using the mouse") is
-  queued for the screen. Detection is as fast as the source notices: at
+  mouse) takes over and a :class:`~drivers.notice.Notice` (code
+  ``unplugged``) is queued for the screen. Detection is as fast as the source notices: at
   once for USB (evdev, HID), about twice the serial silence timeout for a
   serial tablet that hangs;
 * while on the fallback, every ``rescan_interval`` seconds the discoverer is
   run again and the first device candidate that opens and starts takes
-  over, with a notice ("Tablet connected: <name>");
+  over, with a notice (code ``connected``, the device's ``name``);
 * while on a tablet, every ``upgrade_interval`` seconds (default 3; 0 turns
   it off), and only while the pen is not down, the kinds the preference
   ranks above the current one are looked for; one that opens and starts
@@ -39,11 +39,12 @@ from collections.abc import Callable, Collection, Sequence
 from dataclasses import replace
 from typing import Any
 
+from drivers.notice import CONNECTED, UNPLUGGED, Notice
 from drivers.sample import PenSample
 from drivers.selection import DEFAULT_PREFERENCE
 from drivers.source import DeviceCandidate, PenSource, SampleSink, SourceGone
 
-__all__ = ["NOTICE_CONNECTED", "NOTICE_UNPLUGGED", "HotplugInput"]
+__all__ = ["NOTICE_UNPLUGGED", "HotplugInput", "connected_notice"]
 
 log = logging.getLogger(__name__)
 
@@ -52,8 +53,13 @@ KindDiscoverer = Callable[[frozenset[str]], list[DeviceCandidate]]
 #: Seconds between looks for a better device while a tablet is in use.
 DEFAULT_UPGRADE_INTERVAL = 3.0
 
-NOTICE_UNPLUGGED = "Tablet unplugged: using the mouse"
-NOTICE_CONNECTED = "Tablet connected: {name}"
+#: The notice when the tablet in use goes away.
+NOTICE_UNPLUGGED = Notice(UNPLUGGED)
+
+
+def connected_notice(name: str) -> Notice:
+    """The notice when the tablet called ``name`` takes over."""
+    return Notice.of(CONNECTED, name=name)
 
 
 class HotplugInput:
@@ -91,7 +97,7 @@ class HotplugInput:
         preference: Sequence[str] | None = None,
         upgrade_interval: float | None = None,
         clock: Callable[[], float] = time.monotonic,
-        on_notice: Callable[[str], None] | None = None,
+        on_notice: Callable[[Notice], None] | None = None,
         monitor: bool = True,
         monitor_interval: float = 0.1,
     ) -> None:
@@ -136,7 +142,7 @@ class HotplugInput:
         self._on_notice = on_notice
         self._use_monitor = monitor
         self._monitor_interval = monitor_interval
-        self.notices: deque[str] = deque(maxlen=32)
+        self.notices: deque[Notice] = deque(maxlen=32)
         self._lock = threading.RLock()
         self._sample_lock = threading.Lock()
         self._source: PenSource | None = None
@@ -178,7 +184,7 @@ class HotplugInput:
         """True while a tablet (not the fallback) is the input."""
         return self._started and not self._on_fallback
 
-    def drain_notices(self) -> list[str]:
+    def drain_notices(self) -> list[Notice]:
         """The notices queued since the last call, oldest first."""
         with self._lock:
             notices = list(self.notices)
@@ -296,7 +302,7 @@ class HotplugInput:
             self._on_fallback = False
             self._last_upgrade_scan = self._clock()
             if announce:
-                self._notice(NOTICE_CONNECTED.format(name=candidate.name))
+                self._notice(connected_notice(candidate.name))
             log.info("using %s (%s)", candidate.name, candidate.path)
             return True
         return False
@@ -347,7 +353,7 @@ class HotplugInput:
                 self._last_sample = None
             self._candidate = candidate
             log.info("switching to %s (%s)", candidate.name, candidate.path)
-            self._notice(NOTICE_CONNECTED.format(name=candidate.name))
+            self._notice(connected_notice(candidate.name))
             break
         # A device that went away may come back working: try it again then.
         self._failed_upgrades &= present
@@ -391,11 +397,11 @@ class HotplugInput:
         if source is not None:
             _quiet_stop(source)
 
-    def _notice(self, text: str) -> None:
-        self.notices.append(text)
+    def _notice(self, notice: Notice) -> None:
+        self.notices.append(notice)
         if self._on_notice is not None:
             try:
-                self._on_notice(text)
+                self._on_notice(notice)
             except Exception:
                 log.exception("notice callback failed")
 

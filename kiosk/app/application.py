@@ -16,6 +16,7 @@ from typing import Protocol
 
 import pygame
 
+from drivers.notice import Notice
 from drivers.sample import PenSample
 
 __all__ = ["Application"]
@@ -31,11 +32,19 @@ class Application(Protocol):
     def command(self, name: str) -> None:
         """A phase change from outside the pen: ``motion``, ``play``, ``reset``."""
 
+    def show_notice(self, notice: Notice) -> None:
+        """A device notice for the screen (a tablet unplugged or connected), from the loop."""
+
     def update(self, now: float, dt: float) -> None:
         """Advance the state by one fixed tick; ``now`` is simulated seconds."""
 
     def render(self, surface: pygame.Surface) -> None:
         """Draw the latest state onto ``surface`` (the whole frame)."""
+
+    @property
+    def kiosk_mode(self) -> bool:
+        """True when a window close must not stop the loop (the kiosk decides, with its PIN)."""
+        ...
 
     @property
     def finished(self) -> bool:

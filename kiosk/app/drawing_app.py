@@ -18,6 +18,7 @@ import math
 
 import pygame
 
+from drivers.notice import Notice
 from drivers.sample import PenSample
 from kiosk.app.canvas import Canvas
 from kiosk.config import KioskConfig
@@ -92,6 +93,13 @@ class DrawingApp:
             self.ink = _CHARACTER_INK
             self._play_at = None
             self._play_requested = False
+
+    def show_notice(self, notice: Notice) -> None:
+        """Notices are not shown on the plain canvas."""
+
+    @property
+    def kiosk_mode(self) -> bool:
+        return False
 
     def update(self, now: float, dt: float) -> None:
         self.now = now

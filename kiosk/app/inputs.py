@@ -34,6 +34,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from drivers.notice import Notice
 from drivers.queue import SampleQueue
 from drivers.sample import PenSample
 from drivers.source import DeviceCandidate, PenSource, SampleSink
@@ -82,11 +83,11 @@ class InputPlan:
     pointer_enabled: Callable[[], bool] = lambda: True
     #: Where pointer samples go (None: straight into the loop's queue).
     pointer_sink: SampleSink | None = None
-    #: Notices for the screen (a tablet unplugged or connected), as text keys
-    #: of ``kiosk/data/locale`` with their values; filled by reader threads.
-    notices: deque[tuple[str, dict[str, str]]] = field(default_factory=lambda: deque(maxlen=8))
+    #: Notices for the screen (a tablet unplugged or connected), as data the app
+    #: translates; filled by reader threads.
+    notices: deque[Notice] = field(default_factory=lambda: deque(maxlen=8))
 
-    def drain_notices(self) -> list[tuple[str, dict[str, str]]]:
+    def drain_notices(self) -> list[Notice]:
         """The notices since the last call, oldest first."""
         out = []
         while self.notices:
@@ -224,18 +225,6 @@ def _watched(
     return plan
 
 
-def screen_notice(text: str) -> tuple[str, dict[str, str]] | None:
-    """The on-screen text key for a hot-plug notice of ``drivers.hotplug``, or None."""
-    from drivers import hotplug
-
-    if text == hotplug.NOTICE_UNPLUGGED:
-        return ("notice.unplugged", {})
-    prefix = hotplug.NOTICE_CONNECTED.split("{", 1)[0]
-    if text.startswith(prefix):
-        return ("notice.connected", {"name": text[len(prefix) :]})
-    return None
-
-
 class WatchedInput:
     """A :class:`~drivers.source.PenSource` over ``drivers.hotplug.HotplugInput``.
 
@@ -267,15 +256,14 @@ class WatchedInput:
         self._hotplug: Any = None
         self._pointer: Any = None
         #: Set by :func:`_watched` to the plan's notices.
-        self.notices: deque[tuple[str, dict[str, str]]] | None = None
+        self.notices: deque[Notice] | None = None
         self._notice_lock = threading.Lock()
 
-    def _notice(self, text: str) -> None:
-        log.warning("%s", text)
-        key = screen_notice(text)
-        if key is not None and self.notices is not None:
+    def _notice(self, notice: Notice) -> None:
+        log.warning("%s", notice.english)
+        if self.notices is not None:
             with self._notice_lock:
-                self.notices.append(key)
+                self.notices.append(notice)
 
     def _make_pointer(self) -> Any:
         self._pointer = self._pointer_class()

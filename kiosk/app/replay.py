@@ -39,6 +39,7 @@ from typing import Any
 
 import pygame
 
+from drivers.notice import Notice
 from drivers.sample import PenSample
 from drivers.source import SampleSink
 from kiosk.app.application import Application
@@ -338,6 +339,13 @@ class ReplayDirector:
 
     def command(self, name: str) -> None:
         self.app.command(name)
+
+    def show_notice(self, notice: Notice) -> None:
+        self.app.show_notice(notice)
+
+    @property
+    def kiosk_mode(self) -> bool:
+        return self.app.kiosk_mode
 
     def update(self, now: float, dt: float) -> None:
         self._now = now

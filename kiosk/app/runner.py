@@ -150,16 +150,15 @@ def run_application(
         hooks=hooks,
         frames_out=frames_out,
         start_time=start_time,
-        quit_stops=not getattr(app, "kiosk_mode", False),
+        quit_stops=not app.kiosk_mode,
     )
-    show_notice = getattr(app, "show_notice", None)
-    if plan is not None and show_notice is not None:
+    if plan is not None:
         # Hot-plug notices come from reader threads; the loop's thread shows them.
         previous = hooks.on_iteration
 
         def on_iteration(now: float) -> None:
-            for key, values in plan.drain_notices():
-                show_notice(key, **values)
+            for notice in plan.drain_notices():
+                app.show_notice(notice)
             if previous is not None:
                 previous(now)
 

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from drivers.datafiles import package_data
+from drivers.notice import Notice
 from kiosk import motions
 from kiosk.settings import ConfigError
 
@@ -71,6 +72,11 @@ class Texts:
         if entry is None:
             return name
         return self.get(entry.label) if entry.label in self else entry.text
+
+    def notice(self, notice: Notice) -> str:
+        """The text of a device notice: ``notice.<code>`` with its values filled in."""
+        key = f"notice.{notice.code}"
+        return self.get(key, **notice.arguments) if key in self else notice.english
 
     def reason(self, code: str | None, sentence: str) -> str:
         """What to tell the visitor about a drawing that cannot be read.

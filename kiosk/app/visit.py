@@ -36,6 +36,7 @@ from typing import TypeVar
 import numpy as np
 import pygame
 
+from drivers.notice import Notice
 from drivers.sample import PenSample
 from kiosk.animation.model import Animation, Pose
 from kiosk.animation.skinning import Skin
@@ -340,9 +341,9 @@ class KioskApp:
         if event_requests_quit(kind, key, self.kiosk_mode):
             self.quit_requested = True
 
-    def show_notice(self, key: str, **values: str) -> None:
-        """Show the text ``key`` of ``kiosk/data/locale`` for a few seconds; the visit goes on."""
-        self.notice = self.texts.get(key, **values)
+    def show_notice(self, notice: Notice) -> None:
+        """Show ``notice``, translated, for a few seconds; the visit goes on."""
+        self.notice = self.texts.notice(notice)
         self.notice_until = self.now + NOTICE_SECONDS
 
     def command(self, name: str) -> None:

@@ -9,6 +9,7 @@ import pygame
 import pytest
 
 from drivers.mouse import PointerInput
+from drivers.notice import Notice
 from drivers.queue import SampleQueue
 from drivers.sample import PenSample
 from kiosk.app.loop import (
@@ -42,6 +43,13 @@ class Recorder:
 
     def command(self, name: str) -> None:
         self.commands.append(name)
+
+    def show_notice(self, notice: Notice) -> None:
+        pass
+
+    @property
+    def kiosk_mode(self) -> bool:
+        return False
 
     def update(self, now: float, dt: float) -> None:
         self.updates.append((now, dt))

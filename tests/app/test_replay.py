@@ -9,6 +9,7 @@ import numpy as np
 import pygame
 import pytest
 
+from drivers.notice import Notice
 from drivers.sample import PenSample
 from kiosk.app.application import Application
 from kiosk.app.drawing_app import DOODLE_INK, DrawingApp
@@ -67,6 +68,13 @@ class Script:
 
     def command(self, name: str) -> None:
         self.log.append(name)
+
+    def show_notice(self, notice: Notice) -> None:
+        pass
+
+    @property
+    def kiosk_mode(self) -> bool:
+        return False
 
     def update(self, now: float, dt: float) -> None:
         if "play" in self.log and now > 5.0:

@@ -6,7 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from drivers.hotplug import NOTICE_UNPLUGGED, HotplugInput
+from drivers.hotplug import NOTICE_UNPLUGGED, HotplugInput, connected_notice
+from drivers.notice import Notice
 from drivers.sample import PenSample
 from drivers.selection import PointerSource
 from drivers.source import DeviceCandidate, PenSource, SampleSink, SourceGone
@@ -62,7 +63,7 @@ class World:
 def make(world: World) -> tuple[HotplugInput, list[PenSample], list[PointerSource], list[str]]:
     samples: list[PenSample] = []
     pointers: list[PointerSource] = []
-    shown: list[str] = []
+    shown: list[Notice] = []
 
     def fallback() -> PenSource:
         pointers.append(PointerSource())
@@ -123,7 +124,7 @@ def test_unplug_mid_stroke_falls_back_with_pen_up_and_returns() -> None:
     hotplug.poll()
     assert hotplug.source is returned and not hotplug.on_fallback
     assert not samples[-1].tip_down and samples[-1].source == "mouse"
-    assert hotplug.drain_notices() == ["Tablet connected: Fake Tablet"]
+    assert hotplug.drain_notices() == [connected_notice("Fake Tablet")]
     returned.draw(2.0, 50.0)
     assert samples[-1].x == 50.0 and samples[-1].source == "fake"
     hotplug.stop()
@@ -138,7 +139,7 @@ def test_no_tablet_at_start_uses_the_mouse_then_picks_up_a_new_one() -> None:
     world.present.append(FakeTablet("Late Tablet"))
     world.now = 0.6
     hotplug.poll()
-    assert not hotplug.on_fallback and shown == ["Tablet connected: Late Tablet"]
+    assert not hotplug.on_fallback and shown == [connected_notice("Late Tablet")]
 
 
 def test_source_gone_exception_counts_as_unplugged() -> None:
@@ -307,7 +308,7 @@ def test_a_better_tablet_plugged_in_later_takes_over_but_not_mid_stroke() -> Non
     assert world.asked == [frozenset({"profiled-hid", "evdev", "generic-hid"})]
     assert hotplug.source is wacom and serial.stopped and not hotplug.on_fallback
     assert hotplug.candidate is not None and hotplug.candidate.kind == "profiled-hid"
-    assert hotplug.drain_notices() == ["Tablet connected: Wacom"]
+    assert hotplug.drain_notices() == [connected_notice("Wacom")]
     # Nothing drawn was lost; the old tablet's late samples are dropped.
     assert [s.x for s in samples] == [10.0, 20.0]
     serial.draw(3.8, 99.0)
@@ -483,7 +484,7 @@ def test_a_real_hid_source_unplugged_mid_stroke_and_plugged_back(shared_data: Pa
     world.now = 0.6
     hotplug.poll()
     assert not hotplug.on_fallback and isinstance(hotplug.source, HidPenSource)
-    assert hotplug.drain_notices() == [f"Tablet connected: {hotplug.source.name}"]
+    assert hotplug.drain_notices() == [connected_notice(hotplug.source.name)]
     hotplug.stop()
 
 
