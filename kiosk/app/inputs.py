@@ -14,8 +14,8 @@
 
 Every device form runs under the hot-plug watcher with the mouse as
 fallback, so the kiosk always starts and always has an input. The drivers
-are imported only when asked for; a build without them logs a notice and
-uses the mouse. What is opened is described by an :class:`InputPlan`: the
+are imported when a device form is asked for (directly: a build without
+them fails at start, it does not quietly run on the mouse). What is opened is described by an :class:`InputPlan`: the
 pen sources to start, and where pygame's mouse and finger samples go while
 the fallback is in use.
 
@@ -24,7 +24,6 @@ This module opens devices; it must not read or interpret samples.
 
 from __future__ import annotations
 
-import importlib
 import logging
 import os
 import threading
@@ -112,16 +111,6 @@ def _mouse(reason: str | None = None) -> InputPlan:
     return InputPlan(description="mouse", pointer=True)
 
 
-def _optional(module: str) -> Any | None:
-    """The module, or None if it is not part of this build."""
-    try:
-        return importlib.import_module(module)
-    except ModuleNotFoundError as error:
-        if error.name and module.startswith(error.name):
-            return None
-        raise
-
-
 def open_input(spec: str, config: KioskConfig, surface_size: tuple[int, int]) -> InputPlan:
     """The input ``spec`` names (see the module docstring); ``UnusableInput`` for a bad spec."""
     kind, argument = parse_source(spec)
@@ -156,11 +145,10 @@ def _watched(
     surface_size: tuple[int, int],
 ) -> InputPlan:
     """The devices of ``preference`` (only the one at ``path`` when given) under hot-plug."""
-    selection = _optional("drivers.selection")
-    hotplug = _optional("drivers.hotplug")
-    mapping_module = _optional("drivers.mapping")
-    if selection is None or hotplug is None or mapping_module is None:
-        return _mouse("pen devices are not supported in this build" if kind != "auto" else None)
+    # Imported here, not at the top: ``motion-doodles --help`` need not load the drivers.
+    from drivers import hotplug, selection
+    from drivers import mapping as mapping_module
+
     try:
         mapping = mapping_module.mapping_factory(
             surface_size,

@@ -35,7 +35,6 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
 
 import pygame
 
@@ -44,6 +43,8 @@ from drivers.sample import PenSample
 from drivers.source import SampleSink
 from kiosk.app.application import Application
 from kiosk.errors import UnusableInput
+from kiosk.files.drawing import read_drawing
+from kiosk.files.session import read_session
 from kiosk.strokes import Stroke
 
 __all__ = [
@@ -142,13 +143,7 @@ def load_parts(path: Path, *, source: str | None = None) -> list[list[PenSample]
     if path.suffix.lower() == ".jsonl":
         parts = _session_parts(path, name)
     if parts is None:
-        try:
-            from kiosk.files.drawing import read_drawing
-
-            strokes = read_drawing(path)
-        except NotImplementedError as error:
-            raise UnusableInput(f"{path}: reading this kind of file is not built yet") from error
-        parts = [samples_from_strokes(strokes, source=name)]
+        parts = [samples_from_strokes(read_drawing(path), source=name)]
     parts = [part for part in parts if part]
     if not parts or not any(sample.tip_down for part in parts for sample in part):
         raise UnusableInput(f"{path}: no strokes to replay")
@@ -157,24 +152,13 @@ def load_parts(path: Path, *, source: str | None = None) -> list[list[PenSample]
 
 def _session_parts(path: Path, source: str) -> list[list[PenSample]] | None:
     """The recorded samples of a session file by phase, or None to read it as strokes."""
-    try:
-        from kiosk.files import session
-    except ImportError:
+    recorded = read_session(path)
+    samples = recorded.samples
+    if not samples:
         return None
-    reader: Callable[..., Any] | None = getattr(session, "read_session", None)
-    if reader is None:
-        return None
-    try:
-        recorded = reader(path)
-    except NotImplementedError:
-        return None
-    header = getattr(recorded, "header", {})
-    samples = getattr(recorded, "samples", None)
-    if not isinstance(samples, list) or not samples:
-        return None
-    if isinstance(header, dict) and header.get("units", "surface") != "surface":
+    if recorded.header.get("units", "surface") != "surface":
         return None  # device units: read_drawing maps them onto the surface
-    names = [name for _, name in getattr(recorded, "phases", [])]
+    names = [name for _, name in recorded.phases]
     if "character" in names and "motion" in names:
         parts = [recorded.samples_in("character"), recorded.samples_in("motion")]
     else:

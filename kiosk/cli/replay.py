@@ -12,13 +12,11 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from kiosk.app.application import Application
-from kiosk.app.factory import make_application
-from kiosk.app.replay import ReplayDirector, ReplayFeed, load_parts, load_samples
-from kiosk.app.runner import RunOptions, run_application
-from kiosk.config import KioskConfig, load_config
+if TYPE_CHECKING:
+    from kiosk.app.application import Application
+    from kiosk.config import KioskConfig
 
 _CLOCK_NOTE = {
     True: " (simulated clock: latency and frame intervals are this machine's processing time)"
@@ -42,6 +40,8 @@ def _speed(text: str) -> float:
 def _replayed_application(
     config: KioskConfig, surface_size: tuple[int, int], now: float
 ) -> Application:
+    from kiosk.app.factory import make_application
+
     # No gallery: a replay must neither add to the kiosk's gallery nor show what earlier
     # runs left there, or the same input would not give the same frames.
     return make_application(
@@ -68,6 +68,11 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    # Imported here: the kiosk (pygame, the whole core) is not needed by the other commands.
+    from kiosk.app.replay import ReplayDirector, ReplayFeed, load_parts, load_samples
+    from kiosk.app.runner import RunOptions, run_application
+    from kiosk.config import load_config
+
     config = load_config(args.config, {"display.fullscreen": False})
     if args.doodle is not None:
         parts = [load_samples(args.cat), load_samples(args.doodle)]

@@ -14,12 +14,8 @@ import os
 from pathlib import Path
 from typing import Any
 
-from kiosk.app.inputs import open_input, parse_source
-from kiosk.app.runner import RunOptions, run_application
-from kiosk.config import load_config
 from kiosk.errors import UnusableInput
 from kiosk.logs import configure_logging
-from kiosk.service import Notifier
 
 
 def _seconds(text: str) -> float:
@@ -63,6 +59,12 @@ def journal_logging() -> bool:
 
 
 def run(args: argparse.Namespace) -> int:
+    # Imported here: the kiosk (pygame, the whole core) is not needed by the other commands.
+    from kiosk.app.inputs import open_input, parse_source
+    from kiosk.app.runner import RunOptions, run_application
+    from kiosk.config import load_config
+    from kiosk.service import Notifier
+
     journal_logging()
     overrides: dict[str, Any] = {}
     if args.windowed:

@@ -40,11 +40,12 @@ def test_mouse_is_pointer_only() -> None:
     assert plan.pointer and plan.pointer_enabled() and plan.sources == []
 
 
-def test_missing_drivers_fall_back_to_the_mouse(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(inputs, "_optional", lambda module: None)
+def test_every_device_form_is_watched_with_the_mouse_as_fallback() -> None:
+    # The drivers are imported directly: no build quietly runs on the mouse alone.
     for spec in ("auto", "hid", "evdev:/dev/input/event9", "serial:/dev/ttyUSB0"):
         plan = open_input(spec, KioskConfig(), SIZE)
-        assert plan.description == "mouse" and plan.pointer
+        assert [type(s) for s in plan.sources] == [inputs.WatchedInput]
+        assert plan.pointer and plan.pointer_enabled()  # the mouse until a pen is in use
 
 
 class FakeSource:
