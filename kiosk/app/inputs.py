@@ -15,9 +15,9 @@
 Every device form runs under the hot-plug watcher with the mouse as
 fallback, so the kiosk always starts and always has an input. The drivers
 are imported when a device form is asked for (directly: a build without
-them fails at start, it does not quietly run on the mouse). What is opened is described by an :class:`InputPlan`: the
-pen sources to start, and where pygame's mouse and finger samples go while
-the fallback is in use.
+them fails at start, it does not quietly run on the mouse). What is opened
+is described by an :class:`InputPlan`: the pen sources to start, and where
+pygame's mouse and finger samples go while the fallback is in use.
 
 This module opens devices; it must not read or interpret samples.
 """
