@@ -157,8 +157,16 @@ class GallerySettings(Section, frozen=True, kw_only=True):
     keep_diagnostics: Annotated[
         int, _num(0, 10000, "How many session recordings of failed visits to keep for diagnosis.")
     ] = 20
-    gif_width: Annotated[int, _num(64, 1920, "Width of the saved GIF, pixels.")] = 480
-    gif_fps: Annotated[float, _num(1.0, 50.0, "Frames per second of the saved GIF.")] = 15.0
+    format: Annotated[
+        Literal["webp", "gif", "apng", "mp4"],
+        Meta(description="How kept animations are saved, rendered from the skeleton."),
+    ] = "webp"
+    gif_width: Annotated[
+        int, _num(64, 1920, "Width of a kept animation (any format; 16:9), pixels.")
+    ] = 960
+    gif_fps: Annotated[
+        float, _num(1.0, 50.0, "Frames per second of a kept animation (any format).")
+    ] = 25.0
     attract_seconds: Annotated[
         float, _num(1.0, 120.0, "Seconds each gallery animation shows in attract mode.")
     ] = 5.0
