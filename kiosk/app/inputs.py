@@ -14,17 +14,16 @@
 
 Every device form runs under the hot-plug watcher with the mouse as
 fallback, so the kiosk always starts and always has an input. The drivers
-are imported only when asked for; a build without them logs a notice and
-uses the mouse. What is opened is described by an :class:`InputPlan`: the
-pen sources to start, and where pygame's mouse and finger samples go while
-the fallback is in use.
+are imported when a device form is asked for (directly: a build without
+them fails at start, it does not quietly run on the mouse). What is opened
+is described by an :class:`InputPlan`: the pen sources to start, and where
+pygame's mouse and finger samples go while the fallback is in use.
 
 This module opens devices; it must not read or interpret samples.
 """
 
 from __future__ import annotations
 
-import importlib
 import logging
 import os
 import threading
@@ -34,6 +33,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from drivers.notice import Notice
 from drivers.queue import SampleQueue
 from drivers.sample import PenSample
 from drivers.source import DeviceCandidate, PenSource, SampleSink
@@ -82,11 +82,11 @@ class InputPlan:
     pointer_enabled: Callable[[], bool] = lambda: True
     #: Where pointer samples go (None: straight into the loop's queue).
     pointer_sink: SampleSink | None = None
-    #: Notices for the screen (a tablet unplugged or connected), as text keys
-    #: of ``config/locale`` with their values; filled by reader threads.
-    notices: deque[tuple[str, dict[str, str]]] = field(default_factory=lambda: deque(maxlen=8))
+    #: Notices for the screen (a tablet unplugged or connected), as data the app
+    #: translates; filled by reader threads.
+    notices: deque[Notice] = field(default_factory=lambda: deque(maxlen=8))
 
-    def drain_notices(self) -> list[tuple[str, dict[str, str]]]:
+    def drain_notices(self) -> list[Notice]:
         """The notices since the last call, oldest first."""
         out = []
         while self.notices:
@@ -109,16 +109,6 @@ def _mouse(reason: str | None = None) -> InputPlan:
     if reason:
         log.warning("%s; using the mouse and touch fallback", reason)
     return InputPlan(description="mouse", pointer=True)
-
-
-def _optional(module: str) -> Any | None:
-    """The module, or None if it is not part of this build."""
-    try:
-        return importlib.import_module(module)
-    except ModuleNotFoundError as error:
-        if error.name and module.startswith(error.name):
-            return None
-        raise
 
 
 def open_input(spec: str, config: KioskConfig, surface_size: tuple[int, int]) -> InputPlan:
@@ -155,11 +145,10 @@ def _watched(
     surface_size: tuple[int, int],
 ) -> InputPlan:
     """The devices of ``preference`` (only the one at ``path`` when given) under hot-plug."""
-    selection = _optional("drivers.selection")
-    hotplug = _optional("drivers.hotplug")
-    mapping_module = _optional("drivers.mapping")
-    if selection is None or hotplug is None or mapping_module is None:
-        return _mouse("pen devices are not supported in this build" if kind != "auto" else None)
+    # Imported here, not at the top: ``motion-doodles --help`` need not load the drivers.
+    from drivers import hotplug, selection
+    from drivers import mapping as mapping_module
+
     try:
         mapping = mapping_module.mapping_factory(
             surface_size,
@@ -224,18 +213,6 @@ def _watched(
     return plan
 
 
-def screen_notice(text: str) -> tuple[str, dict[str, str]] | None:
-    """The on-screen text key for a hot-plug notice of ``drivers.hotplug``, or None."""
-    from drivers import hotplug
-
-    if text == hotplug.NOTICE_UNPLUGGED:
-        return ("notice.unplugged", {})
-    prefix = hotplug.NOTICE_CONNECTED.split("{", 1)[0]
-    if text.startswith(prefix):
-        return ("notice.connected", {"name": text[len(prefix) :]})
-    return None
-
-
 class WatchedInput:
     """A :class:`~drivers.source.PenSource` over ``drivers.hotplug.HotplugInput``.
 
@@ -267,15 +244,14 @@ class WatchedInput:
         self._hotplug: Any = None
         self._pointer: Any = None
         #: Set by :func:`_watched` to the plan's notices.
-        self.notices: deque[tuple[str, dict[str, str]]] | None = None
+        self.notices: deque[Notice] | None = None
         self._notice_lock = threading.Lock()
 
-    def _notice(self, text: str) -> None:
-        log.warning("%s", text)
-        key = screen_notice(text)
-        if key is not None and self.notices is not None:
+    def _notice(self, notice: Notice) -> None:
+        log.warning("%s", notice.english)
+        if self.notices is not None:
             with self._notice_lock:
-                self.notices.append(key)
+                self.notices.append(notice)
 
     def _make_pointer(self) -> Any:
         self._pointer = self._pointer_class()
