@@ -2,7 +2,7 @@
 
 Target (issue 6): at least 50,000 reports a second per parser, about 200 times
 what a 250 Hz tablet sends. Each parser decodes the pen reports of a real
-recording (``shared/data/hid``) or, for UC-Logic, reports synthesised from the
+recording (``tests/data/hid``) or, for UC-Logic, reports synthesised from the
 documented layout. The baseline, measured in the same process on the same
 reports, is the least any decoder must do: one ``int.from_bytes`` of the
 report and one tuple of three shifted fields, with no object built; the ratio
@@ -33,15 +33,11 @@ from drivers.raw import AxisRanges  # noqa: E402
 TARGET = 50_000
 
 
-def shared_data() -> Path:
-    for candidate in (REPO.parent / "shared" / "data", REPO.parent.parent / "shared" / "data"):
-        if (candidate / "hid").is_dir():
-            return candidate
-    raise SystemExit("shared/data/hid not found beside the checkout")
+DATA = REPO / "tests" / "data"
 
 
 def recorded_reports(name: str, report_id: int) -> tuple[bytes, list[bytes]]:
-    with (shared_data() / "hid" / name).open() as handle:
+    with (DATA / "hid" / name).open() as handle:
         interfaces = parse_hid_recording(handle)
     for interface in interfaces:
         reports = [r for _, r in interface.reports if r and r[0] == report_id]

@@ -2,7 +2,7 @@
 
 Target (issue 6): at most 1 ms at p99 from the report read to its sample in
 the loop's queue. A fake hidapi device hands out the N-trig pen reports of
-``shared/data/hid`` at about 250 Hz (the reader blocks in ``read`` between
+``tests/data/hid`` at about 250 Hz (the reader blocks in ``read`` between
 them, as with a real tablet); :class:`drivers.hid.device.HidPenSource`
 timestamps each at read with ``time.perf_counter`` and the sink records when
 the mapped sample arrives. The baseline, in the same process, is the same
@@ -104,12 +104,7 @@ def main() -> int:
     options.add_argument("--reports", type=int, default=1500, help="reports to send")
     options.add_argument("--rate", type=float, default=250.0, help="reports per second")
     arguments = options.parse_args()
-    for candidate in (REPO.parent / "shared" / "data", REPO.parent.parent / "shared" / "data"):
-        path = candidate / "hid" / "n-trig_1b96_1000.hid"
-        if path.exists():
-            break
-    else:
-        raise SystemExit("shared/data/hid/n-trig_1b96_1000.hid not found")
+    path = REPO / "tests" / "data" / "hid" / "n-trig_1b96_1000.hid"
     with path.open() as handle:
         (interface,) = parse_hid_recording(handle)
     pen = [r for _, r in interface.reports if r[0] == 1]

@@ -1,4 +1,4 @@
-"""Shared test set-up: headless SDL, and where the shared device recordings are."""
+"""Common test set-up: headless SDL, and where the real device recordings are."""
 
 from __future__ import annotations
 
@@ -21,21 +21,11 @@ os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 REPO = Path(__file__).resolve().parents[1]
 
 
-def shared_data_dir() -> Path:
-    """``../shared/data`` beside the checkout (CI lays a copy of shared/ there)."""
-    for candidate in (
-        Path(os.environ.get("MOTION_DOODLES_SHARED", "")) / "data",
-        REPO.parent / "shared" / "data",
-        REPO.parent.parent / "shared" / "data",
-    ):
-        if (candidate / "hid").is_dir():
-            return candidate
-    return REPO.parent / "shared" / "data"
+DEVICE_DATA = REPO / "tests" / "data"
+"""The real device recordings kept in the repository (see ``tests/data/README.md``)."""
 
 
 @pytest.fixture(scope="session")
-def shared_data() -> Path:
-    path = shared_data_dir()
-    if not path.is_dir():
-        pytest.skip("shared/data is not beside this checkout")
-    return path
+def device_data() -> Path:
+    """``tests/data``: ``hid/`` (hid-recorder captures) and ``evemu/`` (evdev recordings)."""
+    return DEVICE_DATA

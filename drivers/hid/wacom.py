@@ -7,7 +7,7 @@ devices; the ranges come from the tablet's profile (``config/tablets/wacom``).
 
 Layouts, as the Linux kernel's ``drivers/hid/wacom_wac.c`` reads them
 (``wacom_bpt_pen`` and ``wacom_intuos_inout`` / ``wacom_intuos_general``),
-checked against the recordings in ``shared/data/hid``:
+checked against the recordings in ``tests/data/hid``:
 
 **Bamboo pen format** (:class:`BambooPenParser`; Bamboo Pen/Fun/Pen & Touch
 CTL/CTH-4xx/6xx, Bamboo One, Bamboo Connect, Intuos PT/Pen S and M

@@ -78,8 +78,8 @@ def test_output_goes_to_stdout_without_o() -> None:
     assert len(lines) == 1 + 1 + 181
 
 
-def test_device_recording_to_inkml_keeps_device_units(shared_data: Path, tmp_path: Path) -> None:
-    source = shared_data / "hid" / "n-trig_1b96_1000.hid"
+def test_device_recording_to_inkml_keeps_device_units(device_data: Path, tmp_path: Path) -> None:
+    source = device_data / "hid" / "n-trig_1b96_1000.hid"
     out = tmp_path / "ntrig.inkml"
     result = convert(source, "--to", "inkml", "-o", out)
     assert result.returncode == 0, result.stderr
@@ -97,8 +97,8 @@ def test_device_recording_to_inkml_keeps_device_units(shared_data: Path, tmp_pat
         assert stroke.pressure.max() <= 1.0
 
 
-def test_device_recording_to_jsonl_keeps_every_frame(shared_data: Path, tmp_path: Path) -> None:
-    source = shared_data / "hid" / "Wacom_Intuos_S_056a_030E.hid"
+def test_device_recording_to_jsonl_keeps_every_frame(device_data: Path, tmp_path: Path) -> None:
+    source = device_data / "hid" / "Wacom_Intuos_S_056a_030E.hid"
     out = tmp_path / "intuos.jsonl"
     assert convert(source, "--to", "jsonl", "-o", out).returncode == 0
     session = read_session(out)
@@ -149,8 +149,8 @@ def test_bad_arguments_are_exit_2() -> None:
     one_line_error(convert(EXAMPLES / "no-time.inkml", "--to", "svg"))
 
 
-def test_a_hovering_pen_recording_is_exit_2(shared_data: Path) -> None:
-    source = shared_data / "evemu" / "Genius_EasyPen_i405X.events"
+def test_a_hovering_pen_recording_is_exit_2(device_data: Path) -> None:
+    source = device_data / "evemu" / "Genius_EasyPen_i405X.events"
     for target in ("inkml", "jsonl"):
         line = one_line_error(convert(source, "--to", target))
         assert "Genius_EasyPen_i405X.events" in line and "no strokes" in line
@@ -166,7 +166,7 @@ def test_a_hovering_pen_recording_is_exit_2(shared_data: Path) -> None:
     ],
 )
 def test_a_device_recording_converted_twice_lands_on_the_surface(
-    shared_data: Path, tmp_path: Path, recording: str, middle: str, last: str
+    device_data: Path, tmp_path: Path, recording: str, middle: str, last: str
 ) -> None:
     """Device units survive a second conversion as surface pixels, where the recording draws.
 
@@ -176,7 +176,7 @@ def test_a_device_recording_converted_twice_lands_on_the_surface(
     """
     from kiosk.files.drawing import SURFACE, read_drawing
 
-    source = shared_data / recording
+    source = device_data / recording
     first = tmp_path / f"first.{middle}"
     second = tmp_path / f"second.{last}"
     assert convert(source, "--to", middle, "-o", first).returncode == 0

@@ -83,13 +83,13 @@ def test_no_two_profiles_claim_one_device() -> None:
     assert len(keys) == len(set(keys))
 
 
-def test_recorded_profiles_decode_their_recordings(shared_data: Path) -> None:
+def test_recorded_profiles_decode_their_recordings(device_data: Path) -> None:
     recorded = [profile for profile in PROFILES if profile.verified == "recording"]
     assert len(recorded) == 3
     for profile in recorded:
         matches = [
             path
-            for path in (shared_data / "hid").glob("*.hid")
+            for path in (device_data / "hid").glob("*.hid")
             if f"{profile.vendor_id:04x}_{profile.product_id:04x}" in path.stem.lower()
         ]
         assert matches, profile.name

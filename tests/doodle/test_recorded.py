@@ -28,16 +28,16 @@ def test_the_example_sessions_motion_phase_is_a_walk() -> None:
     assert walk.extra["steps"] == 3  # low points at x 840 and 1080
 
 
-def _recordings(shared: Path) -> list[Path]:
-    return sorted(p for p in shared.glob("*/*") if p.suffix in (".hid", ".events", ".ev"))
+def _recordings(data: Path) -> list[Path]:
+    return sorted(p for p in data.glob("*/*") if p.suffix in (".hid", ".events", ".ev"))
 
 
-def test_real_device_recordings_read_as_doodles_without_surprises(shared_data: Path) -> None:
+def test_real_device_recordings_read_as_doodles_without_surprises(device_data: Path) -> None:
     from kiosk.errors import UnusableInput
     from kiosk.files.drawing import read_drawing
 
     read_any = False
-    for path in _recordings(shared_data):
+    for path in _recordings(device_data):
         try:
             strokes = read_drawing(path)
         except NotImplementedError:

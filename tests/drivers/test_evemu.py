@@ -1,4 +1,4 @@
-"""Tests for evemu recordings: the real files in shared/data, variants, writing, recording."""
+"""Tests for evemu recordings: the real files in tests/data, variants, writing, recording."""
 
 from __future__ import annotations
 
@@ -45,10 +45,10 @@ def runs(frames: tuple[RawPenFrame, ...], key: str) -> list[list[RawPenFrame]]:
 
 @pytest.mark.parametrize("relative", sorted(RECORDINGS))
 def test_recording_decodes_to_smooth_strokes_inside_the_range(
-    shared_data: Path, relative: str
+    device_data: Path, relative: str
 ) -> None:
     name, stroke_count = RECORDINGS[relative]
-    recording = read_evemu_recording(shared_data / relative)
+    recording = read_evemu_recording(device_data / relative)
     assert recording.name == name
     assert len(recording.frames) > 300
     declared = INTUOS4_6X9 if "Intuos4" in relative else recording.ranges
@@ -70,25 +70,25 @@ def test_recording_decodes_to_smooth_strokes_inside_the_range(
         assert all(frame.pressure > 0 for frame in stroke[1:-1])
 
 
-def test_uclogic_declares_axes_with_resolution(shared_data: Path) -> None:
-    recording = read_evemu_recording(shared_data / "evemu/UC-LOGIC_Tablet_WP5540U_Pen.events")
+def test_uclogic_declares_axes_with_resolution(device_data: Path) -> None:
+    recording = read_evemu_recording(device_data / "evemu/UC-LOGIC_Tablet_WP5540U_Pen.events")
     assert (recording.vendor_id, recording.product_id) == (0x5543, 0x0004)
     assert recording.ranges.x_max == 32767 and recording.ranges.pressure_max == 1023
     assert recording.ranges.width_mm == pytest.approx(32767 / 235)
 
 
-def test_genius_takes_its_description_from_the_sibling_desc(shared_data: Path) -> None:
-    parsed = read_evemu(shared_data / "evemu/Genius_EasyPen_i405X.events")
+def test_genius_takes_its_description_from_the_sibling_desc(device_data: Path) -> None:
+    parsed = read_evemu(device_data / "evemu/Genius_EasyPen_i405X.events")
     assert parsed.name == "Genius EasyPen i405X"
     assert (parsed.vendor_id, parsed.product_id) == (0x0458, 0x5010)
     assert parsed.absinfo[ABS_X] == AbsInfo(0, 14080)
     assert parsed.absinfo[ABS_PRESSURE].maximum == 1023
 
 
-def test_description_only_in_comments(shared_data: Path, tmp_path: Path) -> None:
-    description = (shared_data / "evemu/Genius_EasyPen_i405X.desc").read_text()
+def test_description_only_in_comments(device_data: Path, tmp_path: Path) -> None:
+    description = (device_data / "evemu/Genius_EasyPen_i405X.desc").read_text()
     comments = [line for line in description.splitlines() if line.startswith("#")]
-    events = (shared_data / "evemu/Genius_EasyPen_i405X.events").read_text()
+    events = (device_data / "evemu/Genius_EasyPen_i405X.events").read_text()
     path = tmp_path / "comments_only.events"
     path.write_text("\n".join(comments) + "\n" + events)
     parsed = read_evemu(path)
@@ -101,8 +101,8 @@ def test_description_only_in_comments(shared_data: Path, tmp_path: Path) -> None
     assert recording.vendor_id == 0x458
 
 
-def test_ntrig_expected_output_has_pen_and_eraser(shared_data: Path) -> None:
-    recording = read_evemu_recording(shared_data / "hid/n-trig_1b96_1000.expected-pen.ev")
+def test_ntrig_expected_output_has_pen_and_eraser(device_data: Path) -> None:
+    recording = read_evemu_recording(device_data / "hid/n-trig_1b96_1000.expected-pen.ev")
     assert recording.ranges == AxisRanges(0, 9600, 0, 7200, 256, 9600 / 37, 7200 / 50)
     assert any(frame.eraser for frame in recording.frames)
     assert any(frame.buttons for frame in recording.frames)
@@ -171,8 +171,8 @@ def write_recording(path: Path, recording: Recording) -> None:
             write_evemu_event(stream, frame.time, EV_SYN, 0, 0)
 
 
-def test_written_file_reads_back_the_same_frames(shared_data: Path, tmp_path: Path) -> None:
-    original = read_evemu_recording(shared_data / "evemu/UC-LOGIC_Tablet_WP5540U_Pen.events")
+def test_written_file_reads_back_the_same_frames(device_data: Path, tmp_path: Path) -> None:
+    original = read_evemu_recording(device_data / "evemu/UC-LOGIC_Tablet_WP5540U_Pen.events")
     path = tmp_path / "copy.evemu"
     write_recording(path, original)
     copy = read_evemu_recording(path)

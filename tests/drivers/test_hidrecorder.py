@@ -42,9 +42,9 @@ def pen_down_strokes(recording: Recording) -> list[list[tuple[int, int]]]:
     ],
 )
 def test_every_recording_decodes_to_smooth_strokes_inside_its_range(
-    shared_data: Path, name: str
+    device_data: Path, name: str
 ) -> None:
-    recording = read_hid_recording(shared_data / "hid" / name)
+    recording = read_hid_recording(device_data / "hid" / name)
     ranges = recording.ranges
     strokes = pen_down_strokes(recording)
     assert len(strokes) >= 4
@@ -60,8 +60,8 @@ def test_every_recording_decodes_to_smooth_strokes_inside_its_range(
     assert all(0 <= frame.pressure <= ranges.pressure_max for frame in recording.frames)
 
 
-def test_the_pen_interface_is_chosen(shared_data: Path) -> None:
-    recording = read_hid_recording(shared_data / "hid" / "Wacom_Intuos_Pro_S_056a_0314.hid")
+def test_the_pen_interface_is_chosen(device_data: Path) -> None:
+    recording = read_hid_recording(device_data / "hid" / "Wacom_Intuos_Pro_S_056a_0314.hid")
     assert (recording.vendor_id, recording.product_id) == (0x056A, 0x0314)
     assert recording.ranges.x_max == 31496  # the pen's profile, not the touch interface
 
@@ -90,8 +90,8 @@ def test_errors_are_one_line_value_errors(tmp_path: Path) -> None:
         read_hid_recording(mouse)
 
 
-def test_writer_round_trips_a_recording(shared_data: Path, tmp_path: Path) -> None:
-    source = shared_data / "hid" / "n-trig_1b96_1000.hid"
+def test_writer_round_trips_a_recording(device_data: Path, tmp_path: Path) -> None:
+    source = device_data / "hid" / "n-trig_1b96_1000.hid"
     with source.open() as handle:
         (interface,) = parse_hid_recording(handle)
     output = tmp_path / "copy.hid"

@@ -431,7 +431,7 @@ def test_from_the_configuration_the_upgrade_rescan_runs_only_the_better_discover
     hotplug.stop()
 
 
-def test_a_real_hid_source_unplugged_mid_stroke_and_plugged_back(shared_data: Path) -> None:
+def test_a_real_hid_source_unplugged_mid_stroke_and_plugged_back(device_data: Path) -> None:
     """The whole path: hidapi (faked) -> discovery -> HidPenSource -> hot-plug -> sink.
 
     The Intuos S is unplugged with the pen down: every sample it read
@@ -445,7 +445,7 @@ def test_a_real_hid_source_unplugged_mid_stroke_and_plugged_back(shared_data: Pa
     from drivers.mapping import mapping_factory
     from tests.drivers.hid.test_device import FakeDevice, FakeHid, entry, recorded
 
-    wacom = recorded(shared_data, "Wacom_Intuos_S_056a_030E.hid")
+    wacom = recorded(device_data, "Wacom_Intuos_S_056a_030E.hid")
     parser = parser_for_descriptor(wacom.vendor_id, wacom.product_id, wacom.descriptor)
     assert parser is not None
     reports = [report for _, report in wacom.reports]

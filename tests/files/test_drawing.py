@@ -76,9 +76,9 @@ def test_without_the_driver_code_device_recordings_are_refused(
     ],
 )
 def test_real_device_recordings_fit_the_surface_keeping_aspect(
-    shared_data: Path, name: str
+    device_data: Path, name: str
 ) -> None:
-    path = shared_data / name
+    path = device_data / name
     recording = read_device_recording(path)
     strokes = read_drawing(path)
     assert strokes
@@ -105,7 +105,7 @@ def test_real_device_recordings_fit_the_surface_keeping_aspect(
     assert 1 <= len(strokes) <= len(pen_down_runs(recording))
 
 
-def test_broken_device_recording_is_unusable(shared_data: Path, tmp_path: Path) -> None:
+def test_broken_device_recording_is_unusable(device_data: Path, tmp_path: Path) -> None:
     path = tmp_path / "broken.hid"
     path.write_text("this is not a recording\n")
     with pytest.raises(UnusableInput) as caught:
@@ -114,12 +114,12 @@ def test_broken_device_recording_is_unusable(shared_data: Path, tmp_path: Path) 
 
 
 def test_a_device_unit_session_lands_where_its_recording_does(
-    shared_data: Path, tmp_path: Path
+    device_data: Path, tmp_path: Path
 ) -> None:
     import subprocess
     import sys
 
-    source = shared_data / "hid" / "n-trig_1b96_1000.hid"
+    source = device_data / "hid" / "n-trig_1b96_1000.hid"
     converted = tmp_path / "ntrig.jsonl"
     subprocess.run(
         [
@@ -141,9 +141,9 @@ def test_a_device_unit_session_lands_where_its_recording_does(
         np.testing.assert_allclose(a.points, b.points, atol=0.01)
 
 
-def test_a_recording_of_a_hovering_pen_has_no_strokes(shared_data: Path) -> None:
+def test_a_recording_of_a_hovering_pen_has_no_strokes(device_data: Path) -> None:
     # The Genius recording never reports BTN_TOUCH: the pen only hovers.
-    path = shared_data / "evemu" / "Genius_EasyPen_i405X.events"
+    path = device_data / "evemu" / "Genius_EasyPen_i405X.events"
     assert not any(frame.tip_down for frame in read_device_recording(path).frames)
     with pytest.raises(UnusableInput, match="no strokes"):
         read_drawing(path)

@@ -177,10 +177,10 @@ def test_the_real_command_exits_3_with_json(real_reader: None, tmp_path: Path) -
 
 
 def test_real_device_recordings_are_refused_with_a_sentence(
-    real_reader: None, shared_data: Path
+    real_reader: None, device_data: Path
 ) -> None:
     """Pen strokes from real tablets, which are not cats: exit 3 or 2, one line, no traceback."""
-    files = sorted(shared_data.glob("hid/*.hid")) + sorted(shared_data.glob("evemu/*.events"))
+    files = sorted(device_data.glob("hid/*.hid")) + sorted(device_data.glob("evemu/*.events"))
     assert files
     for path in files:
         result = subprocess.run(
@@ -195,11 +195,11 @@ def test_real_device_recordings_are_refused_with_a_sentence(
             assert set(json.loads(result.stdout)) == {"error", "code"}
 
 
-def test_real_strokes_give_progress_without_failing(real_reader: None, shared_data: Path) -> None:
+def test_real_strokes_give_progress_without_failing(real_reader: None, device_data: Path) -> None:
     from kiosk.sketch.progress import describe_progress
 
     strokes = kiosk.files.drawing.read_drawing(
-        shared_data / "hid" / "Wacom_Intuos_Pro_S_056a_0314.hid"
+        device_data / "hid" / "Wacom_Intuos_Pro_S_056a_0314.hid"
     )
     progress = describe_progress(strokes)
     assert len(progress.labels) == len(strokes)

@@ -144,10 +144,10 @@ def test_malformed_descriptors_raise_descriptor_error(data: str, message: str) -
         parse_report_descriptor(bytes.fromhex(data))
 
 
-def test_real_descriptors_parse(shared_data) -> None:  # type: ignore[no-untyped-def]
+def test_real_descriptors_parse(device_data) -> None:  # type: ignore[no-untyped-def]
     from drivers.hidrecorder import parse_hid_recording
 
-    for path in sorted((shared_data / "hid").glob("*.hid")):
+    for path in sorted((device_data / "hid").glob("*.hid")):
         with path.open() as handle:
             for interface in parse_hid_recording(handle):
                 descriptor = parse_report_descriptor(interface.descriptor)

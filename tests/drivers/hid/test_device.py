@@ -99,13 +99,13 @@ def entry(path: bytes, interface: HidRecordedInterface, usage_page: int = 0) -> 
     }
 
 
-def recorded(shared_data: Path, name: str, index: int = 0) -> HidRecordedInterface:
-    with (shared_data / "hid" / name).open() as handle:
+def recorded(device_data: Path, name: str, index: int = 0) -> HidRecordedInterface:
+    with (device_data / "hid" / name).open() as handle:
         return parse_hid_recording(handle)[index]
 
 
-def test_reader_thread_delivers_samples_then_dies_on_unplug(shared_data: Path) -> None:
-    interface = recorded(shared_data, "Wacom_Intuos_S_056a_030E.hid")
+def test_reader_thread_delivers_samples_then_dies_on_unplug(device_data: Path) -> None:
+    interface = recorded(device_data, "Wacom_Intuos_S_056a_030E.hid")
     reports = [report for _, report in interface.reports[:400]]
     device = FakeDevice(reports)
     profile = next(p for p in default_profiles() if p.product_id == 0x030E)
@@ -168,10 +168,10 @@ def test_a_device_that_cannot_open_raises_oserror() -> None:
 
 
 def test_discovery_finds_profiled_and_generic_tablets_and_skips_others(
-    shared_data: Path,
+    device_data: Path,
 ) -> None:
-    wacom = recorded(shared_data, "Wacom_Intuos_S_056a_030E.hid")
-    ntrig = recorded(shared_data, "n-trig_1b96_1000.hid")
+    wacom = recorded(device_data, "Wacom_Intuos_S_056a_030E.hid")
+    ntrig = recorded(device_data, "n-trig_1b96_1000.hid")
     keyboard = HidRecordedInterface(0, name="Keyboard", vendor_id=0x046D, product_id=0xC31C)
     hid = FakeHid(
         {
@@ -192,8 +192,8 @@ def test_discovery_finds_profiled_and_generic_tablets_and_skips_others(
     assert source.name == "N-trig DuoSense" and not source.alive
 
 
-def test_record_hid_writes_a_recording_that_reads_back(shared_data: Path, tmp_path: Path) -> None:
-    ntrig = recorded(shared_data, "n-trig_1b96_1000.hid")
+def test_record_hid_writes_a_recording_that_reads_back(device_data: Path, tmp_path: Path) -> None:
+    ntrig = recorded(device_data, "n-trig_1b96_1000.hid")
     reports = [report for _, report in ntrig.reports]
     hid = FakeHid({b"1-2:1.0": (entry(b"1-2:1.0", ntrig), FakeDevice(reports, ntrig.descriptor))})
     output = io.StringIO()
@@ -202,7 +202,7 @@ def test_record_hid_writes_a_recording_that_reads_back(shared_data: Path, tmp_pa
     path = tmp_path / "live.hid"
     path.write_text(output.getvalue())
     again = read_hid_recording(path)
-    original = read_hid_recording(shared_data / "hid" / "n-trig_1b96_1000.hid")
+    original = read_hid_recording(device_data / "hid" / "n-trig_1b96_1000.hid")
     assert [(f.x, f.y, f.pressure) for f in again.frames] == [
         (f.x, f.y, f.pressure) for f in original.frames
     ]
@@ -218,10 +218,10 @@ def test_cli_record_errors_are_one_line(tmp_path: Path, capsys: pytest.CaptureFi
     assert len(errors) == 3 and all(line.startswith("motion-doodles record:") for line in errors)
 
 
-def test_discovered_source_maps_onto_the_surface(shared_data: Path) -> None:
+def test_discovered_source_maps_onto_the_surface(device_data: Path) -> None:
     from drivers.mapping import mapping_factory
 
-    ntrig = recorded(shared_data, "n-trig_1b96_1000.hid")
+    ntrig = recorded(device_data, "n-trig_1b96_1000.hid")
     reports = [report for _, report in ntrig.reports]
     hid = FakeHid(
         {

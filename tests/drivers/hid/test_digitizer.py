@@ -68,8 +68,8 @@ def strokes(states: list[tuple[int, int, int, bool]]) -> list[list[tuple[int, in
     return result
 
 
-def test_n_trig_pen_equals_the_kernel(shared_data: Path) -> None:
-    with (shared_data / "hid" / "n-trig_1b96_1000.hid").open() as handle:
+def test_n_trig_pen_equals_the_kernel(device_data: Path) -> None:
+    with (device_data / "hid" / "n-trig_1b96_1000.hid").open() as handle:
         (interface,) = parse_hid_recording(handle)
     parser = DigitizerParser(parse_report_descriptor(interface.descriptor))
     ours = []
@@ -77,7 +77,7 @@ def test_n_trig_pen_equals_the_kernel(shared_data: Path) -> None:
         frame = parser.decode(report, timestamp)
         if frame is not None:
             ours.append((frame.x, frame.y, frame.pressure, frame.tip_down))
-    expected = kernel_states(shared_data / "hid" / "n-trig_1b96_1000.expected-pen.ev")
+    expected = kernel_states(device_data / "hid" / "n-trig_1b96_1000.expected-pen.ev")
     assert len(ours) > 1000
     assert deduplicated(ours) == deduplicated(expected)
     assert strokes(deduplicated(ours)) == strokes(deduplicated(expected))
@@ -90,8 +90,8 @@ def test_n_trig_pen_equals_the_kernel(shared_data: Path) -> None:
     assert parser.ranges.width_mm == pytest.approx(256.3)
 
 
-def test_n_trig_touch_first_contact(shared_data: Path) -> None:
-    with (shared_data / "hid" / "n-trig_1b96_1000.hid").open() as handle:
+def test_n_trig_touch_first_contact(device_data: Path) -> None:
+    with (device_data / "hid" / "n-trig_1b96_1000.hid").open() as handle:
         (interface,) = parse_hid_recording(handle)
     parser = DigitizerParser(parse_report_descriptor(interface.descriptor), include_touch=True)
     touch = [
@@ -187,9 +187,9 @@ def test_random_descriptors_with_random_reports_never_raise(
 @settings(max_examples=150, deadline=None)
 @given(st.lists(st.binary(min_size=1, max_size=12), max_size=8))
 def test_n_trig_parser_survives_garbage_with_its_report_id(
-    shared_data_dir_reports: tuple[bytes, list[bytes]], tails: list[bytes]
+    ntrig_pen_reports: tuple[bytes, list[bytes]], tails: list[bytes]
 ) -> None:
-    descriptor, good = shared_data_dir_reports
+    descriptor, good = ntrig_pen_reports
     parser = DigitizerParser(parse_report_descriptor(descriptor))
     for tail in tails:
         parser.decode(b"\x01" + tail, 0.0)

@@ -94,9 +94,9 @@ def test_intuos_eraser_tool() -> None:
     ],
 )
 def test_recorded_wacoms_decode_through_their_profiles(
-    shared_data: Path, name: str, x_max: int, y_max: int, pressure_max: int, strokes: int
+    device_data: Path, name: str, x_max: int, y_max: int, pressure_max: int, strokes: int
 ) -> None:
-    recording = read_hid_recording(shared_data / "hid" / name)
+    recording = read_hid_recording(device_data / "hid" / name)
     assert (recording.ranges.x_max, recording.ranges.y_max) == (x_max, y_max)
     assert recording.ranges.pressure_max == pressure_max
     down = [frame for frame in recording.frames if frame.tip_down]
@@ -161,14 +161,14 @@ def test_intuos_enter_packet_is_not_a_hovering_pen_at_a_stale_position() -> None
     ],
 )
 def test_recorded_hover_never_starts_at_a_position_not_reported(
-    shared_data: Path, name: str
+    device_data: Path, name: str
 ) -> None:
     """Each time the pen comes into range its first frames are where it is.
 
     Before, every recording began with a pen hovering at (0, 0), and the
     kiosk's cursor would have jumped to the corner.
     """
-    recording = read_hid_recording(shared_data / "hid" / name)
+    recording = read_hid_recording(device_data / "hid" / name)
     ranges = recording.ranges
     diagonal = math.hypot(ranges.x_max, ranges.y_max)
     runs = [
