@@ -431,7 +431,10 @@ DEFAULTS_FILE = "default.toml"
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m kiosk.config [--write-defaults]``: print or rewrite ``kiosk/data/default.toml``."""
+    """``python -m kiosk.config [--write-defaults]``: print or rewrite the defaults file.
+
+    The file is ``kiosk/data/default.toml``.
+    """
     import argparse
     import sys
 
