@@ -2,11 +2,16 @@
 
 What it is for: a HID tablet whose reports need a vendor parser (or an
 initialisation to switch it into its full mode) is described by
-``drivers/data/tablets/<vendor>/<model>.toml`` (package
-data, found through :mod:`drivers.datafiles`); this module loads and validates
-those files. It must not open devices or decode reports.
+``drivers/data/tablets/<vendor>/<model>.toml`` (package data, the same folder
+as the checkout's ``config/tablets``); this module loads and validates those
+files, and answers "which tablets does the HID layer know" (:func:`known_tablets`,
+for ``motion-doodles tablets`` and udev rules). It must not open devices or
+decode reports.
 
-Keys of a profile (all required unless a default is given)::
+The schema is declared once, as the msgspec Struct :class:`ProfileFile` (types,
+ranges and a description of every key); every file is checked against it.
+Most files are generated from fact tables (``tools/tablet_facts``) by
+``tools/generate_tablet_profiles.py``: a new model is a line of data. Keys::
 
     name               = "Wacom Intuos S (CTL-480)"   # shown by `devices`
     vendor_id          = 0x056a                        # USB ids
@@ -24,11 +29,12 @@ Keys of a profile (all required unless a default is given)::
     init_output_reports  = []       # hex, sent in order at start (default [])
     init_strings       = []         # string descriptor indices to read at start
     prefer_descriptor  = false      # true: when the live report descriptor
-                                    # declares a standard pen (the kernel's
-                                    # driver rewrote it), use the generic parser
+                                    # declares a standard pen, use the generic parser
     verified           = "recording"  # "recording": checked against a recorded
-                                    # device; "layout": from the documented
-                                    # layout only (default "layout")
+                                    # device; "layout": from the documented layout
+    source             = "..."      # where the facts came from (default "")
+    kernel_type        = "BAMBOO_PT"  # the Linux wacom driver's type (default "")
+    models             = []         # other models sold under the same ids
     notes              = ""
 
 A problem raises :class:`ProfileError` naming the file and the key.
@@ -41,27 +47,76 @@ import tomllib
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Literal
+
+import msgspec
 
 from drivers.datafiles import TABLET_DIRECTORY
 from drivers.raw import AxisRanges
 
 __all__ = [
     "PROFILE_DIRECTORY",
+    "KnownTablet",
     "ProfileError",
+    "ProfileFile",
     "TabletProfile",
     "default_profiles",
     "find_profile",
+    "known_tablets",
     "load_profile",
     "load_profiles",
 ]
 
-#: ``drivers/data/tablets`` of the installed package (or this checkout).
+#: ``drivers/data/tablets`` (the checkout's ``config/tablets``).
 PROFILE_DIRECTORY = TABLET_DIRECTORY
 
 
 class ProfileError(ValueError):
     """A tablet profile is malformed; the message names the file and key."""
+
+
+_UsbId = Annotated[int, msgspec.Meta(ge=0, le=0xFFFF, description="a USB id (16 bits)")]
+_Units = Annotated[int, msgspec.Meta(ge=1, le=1 << 24, description="device units")]
+_Millimetres = Annotated[float, msgspec.Meta(ge=1.0, le=2000.0, description="millimetres")]
+_ReportId = Annotated[int, msgspec.Meta(ge=1, le=255)]
+_StringIndex = Annotated[int, msgspec.Meta(ge=1, le=255)]
+_HexReport = Annotated[
+    str,
+    msgspec.Meta(
+        pattern="^([0-9a-fA-F]{2}){1,1024}$",
+        description="one report in hex, report id first (1..1024 bytes)",
+    ),
+]
+
+
+class ProfileFile(msgspec.Struct, forbid_unknown_fields=True, frozen=True, kw_only=True):
+    """The keys of one profile file, with their types and ranges (the schema)."""
+
+    name: Annotated[str, msgspec.Meta(min_length=1, description="shown by `devices`")]
+    vendor_id: _UsbId
+    product_id: _UsbId
+    interface: Annotated[int, msgspec.Meta(ge=0, le=255, description="USB interface of the pen")]
+    report_length: Annotated[
+        int, msgspec.Meta(ge=1, le=1024, description="bytes of one pen report, id included")
+    ]
+    parser: Annotated[str, msgspec.Meta(description="a name in drivers.hid.parsers.PARSERS")]
+    report_ids: Annotated[
+        list[_ReportId], msgspec.Meta(min_length=1, description="pen report ids it reads")
+    ]
+    max_x: _Units
+    max_y: _Units
+    width_mm: _Millimetres
+    height_mm: _Millimetres
+    pressure_max: Annotated[int, msgspec.Meta(ge=1, le=65535, description="pressure levels - 1")]
+    init_feature_reports: list[_HexReport] = []
+    init_output_reports: list[_HexReport] = []
+    init_strings: list[_StringIndex] = []
+    prefer_descriptor: bool = False
+    verified: Literal["recording", "layout"] = "layout"
+    source: Annotated[str, msgspec.Meta(description="where the facts came from")] = ""
+    kernel_type: Annotated[str, msgspec.Meta(description="the Linux wacom driver's type")] = ""
+    models: list[str] = []
+    notes: str = ""
 
 
 @dataclass(frozen=True)
@@ -86,6 +141,9 @@ class TabletProfile:
     init_strings: tuple[int, ...] = ()
     prefer_descriptor: bool = False
     verified: str = "layout"
+    source: str = ""
+    kernel_type: str = ""
+    models: tuple[str, ...] = ()
     notes: str = ""
     path: str = ""
 
@@ -106,44 +164,15 @@ class TabletProfile:
         )
 
 
-_INTEGER_RANGES = {
-    "vendor_id": (0, 0xFFFF),
-    "product_id": (0, 0xFFFF),
-    "interface": (0, 255),
-    "report_length": (1, 1024),
-    "max_x": (1, 1 << 24),
-    "max_y": (1, 1 << 24),
-    "pressure_max": (1, 65535),
-}
-_FLOAT_RANGES = {"width_mm": (1.0, 2000.0), "height_mm": (1.0, 2000.0)}
-_OPTIONAL = {
-    "init_feature_reports",
-    "init_output_reports",
-    "init_strings",
-    "prefer_descriptor",
-    "verified",
-    "notes",
-}
-_REQUIRED = {"name", "parser", "report_ids", *_INTEGER_RANGES, *_FLOAT_RANGES}
-
-
-def _fail(path: Path, key: str, message: str) -> ProfileError:
-    return ProfileError(f"{path}: {key}: {message}")
-
-
-def _hex_reports(path: Path, key: str, value: Any) -> tuple[bytes, ...]:
-    if not isinstance(value, list) or not all(isinstance(item, str) for item in value):
-        raise _fail(path, key, "must be a list of hex strings")
-    reports = []
-    for item in value:
-        try:
-            data = bytes.fromhex(item)
-        except ValueError as error:
-            raise _fail(path, key, f"{item!r} is not hex") from error
-        if not 1 <= len(data) <= 1024:
-            raise _fail(path, key, f"{item!r} must be 1..1024 bytes")
-        reports.append(data)
-    return tuple(reports)
+def _key_of(error: msgspec.ValidationError) -> str:
+    """The key a msgspec error is about (``... - at `$.max_x[0]``` -> ``max_x``)."""
+    text = str(error)
+    if "at `$." in text:
+        return text.rsplit("at `$.", 1)[1].split("`")[0].split("[")[0]
+    for marker in ("unknown field `", "required field `"):
+        if marker in text:
+            return text.split(marker, 1)[1].split("`")[0]
+    return "?"
 
 
 def load_profile(path: Path) -> TabletProfile:
@@ -157,73 +186,43 @@ def load_profile(path: Path) -> TabletProfile:
         raise ProfileError(f"{path}: cannot read: {error.strerror or error}") from error
     except tomllib.TOMLDecodeError as error:
         raise ProfileError(f"{path}: not valid TOML: {error}") from error
-    unknown = set(table) - _REQUIRED - _OPTIONAL
-    if unknown:
-        raise _fail(path, sorted(unknown)[0], "unknown key")
-    missing = _REQUIRED - set(table)
-    if missing:
-        raise _fail(path, sorted(missing)[0], "missing")
-    for key, (low, high) in _INTEGER_RANGES.items():
-        value = table[key]
-        if not isinstance(value, int) or isinstance(value, bool) or not low <= value <= high:
-            raise _fail(path, key, f"must be an integer in {low}..{high}, got {value!r}")
-    for key, (low_float, high_float) in _FLOAT_RANGES.items():
-        value = table[key]
-        if not isinstance(value, int | float) or isinstance(value, bool):
-            raise _fail(path, key, f"must be a number, got {value!r}")
-        if not low_float <= value <= high_float:
-            raise _fail(path, key, f"must be in {low_float}..{high_float}, got {value!r}")
-    name = table["name"]
-    if not isinstance(name, str) or not name.strip():
-        raise _fail(path, "name", "must be a non-empty string")
-    parser = table["parser"]
-    if parser not in PARSERS:
-        raise _fail(path, "parser", f"unknown parser {parser!r} (known: {', '.join(PARSERS)})")
-    report_ids = table["report_ids"]
-    if (
-        not isinstance(report_ids, list)
-        or not report_ids
-        or not all(isinstance(i, int) and 1 <= i <= 255 for i in report_ids)
-    ):
-        raise _fail(path, "report_ids", "must be a non-empty list of integers 1..255")
-    init_strings = table.get("init_strings", [])
-    if not isinstance(init_strings, list) or not all(
-        isinstance(i, int) and 1 <= i <= 255 for i in init_strings
-    ):
-        raise _fail(path, "init_strings", "must be a list of string indices 1..255")
-    prefer_descriptor = table.get("prefer_descriptor", False)
-    if not isinstance(prefer_descriptor, bool):
-        raise _fail(path, "prefer_descriptor", "must be true or false")
-    verified = table.get("verified", "layout")
-    if verified not in ("recording", "layout"):
-        raise _fail(path, "verified", 'must be "recording" or "layout"')
-    notes = table.get("notes", "")
-    if not isinstance(notes, str):
-        raise _fail(path, "notes", "must be a string")
+    try:
+        data = msgspec.convert(table, ProfileFile, strict=False)
+    except msgspec.ValidationError as error:
+        key = _key_of(error)
+        if "unknown field" in str(error):
+            raise ProfileError(f"{path}: {key}: unknown key") from error
+        if "required field" in str(error):
+            raise ProfileError(f"{path}: {key}: missing") from error
+        raise ProfileError(f"{path}: {key}: {error}") from error
+    if not data.name.strip():
+        raise ProfileError(f"{path}: name: must be a non-empty string")
+    if data.parser not in PARSERS:
+        known = ", ".join(PARSERS)
+        raise ProfileError(f"{path}: parser: unknown parser {data.parser!r} (known: {known})")
     return TabletProfile(
-        name=name,
+        name=data.name,
         vendor=path.parent.name,
-        vendor_id=table["vendor_id"],
-        product_id=table["product_id"],
-        interface=table["interface"],
-        report_length=table["report_length"],
-        parser=parser,
-        report_ids=tuple(report_ids),
-        max_x=table["max_x"],
-        max_y=table["max_y"],
-        width_mm=float(table["width_mm"]),
-        height_mm=float(table["height_mm"]),
-        pressure_max=table["pressure_max"],
-        init_feature_reports=_hex_reports(
-            path, "init_feature_reports", table.get("init_feature_reports", [])
-        ),
-        init_output_reports=_hex_reports(
-            path, "init_output_reports", table.get("init_output_reports", [])
-        ),
-        init_strings=tuple(init_strings),
-        prefer_descriptor=prefer_descriptor,
-        verified=verified,
-        notes=notes,
+        vendor_id=data.vendor_id,
+        product_id=data.product_id,
+        interface=data.interface,
+        report_length=data.report_length,
+        parser=data.parser,
+        report_ids=tuple(data.report_ids),
+        max_x=data.max_x,
+        max_y=data.max_y,
+        width_mm=float(data.width_mm),
+        height_mm=float(data.height_mm),
+        pressure_max=data.pressure_max,
+        init_feature_reports=tuple(bytes.fromhex(r) for r in data.init_feature_reports),
+        init_output_reports=tuple(bytes.fromhex(r) for r in data.init_output_reports),
+        init_strings=tuple(data.init_strings),
+        prefer_descriptor=data.prefer_descriptor,
+        verified=data.verified,
+        source=data.source,
+        kernel_type=data.kernel_type,
+        models=tuple(data.models),
+        notes=data.notes,
         path=str(path),
     )
 
@@ -264,3 +263,37 @@ def find_profile(
 def default_profiles() -> tuple[TabletProfile, ...]:
     """The checkout's profiles, loaded once."""
     return load_profiles()
+
+
+@dataclass(frozen=True)
+class KnownTablet:
+    """One tablet the HID layer knows: what ``tablets`` lists and udev rules need."""
+
+    vendor: str
+    vendor_id: int
+    product_id: int
+    name: str
+    parser: str
+    source: str
+    verified: str
+    models: tuple[str, ...] = ()
+
+
+def known_tablets(profiles: Iterable[TabletProfile] | None = None) -> list[KnownTablet]:
+    """Every known tablet, one per (vendor id, product id), sorted by vendor then id."""
+    seen: dict[tuple[int, int], KnownTablet] = {}
+    for profile in default_profiles() if profiles is None else profiles:
+        seen.setdefault(
+            (profile.vendor_id, profile.product_id),
+            KnownTablet(
+                vendor=profile.vendor,
+                vendor_id=profile.vendor_id,
+                product_id=profile.product_id,
+                name=profile.name,
+                parser=profile.parser,
+                source=profile.source,
+                verified=profile.verified,
+                models=profile.models,
+            ),
+        )
+    return sorted(seen.values(), key=lambda t: (t.vendor, t.vendor_id, t.product_id))

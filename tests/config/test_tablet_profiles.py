@@ -1,16 +1,20 @@
-"""Every tablet profile under drivers/data/tablets: valid, unique, and true to its recording."""
+"""Every tablet profile under drivers/data/tablets: valid, unique, generated from the facts,
+and true to its recording."""
 
 from __future__ import annotations
 
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
 
-from drivers.hid.parsers import PARSERS, build_parser
+from drivers.hid.parsers import DESCRIPTOR_PARSERS, PARSERS, build_parser
 from drivers.hid.profiles import (
     PROFILE_DIRECTORY,
     ProfileError,
+    known_tablets,
     load_profile,
     load_profiles,
 )
@@ -19,18 +23,41 @@ from drivers.hidrecorder import parse_hid_recording
 PROFILES = load_profiles()
 
 
-def test_there_are_profiles_for_both_vendor_families() -> None:
+REPO = Path(__file__).resolve().parents[2]
+
+
+def test_there_are_profiles_for_every_parser_family() -> None:
     parsers = {profile.parser for profile in PROFILES}
-    assert {"wacom-bamboo", "wacom-intuos", "uclogic-v2"} <= parsers
+    assert set(PARSERS) <= parsers
     assert len(PROFILES) == len(list(PROFILE_DIRECTORY.glob("*/*.toml")))
+
+
+def test_at_least_200_tablets_from_at_least_4_vendors() -> None:
+    tablets = known_tablets()
+    assert len(tablets) >= 200
+    assert len({tablet.vendor_id for tablet in tablets}) >= 4
+    assert all(tablet.source for tablet in tablets)
+    assert len({(t.vendor_id, t.product_id) for t in tablets}) == len(tablets)
+
+
+def test_the_profiles_are_what_the_fact_tables_generate() -> None:
+    """A profile is edited in tools/tablet_facts, never by hand: the files match the tables."""
+    check = subprocess.run(
+        [sys.executable, str(REPO / "tools" / "generate_tablet_profiles.py"), "--check"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert check.returncode == 0, check.stdout + check.stderr
 
 
 @pytest.mark.parametrize("profile", PROFILES, ids=lambda p: Path(p.path).stem)
 def test_profile_is_sound(profile) -> None:  # type: ignore[no-untyped-def]
     assert profile.parser in PARSERS
-    parser = build_parser(profile.parser, ranges=profile.ranges)
-    assert set(profile.report_ids) <= parser.report_ids
-    assert profile.report_length >= 8
+    if profile.parser not in DESCRIPTOR_PARSERS:
+        parser = build_parser(profile.parser, ranges=profile.ranges)
+        assert set(profile.report_ids) <= parser.report_ids
+    assert profile.report_length >= 7
     assert 0 < profile.max_x < 1 << 24 and 0 < profile.max_y < 1 << 24
     # Millimetres and units agree on the aspect ratio within 5 %.
     assert profile.max_x / profile.max_y == pytest.approx(
@@ -40,9 +67,9 @@ def test_profile_is_sound(profile) -> None:  # type: ignore[no-untyped-def]
     # A plausible resolution (tablets are 20..200 lines per mm; 5080 lpi is 200).
     assert 20 <= profile.max_x / profile.width_mm <= 400
     assert 20 <= profile.max_y / profile.height_mm <= 400
-    # A plausible size: an A6 pad to an A3 pad.
-    assert 80 <= profile.width_mm <= 500 and 50 <= profile.height_mm <= 350
-    assert profile.pressure_max in (255, 511, 1023, 2047, 4095, 8191, 16383)
+    # A plausible size: a PenStation's palm-sized pad to a 32-inch pen display.
+    assert 50 <= profile.width_mm <= 720 and 30 <= profile.height_mm <= 420
+    assert profile.pressure_max in (255, 511, 1023, 2047, 4095, 8191, 16383, 32767)
 
 
 #: Vendor folder -> the USB vendor ids its tablets may carry (Gaomon tablets
@@ -54,6 +81,7 @@ VENDOR_IDS = {
     "xp-pen": {0x28BD},
     "ugee": {0x28BD},
     "uc-logic": {0x5543},
+    "veikk": {0x2FEB},
 }
 #: Words of a profile's name that also name its vendor folder.
 VENDOR_WORDS = {"xp-pen": "xp-pen", "uc-logic": "uc-logic"}
