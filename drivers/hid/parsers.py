@@ -19,11 +19,22 @@ from typing import Protocol
 from drivers.hid.descriptor import DescriptorError, parse_report_descriptor
 from drivers.hid.digitizer import DigitizerParser, NoPenFound
 from drivers.hid.profiles import TabletProfile, default_profiles, find_profile
-from drivers.hid.uclogic import UCLogicV1Parser, UCLogicV2Parser
+from drivers.hid.uclogic import UCLogicV1Parser, UCLogicV2Parser, UGEEV2Parser
 from drivers.hid.wacom import BambooPenParser, IntuosPenParser
+from drivers.hid.wacom_early import (
+    DTUParser,
+    DTUSParser,
+    GraphireBluetoothParser,
+    GraphireParser,
+    PenPartnerParser,
+    PLParser,
+    PTUParser,
+)
+from drivers.hid.wacom_generic import wacom_generic
 from drivers.raw import AxisRanges, RawPenFrame
 
 __all__ = [
+    "DESCRIPTOR_PARSERS",
     "GENERIC_DIGITIZER",
     "PARSERS",
     "ReportParser",
@@ -50,14 +61,32 @@ ParserFactory = Callable[[AxisRanges], ReportParser]
 #: The name of the descriptor-driven parser (needs the report descriptor).
 GENERIC_DIGITIZER = "generic-digitizer"
 
-#: Parser name -> factory. ``generic-digitizer`` is built from a descriptor.
+
+def _generic_digitizer(descriptor: bytes) -> ReportParser:
+    return DigitizerParser(parse_report_descriptor(descriptor))
+
+
+#: Parsers built from the report descriptor: name -> factory (descriptor bytes in).
+DESCRIPTOR_PARSERS: Mapping[str, Callable[[bytes], ReportParser]] = MappingProxyType(
+    {GENERIC_DIGITIZER: _generic_digitizer, "wacom-generic": wacom_generic}
+)
+
+#: Parser name -> factory; None for the descriptor-driven ones (:data:`DESCRIPTOR_PARSERS`).
 PARSERS: Mapping[str, ParserFactory | None] = MappingProxyType(
     {
         "wacom-bamboo": BambooPenParser,
         "wacom-intuos": IntuosPenParser,
+        "wacom-graphire": GraphireParser,
+        "wacom-graphire-bt": GraphireBluetoothParser,
+        "wacom-dtu": DTUParser,
+        "wacom-dtus": DTUSParser,
+        "wacom-pl": PLParser,
+        "wacom-ptu": PTUParser,
+        "wacom-penpartner": PenPartnerParser,
         "uclogic-v1": UCLogicV1Parser,
         "uclogic-v2": UCLogicV2Parser,
-        GENERIC_DIGITIZER: None,
+        "ugee-v2": UGEEV2Parser,
+        **dict.fromkeys(DESCRIPTOR_PARSERS),
     }
 )
 
@@ -71,8 +100,8 @@ def build_parser(
     factory = PARSERS[name]
     if factory is None:
         if descriptor is None:
-            raise ValueError("the generic digitizer parser needs the report descriptor")
-        return DigitizerParser(parse_report_descriptor(descriptor))
+            raise ValueError(f"parser {name!r} needs the report descriptor")
+        return DESCRIPTOR_PARSERS[name](descriptor)
     if ranges is None:
         raise ValueError(f"parser {name!r} needs the tablet's ranges")
     return factory(ranges)
@@ -106,7 +135,12 @@ def parser_for_device(
         if generic is not None:
             return generic
         if declared is None or declared & set(profile.report_ids):
-            return build_parser(profile.parser, ranges=profile.ranges, descriptor=descriptor)
+            if PARSERS.get(profile.parser) is not None:
+                return build_parser(profile.parser, ranges=profile.ranges)
+            try:
+                return build_parser(profile.parser, descriptor=descriptor)
+            except (ValueError, NoPenFound):
+                return None
     return _generic(descriptor, include_touch) if descriptor else None
 
 

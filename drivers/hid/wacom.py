@@ -38,8 +38,11 @@ Intuos Pro PTH-x51, and their Cintiq relatives; 10-byte reports, id 0x02)::
             0x02 barrel switch, 0x04 second barrel switch,
             tip down while pressure > 10 (the kernel's threshold)
         type 5: Art Pen rotation packet (position only)
+        types 8 and up: a mouse or lens cursor (puck): not the pen, None
 
-Reports of other ids (pad buttons, touch, status 0xC0) give None.
+The same packets come with report id 0x10 (the kernel's
+``WACOM_REPORT_INTUOS_PEN``) on the Cintiq 27QHD, Companion 2 and DTK
+families. Reports of other ids (pad buttons, touch, status 0xC0) give None.
 
 A frame is ``in_range`` (a hovering pen the kiosk may show) only once a
 position has been reported since the pen came into range, as the kernel
@@ -101,7 +104,7 @@ class IntuosPenParser:
     proximity (the enter packet names the tool, pen or eraser).
     """
 
-    report_ids = frozenset({_PEN_REPORT_ID})
+    report_ids = frozenset({_PEN_REPORT_ID, 0x10})
     #: Pressure over which the tip counts as down (the kernel's ``t > 10``).
     TIP_THRESHOLD = 10
 
@@ -116,9 +119,10 @@ class IntuosPenParser:
         self._tilt_y = 0.0
         self._buttons = 0
         self._position_known = False
+        self._puck = False
 
     def decode(self, report: bytes, time: float) -> RawPenFrame | None:
-        if len(report) < 10 or report[0] != _PEN_REPORT_ID:
+        if len(report) < 10 or report[0] not in self.report_ids:
             return None
         status = report[1]
         if status & 0xFC == 0xC0:  # a tool enters proximity
@@ -129,22 +133,28 @@ class IntuosPenParser:
                 | (report[8] & 0xF0) << 12
             )
             self._position_known = False  # the enter packet carries no position
-            return self._frame(time, in_range=False, tip_down=False)
+            self._puck = False
+            return None
         if status & 0xFE == 0x20:  # in range, out of proximity: hovering high
             self._pressure = 0
+            if self._puck:
+                return None
             return self._frame(time, in_range=self._position_known, tip_down=False)
         if status & 0xFE == 0x80:  # the tool leaves
-            had_tool = self._tool
+            had_pen = self._tool and not self._puck
             self._tool = 0
             self._pressure = 0
             self._buttons = 0
-            return self._frame(time, in_range=False, tip_down=False) if had_tool else None
+            return self._frame(time, in_range=False, tip_down=False) if had_pen else None
         if not self._tool:
             return None  # no enter packet yet: the tool is unknown
+        packet_type = (status >> 1) & 0x0F
+        if packet_type >= 8 or self._puck:
+            self._puck = True
+            return None  # a mouse or lens cursor (puck), not the pen
         self._x = report[2] << 9 | report[3] << 1 | (report[9] >> 1) & 1
         self._y = report[4] << 9 | report[5] << 1 | report[9] & 1
         self._position_known = True
-        packet_type = (status >> 1) & 0x0F
         if packet_type <= 3:  # the general pen packet
             pressure = report[6] << 3 | (report[7] & 0xC0) >> 5 | status & 1
             self._pressure = pressure >> 1 if self._halve_pressure else pressure

@@ -65,7 +65,7 @@ def test_intuos_needs_the_enter_packet_then_decodes_positions() -> None:
     parser = IntuosPenParser(INTUOS_RANGES)
     assert parser.decode(intuos(0xE0, 1001, 2001, 500), 0.0) is None  # tool unknown yet
     enter = bytes.fromhex("02c2802238 0a9a910000".replace(" ", ""))  # General Pen 0x100802
-    assert parser.decode(enter, 0.1) is not None
+    assert parser.decode(enter, 0.1) is None  # the tool is known now, with no position yet
     frame = parser.decode(intuos(0xE0, 20001, 12345, 1501, tilt_x=100, tilt_y=10), 0.2)
     assert frame is not None
     assert (frame.x, frame.y, frame.pressure) == (20001, 12345, 1501)
@@ -76,6 +76,16 @@ def test_intuos_needs_the_enter_packet_then_decodes_positions() -> None:
     leave = parser.decode(bytes([2, 0x80, 0, 0, 0, 0, 0, 0, 0, 0]), 0.4)
     assert leave is not None and not leave.in_range
     assert parser.decode(intuos(0xE0, 1, 1, 900), 0.5) is None  # the tool left
+
+
+def test_intuos_puck_packets_are_not_the_pen() -> None:
+    """A mouse or lens cursor (packet types 8 and up) is not drawn with, enter to leave."""
+    parser = IntuosPenParser(INTUOS_RANGES)
+    assert parser.decode(bytes.fromhex("02c2809422000000000"[:18] + "00"), 0.0) is None
+    assert parser.decode(intuos(0xF0, 1000, 1000, 0), 0.1) is None
+    assert parser.decode(bytes([2, 0x20, 0, 0, 0, 0, 0, 0, 0, 0]), 0.2) is None
+    assert parser.decode(bytes([2, 0x80, 0, 0, 0, 0, 0, 0, 0, 0]), 0.3) is None
+    assert parser.decode(bytes([0x10, 0x80] + [0] * 8), 0.4) is None
 
 
 def test_intuos_eraser_tool() -> None:
@@ -142,8 +152,7 @@ def test_bamboo_is_in_range_only_once_a_position_was_reported() -> None:
 def test_intuos_enter_packet_is_not_a_hovering_pen_at_a_stale_position() -> None:
     parser = IntuosPenParser(INTUOS_RANGES)
     enter = bytes.fromhex("02c2802238 0a9a910000".replace(" ", ""))
-    frame = parser.decode(enter, 0.0)
-    assert frame is not None and not frame.in_range
+    assert parser.decode(enter, 0.0) is None  # no position yet: nothing to show
     high = parser.decode(bytes([2, 0x20, 0, 0, 0, 0, 0, 0, 0, 0]), 0.05)
     assert high is not None and not high.in_range
     moved = parser.decode(intuos(0xE0, 1001, 2001, 0), 0.1)
