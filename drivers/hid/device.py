@@ -21,6 +21,13 @@ rewritten their descriptors (profiles say ``prefer_descriptor``). **libusb**
 the device is open and gets the raw wire reports: use it for tablets the
 kernel does not drive, or off Linux (where ``hid`` is the only module and is
 used whatever the setting).
+
+UC-Logic tablets (Huion, Gaomon, XP-Pen, UGEE; vendor ids 256c, 28bd, 5543)
+need no profile each: on the libusb backend one with no profile is opened as
+the kernel's ``hid-uclogic`` would (:func:`drivers.hid.uclogic.probe_parameters`:
+read the parameter string descriptor, switch to the full-resolution vendor
+report, take maxima and pressure levels from the device), and a profiled one
+has its ranges replaced by what the device itself declares.
 """
 
 from __future__ import annotations
@@ -37,14 +44,15 @@ from pathlib import Path
 from typing import Any
 
 from drivers.hid.descriptor import DescriptorError, parse_report_descriptor
-from drivers.hid.parsers import ReportParser, parser_for_device
+from drivers.hid.parsers import ReportParser, build_parser, parser_for_device
 from drivers.hid.profiles import TabletProfile, find_profile
-from drivers.hid.uclogic import V2_PARAMETERS_STRING, UCLogicV2Parser, ranges_from_v2_parameters
+from drivers.hid.uclogic import UCLOGIC_VENDOR_IDS, UCLogicV2Parser, probe_parameters
 from drivers.raw import AxisRanges, RawPenFrame
 from drivers.sample import PenSample
 from drivers.source import DeviceCandidate, SampleSink
 
 __all__ = [
+    "LAST_REASONS",
     "HidDeviceInfo",
     "HidPenSource",
     "HidUnavailable",
@@ -73,6 +81,7 @@ def _as_function(built: Any, source: str) -> Callable[[RawPenFrame], PenSample]:
 
 
 _DIGITIZER_PAGE = 0x0D
+_UCLOGIC_PARSERS = frozenset({"uclogic-v1", "uclogic-v2", "ugee-v2"})
 _SYSFS_HIDRAW = Path("/sys/class/hidraw")
 
 
@@ -200,6 +209,7 @@ class HidPenSource:
         mapping: Callable[[RawPenFrame], PenSample] | None = None,
         mapping_factory: MappingFactory | None = None,
         profile: TabletProfile | None = None,
+        probe_vendor: int | None = None,
         read_size: int = 64,
         timeout_ms: int = 100,
         clock: Callable[[], float] = time.monotonic,
@@ -210,6 +220,7 @@ class HidPenSource:
         self._mapping = mapping
         self._mapping_factory = mapping_factory
         self._profile = profile
+        self._probe_vendor = probe_vendor
         self._read_size = max(read_size, 64)
         self._timeout_ms = timeout_ms
         self._clock = clock
@@ -247,23 +258,36 @@ class HidPenSource:
     def _initialise(self, device: Any) -> None:
         profile = self._profile
         if profile is None:
+            if self._probe_vendor is not None:
+                self._probe(device, self._probe_vendor, required=True)
             return
         for report in profile.init_feature_reports:
             device.send_feature_report(report)
         for report in profile.init_output_reports:
             device.write(report)
-        for index in profile.init_strings:
-            try:
-                text = device.get_indexed_string(index)
-            except (OSError, ValueError, AttributeError):
-                continue  # hidraw cannot read strings; there the kernel has done it
-            if index == V2_PARAMETERS_STRING and isinstance(self.parser, UCLogicV2Parser) and text:
-                # USB string descriptors are UTF-16LE after a 2-byte header.
-                raw = b"\x00\x03" + str(text).encode("utf-16-le", "surrogatepass")
-                try:
-                    self.parser.ranges = ranges_from_v2_parameters(raw)
-                except ValueError:
-                    log.warning("%s: unreadable UC-Logic parameters", self.name)
+        if profile.parser in _UCLOGIC_PARSERS and (
+            profile.init_strings or profile.init_output_reports
+        ):
+            self._probe(device, profile.vendor_id, required=False)
+
+    def _probe(self, device: Any, vendor_id: int, *, required: bool) -> None:
+        """Read the UC-Logic parameters; the parser (and its ranges) follow the answer."""
+        found = probe_parameters(device, vendor_id)
+        if found is None:
+            if required:
+                raise OSError(
+                    "a UC-Logic tablet with no profile gave no parameter string "
+                    "(the hidraw backend cannot read it: use the libusb backend)"
+                )
+            log.info("%s: no UC-Logic parameters read; the profile's ranges stay", self.name)
+            return
+        name, ranges = found
+        if self._profile is not None and name != self._profile.parser:
+            log.warning(
+                "%s: the tablet answers as %s, not %s", self.name, name, self._profile.parser
+            )
+        self.parser = build_parser(name, ranges=ranges)
+        log.info("%s: %s, %s", self.name, name, ranges)
 
     def _run(self, put: SampleSink) -> None:
         device, decode, clock = self._device, self.parser.decode, self._clock
@@ -341,31 +365,84 @@ def discover_hid(
     except (OSError, ValueError) as error:
         log.info("HID enumeration failed: %s", error)
         return []
+    tablets: dict[tuple[int, int], str] = {}
     for info in devices:
+        if info.vendor_id in _TABLET_VENDOR_IDS:
+            tablets.setdefault((info.vendor_id, info.product_id), info.name)
         profile = find_profile(known, info.vendor_id, info.product_id, info.interface)
         sysfs = sysfs_report_descriptor(info.path)
-        if profile is None and sysfs is None and info.usage_page != _DIGITIZER_PAGE:
+        uclogic = info.vendor_id in UCLOGIC_VENDOR_IDS and profile is None
+        unknown = profile is None and sysfs is None and info.usage_page != _DIGITIZER_PAGE
+        if unknown and not (uclogic and backend == "libusb"):
             continue
         descriptor = sysfs if sysfs is not None else _device_descriptor(hid, info)
         parser = parser_for_device(profile, descriptor or b"", include_touch=include_touch)
+        probe_vendor: int | None = None
+        if parser is None and uclogic and sysfs is None:
+            # No profile, no standard pen: probe it at start as hid-uclogic does.
+            parser = UCLogicV2Parser(_UNKNOWN_RANGES)
+            probe_vendor = info.vendor_id
         if parser is None:
             continue
-        kind = "profiled-hid" if profile is not None else "generic-hid"
+        kind = "profiled-hid" if profile is not None or probe_vendor else "generic-hid"
         name = profile.name if profile is not None else info.name
         read_size = profile.report_length if profile is not None else _largest_report(descriptor)
+        tablets.pop((info.vendor_id, info.product_id), None)
         candidates.append(
             DeviceCandidate(
                 kind=kind,
                 name=name,
                 path=info.path_text,
-                open=_source_factory(hid, info, name, parser, profile, make_mapping, read_size),
+                open=_source_factory(
+                    hid, info, name, parser, profile, make_mapping, read_size, probe_vendor
+                ),
                 detail=(
                     f"{info.vendor_id:04x}:{info.product_id:04x} interface {info.interface}, "
-                    f"{type(parser).__name__}, {backend}"
+                    + (
+                        "UC-Logic, parameters read at start"
+                        if probe_vendor
+                        else type(parser).__name__
+                    )
+                    + f", {backend}"
                 ),
             )
         )
+    LAST_REASONS[:] = [_why_not(known, ids, name, backend) for ids, name in tablets.items()]
+    for reason in LAST_REASONS:
+        log.warning("%s", reason)
     return candidates
+
+
+#: Why the last :func:`discover_hid` took no tablet of a tablet vendor that is plugged in.
+LAST_REASONS: list[str] = []
+_TABLET_VENDOR_IDS = UCLOGIC_VENDOR_IDS | {0x056A, 0x2FEB}
+
+
+def _why_not(known: Iterable[TabletProfile], ids: tuple[int, int], name: str, backend: str) -> str:
+    """A reason a user can act on, for a tablet-vendor device the HID layer did not take."""
+    ident = f"{ids[0]:04x}:{ids[1]:04x}"
+    profile = find_profile(known, ids[0], ids[1], None)
+    if profile is not None:
+        wanted = ", ".join(f"0x{i:02x}" for i in profile.report_ids)
+        return (
+            f"{ident} ({profile.name}) is a known tablet, but none of its interfaces declares "
+            f"the pen report ({wanted}) parser {profile.parser!r} decodes (another mode or "
+            "interface?); on Linux the kernel's evdev device will be used"
+        )
+    if ids[0] in UCLOGIC_VENDOR_IDS and backend != "libusb":
+        return (
+            f"{ident} ({name}) is a UC-Logic tablet with no profile and no standard pen "
+            'descriptor: with input.hid_backend = "libusb" its parameters are read from the '
+            "tablet; on Linux the kernel's evdev device will be used meanwhile"
+        )
+    return (
+        f"{ident} ({name}) is not a known tablet and declares no standard pen; on Linux the "
+        "kernel's evdev device will be used (`motion-doodles tablets` lists the known ones)"
+    )
+
+
+#: Placeholder ranges of a UC-Logic tablet before its parameters are read.
+_UNKNOWN_RANGES = AxisRanges(x_min=0, x_max=1, y_min=0, y_max=1, pressure_max=1)
 
 
 def _largest_report(descriptor: bytes | None) -> int:
@@ -389,6 +466,7 @@ def _source_factory(
     profile: TabletProfile | None,
     make_mapping: MappingFactory,
     read_size: int,
+    probe_vendor: int | None = None,
 ) -> Callable[[], HidPenSource]:
     def open_source() -> HidPenSource:
         # A fresh parser state per opening would need a new parser; decoders
@@ -399,6 +477,7 @@ def _source_factory(
             parser=parser,
             mapping_factory=make_mapping,
             profile=profile,
+            probe_vendor=probe_vendor,
             read_size=read_size,
         )
 

@@ -37,6 +37,29 @@ synthesised from this layout, not captured ones::
         [2-3] X bits 0-15   [4-5] Y bits 0-15   [6-7] pressure
         [8] X bits 16-23    [9] Y bits 16-23
         [10] X tilt, [11] Y tilt: signed degrees (-60..60), Y pointing up
+        a report whose byte 1 has 0x40 set is the frame (pad buttons, dial),
+        not the pen: None
+
+XP-Pen / UGEE "v2" tablets (the kernel's ``uclogic_params_ugee_v2_init``;
+OpenTabletDriver's XP-Pen parsers read the same bytes) are switched by the
+output report ``02 b0 04 00 00 00 00 00 00 00``; string descriptor 100 then
+holds their parameters::
+
+    string descriptor 100 (UGEE v2), bytes after the 2-byte header:
+        [2-3] X maximum   [4-5] Y maximum   [6] frame buttons  [7] frame type
+        [8-9] pressure maximum   [10-11] resolution (units per inch)
+
+    UGEE v2 pen report, id 0x02, 10 or 12 bytes (:class:`UGEEV2Parser`):
+        byte 1: 0xC0 exactly: the pen left; 0x10 set: a frame report (None);
+                0x01 tip, 0x02 barrel, 0x04 second barrel, 0x08 eraser
+        [2-3] X   [4-5] Y   [6-7] pressure, little-endian
+        [8] X tilt, [9] Y tilt: signed degrees
+        12-byte reports: [10] X bits 16-23, [11] Y bits 16-23
+
+Tablets without a profile (:func:`probe_parameters`): as hid-uclogic does,
+the probe reads string descriptor 200 (v2: Huion, Gaomon), then 100 (v1, or
+UGEE v2 after its switch report), and takes the tablet's maxima and pressure
+levels from the answer; the parser follows from which one answered.
 """
 
 from __future__ import annotations
@@ -44,16 +67,26 @@ from __future__ import annotations
 from drivers.raw import AxisRanges, RawPenFrame
 
 __all__ = [
+    "UCLOGIC_VENDOR_IDS",
+    "UGEE_V2_SWITCH_REPORT",
     "UCLogicV1Parser",
     "UCLogicV2Parser",
+    "UGEEV2Parser",
+    "probe_parameters",
+    "ranges_from_ugee_v2_parameters",
     "ranges_from_v1_parameters",
     "ranges_from_v2_parameters",
 ]
 
 V1_PEN_REPORT_ID = 0x07
 V2_PEN_REPORT_ID = 0x08
+UGEE_V2_PEN_REPORT_ID = 0x02
 V1_PARAMETERS_STRING = 100
 V2_PARAMETERS_STRING = 200
+#: The output report that switches a UGEE v2 (XP-Pen) tablet to its full mode.
+UGEE_V2_SWITCH_REPORT = bytes([0x02, 0xB0, 0x04, 0, 0, 0, 0, 0, 0, 0])
+#: USB vendor ids of UC-Logic chipsets: UC-Logic/Turcom, Huion (and Gaomon), XP-Pen/UGEE.
+UCLOGIC_VENDOR_IDS = frozenset({0x5543, 0x256C, 0x28BD})
 
 
 def _millimetres(maximum: int, resolution: int) -> float | None:
@@ -86,6 +119,71 @@ def ranges_from_v1_parameters(parameters: bytes) -> AxisRanges:
 def ranges_from_v2_parameters(parameters: bytes) -> AxisRanges:
     """Ranges from the raw v2 string descriptor (12+ bytes, 24-bit maxima); ValueError if short."""
     return _ranges_from_parameters(parameters, 2, 3)
+
+
+def ranges_from_ugee_v2_parameters(parameters: bytes) -> AxisRanges:
+    """Ranges from the raw UGEE v2 string descriptor 100 (12+ bytes); ValueError if unusable."""
+    if len(parameters) < 12:
+        raise ValueError(f"UGEE v2 parameters need 12 bytes, got {len(parameters)}")
+    ranges = _ranges_from_parameters(parameters, 2, 2)
+    if not int.from_bytes(parameters[10:12], "little"):
+        raise ValueError("UGEE v2 parameters give resolution 0")
+    return ranges
+
+
+def string_bytes(text: object) -> bytes:
+    """A string descriptor as hidapi returns it (text), back to the raw block with its header.
+
+    USB string descriptors are UTF-16LE after a 2-byte header (length, type 3).
+    """
+    body = str(text).encode("utf-16-le", "surrogatepass")
+    return bytes([min(len(body) + 2, 255), 0x03]) + body
+
+
+def probe_parameters(device: object, vendor_id: int) -> tuple[str, AxisRanges] | None:
+    """Do what hid-uclogic does for a tablet with no profile: read its parameters.
+
+    ``device`` is an opened hidapi device (``get_indexed_string``, ``write``).
+    An XP-Pen / UGEE tablet (vendor 0x28bd) gets the UGEE v2 switch report and
+    string descriptor 100 read as UGEE v2 parameters; others string 200 (v2),
+    then string 100 (v1). Returns the parser name and the ranges the tablet
+    declared, or None when no block is usable (not a UC-Logic tablet, or a
+    backend that cannot read strings, such as hidraw).
+    """
+    read = getattr(device, "get_indexed_string", None)
+    if read is None:
+        return None
+
+    def block(index: int) -> bytes | None:
+        try:
+            text = read(index)
+        except (OSError, ValueError):
+            return None
+        return string_bytes(text) if text else None
+
+    attempts: list[tuple[str, int, object]]
+    if vendor_id == 0x28BD:
+        try:
+            device.write(UGEE_V2_SWITCH_REPORT)  # type: ignore[attr-defined]
+        except (OSError, ValueError, AttributeError):
+            return None
+        attempts = [("ugee-v2", V1_PARAMETERS_STRING, ranges_from_ugee_v2_parameters)]
+    else:
+        attempts = [
+            ("uclogic-v2", V2_PARAMETERS_STRING, ranges_from_v2_parameters),
+            ("uclogic-v1", V1_PARAMETERS_STRING, ranges_from_v1_parameters),
+        ]
+    for name, index, reader in attempts:
+        raw = block(index)
+        if raw is None:
+            continue
+        try:
+            ranges = reader(raw)  # type: ignore[operator]
+        except ValueError:
+            continue
+        if ranges.x_max and ranges.y_max and ranges.pressure_max:
+            return name, ranges
+    return None
 
 
 class UCLogicV1Parser:
@@ -124,6 +222,8 @@ class UCLogicV2Parser:
         if len(report) < 12 or report[0] != V2_PEN_REPORT_ID:
             return None
         status = report[1]
+        if status & 0x40:
+            return None  # the frame (pad buttons, dial), not the pen
         tilt_x = report[10] - 256 if report[10] & 0x80 else report[10]
         tilt_y = report[11] - 256 if report[11] & 0x80 else report[11]
         return RawPenFrame(
@@ -136,4 +236,46 @@ class UCLogicV2Parser:
             tilt_x=float(tilt_x),
             tilt_y=float(-tilt_y),  # the tablet's Y tilt points up; ours, like Y, down
             buttons=(status >> 1) & 0x3,
+        )
+
+
+class UGEEV2Parser:
+    """Decodes UGEE v2 (XP-Pen) pen reports (id 0x02); see the module docstring."""
+
+    report_ids = frozenset({UGEE_V2_PEN_REPORT_ID})
+
+    def __init__(self, ranges: AxisRanges) -> None:
+        self.ranges = ranges
+        self._x = 0
+        self._y = 0
+
+    def decode(self, report: bytes, time: float) -> RawPenFrame | None:
+        if len(report) < 10 or report[0] != UGEE_V2_PEN_REPORT_ID:
+            return None
+        status = report[1]
+        if status == 0xC0:  # the pen left
+            return RawPenFrame(
+                time=time, x=self._x, y=self._y, pressure=0, tip_down=False, in_range=False
+            )
+        if status & 0x10:
+            return None  # a frame report (pad buttons, dial)
+        x = report[2] | report[3] << 8
+        y = report[4] | report[5] << 8
+        if len(report) >= 12:
+            x |= report[10] << 16
+            y |= report[11] << 16
+        self._x, self._y = x, y
+        tilt_x = report[8] - 256 if report[8] & 0x80 else report[8]
+        tilt_y = report[9] - 256 if report[9] & 0x80 else report[9]
+        return RawPenFrame(
+            time=time,
+            x=x,
+            y=y,
+            pressure=report[6] | report[7] << 8,
+            tip_down=bool(status & 0x01),
+            in_range=True,
+            tilt_x=float(tilt_x),
+            tilt_y=float(tilt_y),
+            buttons=(status >> 1) & 0x3,
+            eraser=bool(status & 0x08),
         )

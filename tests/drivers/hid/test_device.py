@@ -258,3 +258,31 @@ def test_backend_modules() -> None:
 
     assert hid_module("libusb").__name__ == "hid"
     assert hid_module("hidraw").__name__ in ("hidraw", "hid")  # hid off Linux
+
+
+def test_tablets_not_taken_are_named_with_a_reason_to_act_on() -> None:
+    """An unknown Wacom id, and a known tablet whose pen report its interface lacks."""
+    keyboard_descriptor = bytes.fromhex(
+        "05 01 09 06 a1 01 85 01 05 07 19 e0 29 e7 75 01 95 08 81 02 c0"
+    )
+    unknown = HidRecordedInterface(
+        0, name="Wacom Intuos", vendor_id=0x056A, product_id=0x7FFF, descriptor=keyboard_descriptor
+    )
+    known = HidRecordedInterface(
+        0, name="Intuos S", vendor_id=0x056A, product_id=0x030E, descriptor=keyboard_descriptor
+    )
+    hid = FakeHid(
+        {
+            b"1-1:1.0": (entry(b"1-1:1.0", unknown, 0x0D), FakeDevice([], keyboard_descriptor)),
+            b"1-2:1.0": (entry(b"1-2:1.0", known, 0x0D), FakeDevice([], keyboard_descriptor)),
+        }
+    )
+    from drivers.hid.device import LAST_REASONS
+
+    candidates = discover_hid(default_profiles(), "libusb", module=hid)
+    assert [c.kind for c in candidates] == []
+    assert len(LAST_REASONS) == 2
+    assert any(
+        "056a:7fff" in r and "not a known tablet" in r and "evdev" in r for r in LAST_REASONS
+    )
+    assert any("056a:030e" in r and "known tablet" in r and "0x02" in r for r in LAST_REASONS)
