@@ -174,8 +174,61 @@ def read_hid_recording(path: str | Path) -> Recording:
         if recording is not None and (best is None or len(recording.frames) > len(best.frames)):
             best = recording
     if best is None:
-        raise HidRecordingError(f"{path}: no interface of this recording reports a pen")
+        raise HidRecordingError(f"{path}: {why_no_pen(interfaces)}")
     return best
+
+
+def _ids(interface: HidRecordedInterface) -> list[int]:
+    return sorted({report[0] for _, report in interface.reports if report})
+
+
+def why_no_pen(interfaces: list[HidRecordedInterface]) -> str:
+    """One sentence a user can act on: why no interface of a recording gave pen frames.
+
+    Tells apart a known tablet whose reports are not the pen reports its parser
+    decodes (mouse mode, a puck, touch or pad only), an unknown id (with the
+    evdev fallback), and a device that sends no pen reports at all.
+    """
+    from drivers.hid.parsers import PARSERS, parser_for_descriptor
+    from drivers.hid.profiles import default_profiles, find_profile
+
+    with_reports = [i for i in interfaces if i.reports]
+    if not with_reports:
+        return "this recording has no input reports at all (nothing was touched while recording)"
+    for interface in with_reports:
+        profile = find_profile(default_profiles(), interface.vendor_id, interface.product_id, None)
+        if profile is None:
+            continue
+        ids = {i for other in with_reports for i in _ids(other)}
+        ident = f"{profile.vendor_id:04x}:{profile.product_id:04x} ({profile.name})"
+        wanted = ", ".join(f"0x{i:02x}" for i in profile.report_ids)
+        seen = ", ".join(f"0x{i:02x}" for i in sorted(ids))
+        if ids & set(profile.report_ids):
+            return (
+                f"{ident} is a known tablet and sent its pen report ({wanted}), but no pen: "
+                "only a mouse or lens cursor (puck), or pad buttons, were used"
+            )
+        if ids == {1} and PARSERS.get(profile.parser) is not None:
+            return (
+                f"{ident} is a known tablet recorded in its mouse mode (report 0x01 only): "
+                "it was not switched to its tablet mode, so it has no pen reports"
+            )
+        return (
+            f"{ident} is a known tablet, but its reports ({seen}) are not the pen "
+            f"reports ({wanted}) that parser {profile.parser!r} decodes"
+        )
+    first = with_reports[0]
+    ident = f"{first.vendor_id:04x}:{first.product_id:04x}"
+    if all(
+        parser_for_descriptor(i.vendor_id, i.product_id, i.descriptor, interface=None) is None
+        for i in with_reports
+    ):
+        return (
+            f"{ident} is not a known tablet and its report descriptor declares no pen "
+            "(a touch screen, keyboard or mouse?); on Linux the kernel's evdev device "
+            "will be used for such a tablet (see `motion-doodles tablets` and `devices`)"
+        )
+    return "this recording has no pen reports (only touch, pad buttons or a puck were used)"
 
 
 class HidRecordingWriter:

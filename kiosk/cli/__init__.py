@@ -34,6 +34,7 @@ COMMANDS: tuple[str, ...] = (
     "run",
     "replay",
     "devices",
+    "tablets",
     "record",
 )
 

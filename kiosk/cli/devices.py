@@ -104,6 +104,15 @@ def _installed(module: str) -> bool:
         return False
 
 
+def _hid_reasons() -> list[str]:
+    """Why a plugged-in tablet was not taken by the HID layer (from the last discovery)."""
+    try:
+        from drivers.hid.device import LAST_REASONS
+    except ImportError:
+        return []
+    return list(LAST_REASONS)
+
+
 def searched(preference: Sequence[str], ports: Sequence[str], hid_backend: str) -> list[str]:
     """Where discovery looked for each kind of tablet, or why it did not."""
     notes = []
@@ -168,6 +177,7 @@ def run(args: argparse.Namespace) -> int:
         raise UnusableInput(f"--preference: {error}") from None
     selected, sentence = selected_device(source, candidates)
     looked = searched(preference, ports, config.input.hid_backend)
+    looked += [f"not used: {reason}" for reason in _hid_reasons()]
     if args.json:
         print(
             json.dumps(

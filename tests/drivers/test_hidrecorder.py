@@ -140,3 +140,34 @@ def test_writer_flushes_every_line() -> None:
 def test_arbitrary_lines_never_raise(lines: list[str]) -> None:
     for interface in parse_hid_recording(lines):
         assert all(isinstance(report, bytes) for _, report in interface.reports)
+
+
+KEYBOARD = "05 01 09 06 a1 01 85 01 05 07 19 e0 29 e7 75 01 95 08 81 02 c0"
+
+
+def recording_text(vendor_product: str, reports: list[str], descriptor: str = KEYBOARD) -> str:
+    size = len(descriptor.split())
+    lines = [f"R: {size} {descriptor}", "N: Tablet", f"I: 3 {vendor_product}"]
+    lines += [f"E: 0.{i:06d} {len(r.split())} {r}" for i, r in enumerate(reports)]
+    return "\n".join(lines) + "\n"
+
+
+@pytest.mark.parametrize(
+    ("vendor_product", "reports", "says"),
+    [
+        # An Intuos2 recorded before the kernel switched it: boot-mouse reports only.
+        ("056a 0041", ["01 00 02 fe 00"] * 3, "mouse mode"),
+        # An Intuos3 used with its lens cursor: pen report id 2, mouse packets only.
+        ("056a 00b1", ["02 c2 09 40 00 00 00 00 00 00", "02 f0 10 00 10 00 00 00 00 00"],
+         "puck"),
+        # A Bamboo 2FG (touch only) or any id no profile names.
+        ("056a 7fff", ["01 00 00 00 00 00 00 00 00"], "not a known tablet"),
+    ],
+)  # fmt: skip
+def test_a_recording_without_a_pen_says_why(
+    tmp_path: Path, vendor_product: str, reports: list[str], says: str
+) -> None:
+    path = tmp_path / "tablet.hid"
+    path.write_text(recording_text(vendor_product, reports))
+    with pytest.raises(HidRecordingError, match=says):
+        read_hid_recording(path)
