@@ -219,8 +219,8 @@ def read_evemu(path: str | Path) -> EvemuFile:
         raise EvemuError(f"{path}: cannot read: {error.strerror or error}") from None
     parsed = parse_evemu(text, str(path))
     if not parsed.described or not parsed.device_name():
-        sibling = path.with_suffix(".desc")
-        if sibling != path and sibling.is_file():
+        sibling = _sibling_description(path)
+        if sibling is not None:
             description = parse_evemu(sibling.read_text(encoding="utf-8", errors="replace"))
             parsed.name = parsed.name or description.name
             parsed.comment_name = parsed.comment_name or description.comment_name
@@ -234,6 +234,42 @@ def read_evemu(path: str | Path) -> EvemuFile:
     if not parsed.events:
         raise EvemuError(f"{path}: no events (E: lines)")
     return parsed
+
+
+def _sibling_description(path: Path) -> Path | None:
+    """The ``.desc`` beside a recording: ``Name.desc`` for ``Name.events`` and also for
+    ``Name.scenario.events`` (the evemu database names its recordings so)."""
+    name = path.name
+    while "." in name:
+        name = name.rsplit(".", 1)[0]
+        candidate = path.with_name(f"{name}.desc")
+        if candidate != path and candidate.is_file():
+            return candidate
+    return None
+
+
+#: Axes that can carry a position when a device's X and Y never move: some
+#: eGalax touch screens report it on ABS_Z and ABS_RX (duplicated HID usages).
+_POSITION_CANDIDATES = (0x02, 0x03, 0x04, 0x05, 0x06, 0x07, 0x08)
+
+
+def _moving_axes(events: Iterable[Event]) -> dict[int, set[int]]:
+    values: dict[int, set[int]] = {}
+    for _, type_, code, value in events:
+        if type_ == EV_ABS:
+            seen = values.setdefault(code, set())
+            if len(seen) < 3:
+                seen.add(value)
+    return values
+
+
+def _position_axes(parsed: EvemuFile, absinfo: dict[int, AbsInfo]) -> tuple[int, int] | None:
+    """The declared axes that carry the position when ABS_X / ABS_Y stay still, else None."""
+    moving = {code for code, seen in _moving_axes(parsed.events).items() if len(seen) > 1}
+    if ABS_X in moving or ABS_Y in moving:
+        return None
+    declared = [c for c in _POSITION_CANDIDATES if c in absinfo and c in moving]
+    return (declared[0], declared[1]) if len(declared) >= 2 else None
 
 
 def _observed_ranges(events: Iterable[Event]) -> dict[int, AbsInfo]:
@@ -259,16 +295,29 @@ def recording_from_evemu(parsed: EvemuFile, source: str = "<evemu>") -> Recordin
             raise EvemuError(f"{source}: no ABS_X / ABS_Y events: not a pen recording")
         log.warning("%s declares no axes; using the observed ranges", source)
         absinfo = {**observed, **absinfo}
+    events = parsed.events
+    moved = _position_axes(parsed, absinfo)
+    if moved is not None:
+        # X and Y never move but two other declared axes do: they are the position.
+        x_code, y_code = moved
+        log.info("%s: the position comes on axes %#x and %#x", source, x_code, y_code)
+        absinfo = {**absinfo, ABS_X: absinfo[x_code], ABS_Y: absinfo[y_code]}
+        rename = {x_code: ABS_X, y_code: ABS_Y}
+        events = [
+            (stamp, type_, rename.get(code, code) if type_ == EV_ABS else code, value)
+            for stamp, type_, code, value in events
+            if not (type_ == EV_ABS and code in (ABS_X, ABS_Y))  # the still ones
+        ]
     # A recording holds the whole session, so which keys the device has can
     # be read off its events rather than learnt on the way.
-    keys = {code for _, type_, code, _ in parsed.events if type_ == EV_KEY}
+    keys = {code for _, type_, code, _ in events if type_ == EV_KEY}
     decoder = EvdevFrameDecoder(
         absinfo,
         tool_keys=not keys.isdisjoint(TOOL_KEYS),
         touch_key=BTN_TOUCH in keys,
     )
     frames = []
-    for stamp, type_, code, value in parsed.events:
+    for stamp, type_, code, value in events:
         frame = decoder.event(stamp, type_, code, value)
         if frame is not None:
             frames.append(frame)

@@ -85,6 +85,68 @@ def test_genius_takes_its_description_from_the_sibling_desc(device_data: Path) -
     assert parsed.absinfo[ABS_PRESSURE].maximum == 1023
 
 
+def test_a_scenario_recording_finds_the_desc_of_its_device(
+    device_data: Path, tmp_path: Path
+) -> None:
+    """The evemu database names recordings ``Name.scenario.events`` beside ``Name.desc``."""
+    (tmp_path / "Genius.desc").write_text(
+        (device_data / "evemu/Genius_EasyPen_i405X.desc").read_text()
+    )
+    events = (device_data / "evemu/Genius_EasyPen_i405X.events").read_text()
+    (tmp_path / "Genius.hover.events").write_text(events)
+    parsed = read_evemu(tmp_path / "Genius.hover.events")
+    assert parsed.name == "Genius EasyPen i405X"
+    assert parsed.absinfo[ABS_X] == AbsInfo(0, 14080)
+
+
+EGALAX = """# EVEMU 1.3
+N: eGalax Inc. USB TouchController
+I: 0003 0eef 0001 0100
+P: 00 00 00 00 00 00 00 00
+B: 00 0b 00 00 00 00 00 00 00
+B: 01 00 00 00 00 00 00 00 00
+B: 01 00 00 00 00 00 00 00 00
+B: 01 00 00 00 00 00 00 00 00
+B: 01 00 00 00 00 00 00 00 00
+B: 01 00 00 00 00 00 00 00 00
+B: 01 00 00 00 00 00 00 00 00
+B: 01 00 00 00 00 00 00 00 00
+B: 01 00 00 00 00 00 00 00 00
+B: 01 00 00 00 00 00 00 00 00
+B: 01 00 00 00 00 00 00 00 00
+B: 01 00 00 00 00 00 00 00 00
+B: 01 00 00 00 00 00 00 00 00
+B: 03 0f 00 00 00 00 00 00 00
+A: 00 0 2047 0 0 0
+A: 01 0 2047 0 0 0
+A: 02 0 2047 0 0 0
+A: 03 0 2047 0 0 0
+E: 0.000000 0003 0002 1000
+E: 0.000000 0003 0003 500
+E: 0.000000 0001 014a 1
+E: 0.000000 0000 0000 0
+E: 0.010000 0003 0002 1010
+E: 0.010000 0003 0003 510
+E: 0.010000 0000 0000 0
+E: 0.020000 0003 0002 1020
+E: 0.020000 0001 014a 0
+E: 0.020000 0000 0000 0
+"""
+
+
+def test_a_position_on_other_declared_axes_is_used(tmp_path: Path) -> None:
+    """An eGalax whose X and Y never move, its position coming on ABS_Z and ABS_RX."""
+    path = tmp_path / "egalax.events"
+    path.write_text(EGALAX)
+    recording = read_evemu_recording(path)
+    assert [(f.x, f.y, f.tip_down) for f in recording.frames] == [
+        (1000, 500, True),
+        (1010, 510, True),
+        (1020, 510, False),
+    ]
+    assert (recording.ranges.x_max, recording.ranges.y_max) == (2047, 2047)
+
+
 def test_description_only_in_comments(device_data: Path, tmp_path: Path) -> None:
     description = (device_data / "evemu/Genius_EasyPen_i405X.desc").read_text()
     comments = [line for line in description.splitlines() if line.startswith("#")]
