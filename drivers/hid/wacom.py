@@ -38,7 +38,9 @@ Intuos Pro PTH-x51, and their Cintiq relatives; 10-byte reports, id 0x02)::
             0x02 barrel switch, 0x04 second barrel switch,
             tip down while pressure > 10 (the kernel's threshold)
         type 5: Art Pen rotation packet (position only)
-        types 8 and up: a mouse or lens cursor (puck): not the pen, None
+        a mouse or lens cursor (puck; enter tool ids 0x007, 0x017, 0x094,
+        0x09c, 0x806 and 0x006, 0x096, 0x097, as ``wacom_intuos_get_tool_type``
+        names them): not the pen, None from enter to leave
 
 The same packets come with report id 0x10 (the kernel's
 ``WACOM_REPORT_INTUOS_PEN``) on the Cintiq 27QHD, Companion 2 and DTK
@@ -59,6 +61,8 @@ from drivers.raw import AxisRanges, RawPenFrame
 __all__ = ["BambooPenParser", "IntuosPenParser"]
 
 _PEN_REPORT_ID = 0x02
+#: Tool ids of mice and lens cursors (the kernel's ``wacom_intuos_get_tool_type``).
+_PUCK_TOOL_IDS = frozenset({0x007, 0x017, 0x094, 0x09C, 0x806, 0x006, 0x096, 0x097})
 
 
 class BambooPenParser:
@@ -133,7 +137,11 @@ class IntuosPenParser:
                 | (report[8] & 0xF0) << 12
             )
             self._position_known = False  # the enter packet carries no position
-            self._puck = False
+            # The kernel's tool id (wacom_intuos_inout) names mice and lens cursors.
+            kernel_id = (
+                report[2] << 4 | report[3] >> 4 | (report[7] & 0x0F) << 16 | (report[8] & 0xF0) << 8
+            )
+            self._puck = kernel_id in _PUCK_TOOL_IDS
             return None
         if status & 0xFE == 0x20:  # in range, out of proximity: hovering high
             self._pressure = 0
@@ -148,10 +156,9 @@ class IntuosPenParser:
             return self._frame(time, in_range=False, tip_down=False) if had_pen else None
         if not self._tool:
             return None  # no enter packet yet: the tool is unknown
-        packet_type = (status >> 1) & 0x0F
-        if packet_type >= 8 or self._puck:
-            self._puck = True
+        if self._puck:
             return None  # a mouse or lens cursor (puck), not the pen
+        packet_type = (status >> 1) & 0x0F
         self._x = report[2] << 9 | report[3] << 1 | (report[9] >> 1) & 1
         self._y = report[4] << 9 | report[5] << 1 | report[9] & 1
         self._position_known = True

@@ -86,7 +86,7 @@ def test_errors_are_one_line_value_errors(tmp_path: Path) -> None:
         read_hid_recording(empty)
     mouse = tmp_path / "mouse.hid"
     mouse.write_text("R: 8 05 01 09 02 a1 01 c0 00\nN: Mouse\nI: 3 1 2\nE: 0.0 1 00\n")
-    with pytest.raises(HidRecordingError, match="no interface"):
+    with pytest.raises(HidRecordingError, match="declares no pen"):
         read_hid_recording(mouse)
 
 

@@ -79,10 +79,11 @@ def test_intuos_needs_the_enter_packet_then_decodes_positions() -> None:
 
 
 def test_intuos_puck_packets_are_not_the_pen() -> None:
-    """A mouse or lens cursor (packet types 8 and up) is not drawn with, enter to leave."""
+    """A mouse or lens cursor (its enter packet's tool id says so) is not drawn with."""
     parser = IntuosPenParser(INTUOS_RANGES)
-    assert parser.decode(bytes.fromhex("02c2809422000000000"[:18] + "00"), 0.0) is None
-    assert parser.decode(intuos(0xF0, 1000, 1000, 0), 0.1) is None
+    assert parser.decode(bytes.fromhex("02c2017000000000 0000".replace(" ", "")), 0.0) is None
+    assert parser.decode(intuos(0xF0, 1000, 1000, 0), 0.1) is None  # a 2D mouse packet
+    assert parser.decode(intuos(0xE0, 1000, 1000, 900), 0.15) is None  # even if it looks so
     assert parser.decode(bytes([2, 0x20, 0, 0, 0, 0, 0, 0, 0, 0]), 0.2) is None
     assert parser.decode(bytes([2, 0x80, 0, 0, 0, 0, 0, 0, 0, 0]), 0.3) is None
     assert parser.decode(bytes([0x10, 0x80] + [0] * 8), 0.4) is None
