@@ -64,6 +64,8 @@ levels from the answer; the parser follows from which one answered.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from drivers.raw import AxisRanges, RawPenFrame
 
 __all__ = [
@@ -161,11 +163,14 @@ def probe_parameters(device: object, vendor_id: int) -> tuple[str, AxisRanges] |
             return None
         return string_bytes(text) if text else None
 
-    attempts: list[tuple[str, int, object]]
+    attempts: list[tuple[str, int, Callable[[bytes], AxisRanges]]]
     if vendor_id == 0x28BD:
+        write = getattr(device, "write", None)
+        if write is None:
+            return None
         try:
-            device.write(UGEE_V2_SWITCH_REPORT)  # type: ignore[attr-defined]
-        except (OSError, ValueError, AttributeError):
+            write(UGEE_V2_SWITCH_REPORT)
+        except (OSError, ValueError):
             return None
         attempts = [("ugee-v2", V1_PARAMETERS_STRING, ranges_from_ugee_v2_parameters)]
     else:
@@ -178,7 +183,7 @@ def probe_parameters(device: object, vendor_id: int) -> tuple[str, AxisRanges] |
         if raw is None:
             continue
         try:
-            ranges = reader(raw)  # type: ignore[operator]
+            ranges = reader(raw)
         except ValueError:
             continue
         if ranges.x_max and ranges.y_max and ranges.pressure_max:
