@@ -190,7 +190,7 @@ def why_no_pen(interfaces: list[HidRecordedInterface]) -> str:
     evdev fallback), and a device that sends no pen reports at all.
     """
     from drivers.hid.parsers import PARSERS, parser_for_descriptor
-    from drivers.hid.profiles import default_profiles, find_profile
+    from drivers.hid.profiles import default_profiles, find_profile, not_a_pen_tablet
 
     with_reports = [i for i in interfaces if i.reports]
     if not with_reports:
@@ -219,6 +219,9 @@ def why_no_pen(interfaces: list[HidRecordedInterface]) -> str:
         )
     first = with_reports[0]
     ident = f"{first.vendor_id:04x}:{first.product_id:04x}"
+    other = not_a_pen_tablet(first.vendor_id, first.product_id)
+    if other is not None:
+        return f"{ident} ({other[0]}) is {other[1]}: this recording has no pen reports"
     if all(
         parser_for_descriptor(i.vendor_id, i.product_id, i.descriptor, interface=None) is None
         for i in with_reports

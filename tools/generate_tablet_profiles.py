@@ -366,6 +366,42 @@ def render(profile: Profile) -> str:
     return "\n".join(lines) + "\n"
 
 
+#: Kernel types of Wacom USB devices that are not pen tablets, and what they are.
+NOT_PEN_KINDS = {
+    "BAMBOO_TOUCH": "a touch pad with no pen",
+    "BAMBOO_PAD": "a touch pad with no pen",
+    "WACOM_24HDT": "the touch screen of a pen display (its pen is another id)",
+    "WACOM_27QHDT": "the touch screen of a pen display (its pen is another id)",
+    "HID_GENERIC": "the touch screen of a pen display (its pen is another id)",
+    "REMOTE": "an ExpressKey remote (buttons only)",
+    "WIRELESS": "a wireless receiver (its tablet is a separate device)",
+    "BOOTLOADER": "a tablet in its firmware-update mode",
+    "TABLETPC": "a tablet-PC digitizer (read through its report descriptor, if standard)",
+    "TABLETPCE": "a tablet-PC digitizer (read through its report descriptor, if standard)",
+    "TABLETPC2FG": "a tablet-PC digitizer (read through its report descriptor, if standard)",
+    "MTSCREEN": "a tablet-PC digitizer (read through its report descriptor, if standard)",
+    "MTTPC": "a tablet-PC digitizer (read through its report descriptor, if standard)",
+    "MTTPC_B": "a tablet-PC digitizer (read through its report descriptor, if standard)",
+}
+NOT_PENS_FILE = "not-pen-tablets.toml"
+
+
+def not_pens() -> str:
+    """``not-pen-tablets.toml``: the kernel table's USB devices that are no pen tablet."""
+    lines = [MARKER, "# Wacom USB devices of the kernel's table that are not pen tablets.", ""]
+    with (FACTS / "wacom_kernel.csv").open(newline="") as handle:
+        for row in csv.DictReader(handle):
+            kind = NOT_PEN_KINDS.get(row["kernel_type"])
+            if row["bus"] != "usb" or kind is None:
+                continue
+            lines.append(f'["056a:{row["product_id"]}"]')
+            lines.append(f"name = {_toml_value('', row['name'])}")
+            lines.append(f"kind = {_toml_value('', kind)}")
+            lines.append(f"kernel_type = {_toml_value('', row['kernel_type'])}")
+            lines.append("")
+    return "\n".join(lines)
+
+
 def _hand_written(directory: Path) -> set[tuple[int, int]]:
     claimed = set()
     for path in directory.glob("*/*.toml"):
@@ -395,6 +431,7 @@ def build(directory: Path) -> dict[Path, str]:
             product = profile.values["product_id"]
             raise SystemExit(f"{path}: two tablets would share this file ({product:04x})")
         files[path] = render(profile)
+    files[directory / NOT_PENS_FILE] = not_pens()
     return files
 
 
@@ -405,7 +442,11 @@ def main() -> int:
     arguments = options.parse_args()
     directory: Path = arguments.directory.resolve()
     files = build(directory)
-    old = {p for p in directory.glob("*/*.toml") if p.read_text().startswith(MARKER)}
+    old = {
+        p
+        for p in [*directory.glob("*/*.toml"), *directory.glob("*.toml")]
+        if p.read_text().startswith(MARKER)
+    }
     stale = old - set(files)
     changed = [p for p, text in files.items() if not p.exists() or p.read_text() != text]
     if arguments.check:

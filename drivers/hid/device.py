@@ -45,7 +45,7 @@ from typing import Any
 
 from drivers.hid.descriptor import DescriptorError, parse_report_descriptor
 from drivers.hid.parsers import ReportParser, build_parser, parser_for_device
-from drivers.hid.profiles import TabletProfile, find_profile
+from drivers.hid.profiles import TabletProfile, find_profile, not_a_pen_tablet
 from drivers.hid.uclogic import UCLOGIC_VENDOR_IDS, UCLogicV2Parser, probe_parameters
 from drivers.raw import AxisRanges, RawPenFrame
 from drivers.sample import PenSample
@@ -429,6 +429,9 @@ def _why_not(known: Iterable[TabletProfile], ids: tuple[int, int], name: str, ba
             f"the pen report ({wanted}) parser {profile.parser!r} decodes (another mode or "
             "interface?); on Linux the kernel's evdev device will be used"
         )
+    other = not_a_pen_tablet(*ids)
+    if other is not None:
+        return f"{ident} ({other[0]}) is {other[1]}: not a pen tablet"
     if ids[0] in UCLOGIC_VENDOR_IDS and backend != "libusb":
         return (
             f"{ident} ({name}) is a UC-Logic tablet with no profile and no standard pen "

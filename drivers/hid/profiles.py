@@ -65,6 +65,7 @@ __all__ = [
     "known_tablets",
     "load_profile",
     "load_profiles",
+    "not_a_pen_tablet",
 ]
 
 #: ``drivers/data/tablets`` (the checkout's ``config/tablets``).
@@ -297,3 +298,30 @@ def known_tablets(profiles: Iterable[TabletProfile] | None = None) -> list[Known
             ),
         )
     return sorted(seen.values(), key=lambda t: (t.vendor, t.vendor_id, t.product_id))
+
+
+@functools.cache
+def _not_pens() -> dict[tuple[int, int], tuple[str, str]]:
+    path = PROFILE_DIRECTORY / "not-pen-tablets.toml"
+    try:
+        with path.open("rb") as handle:
+            table = tomllib.load(handle)
+    except (OSError, tomllib.TOMLDecodeError):
+        return {}
+    known = {}
+    for key, entry in table.items():
+        vendor, _, product = key.partition(":")
+        try:
+            known[(int(vendor, 16), int(product, 16))] = (str(entry["name"]), str(entry["kind"]))
+        except (ValueError, KeyError, TypeError):
+            continue
+    return known
+
+
+def not_a_pen_tablet(vendor_id: int, product_id: int) -> tuple[str, str] | None:
+    """(name, what it is) for a device of the kernel's Wacom table that is no pen tablet.
+
+    From ``not-pen-tablets.toml`` (generated with the profiles): touch pads, the
+    touch screens of pen displays, remotes, receivers, tablet-PC digitizers.
+    """
+    return _not_pens().get((vendor_id, product_id))

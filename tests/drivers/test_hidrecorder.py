@@ -160,7 +160,9 @@ def recording_text(vendor_product: str, reports: list[str], descriptor: str = KE
         # An Intuos3 used with its lens cursor: pen report id 2, mouse packets only.
         ("056a 00b1", ["02 c2 09 40 00 00 00 00 00 00", "02 f0 10 00 10 00 00 00 00 00"],
          "puck"),
-        # A Bamboo 2FG (touch only) or any id no profile names.
+        # A Bamboo 2FG: the kernel's table knows it as a touch pad.
+        ("056a 00d0", ["02 00 00 00 00 00 00 00 00"], "a touch pad with no pen"),
+        # Any id no profile names.
         ("056a 7fff", ["01 00 00 00 00 00 00 00 00"], "not a known tablet"),
     ],
 )  # fmt: skip
