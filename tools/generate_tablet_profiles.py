@@ -240,12 +240,14 @@ def uclogic_family(rows: list[dict[str, str]]) -> dict[str, object]:
             "init_strings": [200],
             "prefer_descriptor": True,
         }
-    if vendor == 0x28BD and "02b004" in output:
+    xp_pen = all(r["otd_parser"].startswith("XP_Pen") for r in rows)
+    if vendor == 0x28BD and output.startswith("02b0") and xp_pen:
+        switch = "02b00400000000000000" if output.startswith("02b004") else output.split()[0]
         return {
             "parser": "ugee-v2",
             "report_ids": [2],
-            "report_length": max(length, 10),
-            "init_output_reports": ["02b00400000000000000"],
+            "report_length": max(length, 8),
+            "init_output_reports": [switch],
             "prefer_descriptor": True,
         }
     if "100" in strings:

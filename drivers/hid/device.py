@@ -27,7 +27,8 @@ need no profile each: on the libusb backend one with no profile is opened as
 the kernel's ``hid-uclogic`` would (:func:`drivers.hid.uclogic.probe_parameters`:
 read the parameter string descriptor, switch to the full-resolution vendor
 report, take maxima and pressure levels from the device), and a profiled one
-has its ranges replaced by what the device itself declares.
+that reads a parameter string has its ranges replaced by what the device
+itself declares (XP-Pen profiles keep theirs: their switch report is theirs).
 """
 
 from __future__ import annotations
@@ -265,9 +266,7 @@ class HidPenSource:
             device.send_feature_report(report)
         for report in profile.init_output_reports:
             device.write(report)
-        if profile.parser in _UCLOGIC_PARSERS and (
-            profile.init_strings or profile.init_output_reports
-        ):
+        if profile.parser in _UCLOGIC_PARSERS and profile.init_strings:
             self._probe(device, profile.vendor_id, required=False)
 
     def _probe(self, device: Any, vendor_id: int, *, required: bool) -> None:

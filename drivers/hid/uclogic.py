@@ -49,11 +49,12 @@ holds their parameters::
         [2-3] X maximum   [4-5] Y maximum   [6] frame buttons  [7] frame type
         [8-9] pressure maximum   [10-11] resolution (units per inch)
 
-    UGEE v2 pen report, id 0x02, 10 or 12 bytes (:class:`UGEEV2Parser`):
+    XP-Pen pen report, id 0x02, 8, 10 or 12 bytes (:class:`UGEEV2Parser`; also
+    the older XP-Pen tablets switched by ``02 b0 02``):
         byte 1: 0xC0 exactly: the pen left; 0x10 set: a frame report (None);
                 0x01 tip, 0x02 barrel, 0x04 second barrel, 0x08 eraser
         [2-3] X   [4-5] Y   [6-7] pressure, little-endian
-        [8] X tilt, [9] Y tilt: signed degrees
+        [8] X tilt, [9] Y tilt: signed degrees (10 bytes and more)
         12-byte reports: [10] X bits 16-23, [11] Y bits 16-23
 
 Tablets without a profile (:func:`probe_parameters`): as hid-uclogic does,
@@ -255,7 +256,7 @@ class UGEEV2Parser:
         self._y = 0
 
     def decode(self, report: bytes, time: float) -> RawPenFrame | None:
-        if len(report) < 10 or report[0] != UGEE_V2_PEN_REPORT_ID:
+        if len(report) < 8 or report[0] != UGEE_V2_PEN_REPORT_ID:
             return None
         status = report[1]
         if status == 0xC0:  # the pen left
@@ -270,8 +271,10 @@ class UGEEV2Parser:
             x |= report[10] << 16
             y |= report[11] << 16
         self._x, self._y = x, y
-        tilt_x = report[8] - 256 if report[8] & 0x80 else report[8]
-        tilt_y = report[9] - 256 if report[9] & 0x80 else report[9]
+        tilt_x = tilt_y = None
+        if len(report) >= 10:
+            tilt_x = float(report[8] - 256 if report[8] & 0x80 else report[8])
+            tilt_y = float(report[9] - 256 if report[9] & 0x80 else report[9])
         return RawPenFrame(
             time=time,
             x=x,
@@ -279,8 +282,8 @@ class UGEEV2Parser:
             pressure=report[6] | report[7] << 8,
             tip_down=bool(status & 0x01),
             in_range=True,
-            tilt_x=float(tilt_x),
-            tilt_y=float(tilt_y),
+            tilt_x=tilt_x,
+            tilt_y=tilt_y,
             buttons=(status >> 1) & 0x3,
             eraser=bool(status & 0x08),
         )

@@ -198,8 +198,11 @@ def test_ugee_v2_pen_reports() -> None:
     high = parser.decode(ugee(0xA0, 0x1234, 0x5678, 0, (0, 0)) + bytes([0x01, 0x02]), 0.1)
     assert high is not None and (high.x, high.y) == (0x11234, 0x25678)
     assert parser.decode(ugee(0xF0, 0, 0, 0), 0.2) is None  # the frame's buttons
+    short = parser.decode(bytes([2, 0xA1]) + le(7) + le(8) + le(9), 0.25)  # an 8-byte XP-Pen
+    assert short is not None and (short.x, short.y, short.pressure) == (7, 8, 9)
+    assert short.tilt_x is None and short.tip_down
     left = parser.decode(bytes([2, 0xC0] + [0] * 8), 0.3)
-    assert left is not None and not left.in_range and (left.x, left.y) == (0x11234, 0x25678)
+    assert left is not None and not left.in_range and (left.x, left.y) == (7, 8)
 
 
 def test_a_huion_with_no_profile_is_probed_at_start_and_reads_real_ranges() -> None:
