@@ -68,7 +68,7 @@ WACOM_FAMILIES: dict[str, Family] = {
     "GRAPHIRE": Family("wacom-graphire", (2,), 8),
     "WACOM_G4": Family("wacom-graphire", (2,), 8),
     "WACOM_MO": Family("wacom-graphire", (2,), 9),
-    "GRAPHIRE_BT": Family("wacom-graphire-bt", (3,), 9, ()),
+    "GRAPHIRE_BT": Family("wacom-graphire-bt", (3,), 8, ()),
     "PTU": Family("wacom-ptu", (2,), 8),
     "PL": Family("wacom-pl", (2,), 8),
     "DTU": Family("wacom-dtu", (2,), 8),
