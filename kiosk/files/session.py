@@ -1,10 +1,11 @@
 """The session recording: every pen sample of a visit as JSON Lines, written while drawing.
 
 A session file lets a visit be replayed through the same loop, converted to
-InkML, or read as a drawing. It is written append-only and flushed at every
-pen-up, every phase change and every second of a long stroke, so a crash
-loses at most the samples since then; the reader accepts a file whose last
-line was cut off.
+InkML, or read as a drawing. It is written append-only and flushed and synced
+(``os.fsync``) at every pen-up, every phase change and every second of a long
+stroke, so a crash or a power cut loses at most the samples since then; the
+reader accepts a file whose last line was cut off. Readers take regular files
+of at most :data:`drivers.limits.MAX_FILE_BYTES` only.
 
 Format (UTF-8, one JSON object per line, ``\\n`` line ends)::
 
@@ -50,6 +51,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Any
 
+from drivers.limits import FileRefused, read_regular_bytes
 from drivers.sample import PenSample
 from kiosk.errors import UnusableInput
 from kiosk.strokes import Stroke, StrokeSegmenter
@@ -68,6 +70,8 @@ __all__ = [
 
 FORMAT_NAME = "motion-doodles-session"
 FORMAT_VERSION = 1
+#: The largest surface side a session may declare, in pixels (a 16K screen is 15,360).
+MAX_SURFACE = 32768
 
 
 def sample_line(sample: PenSample) -> str | None:
@@ -107,11 +111,12 @@ class SessionWriter:
     """Appends a visit's samples and phase marks to a session file as they happen.
 
     ``device`` describes the pen device (a dict, or just its name).
-    Every line is written when its sample arrives; the file is flushed (and
-    with ``fsync=True`` also synced to the disk) at every pen-up (a sample
-    with the tip up after one with it down), at every phase change, on
-    :meth:`close`, and during a long stroke every ``flush_interval`` seconds
-    of sample time. Use as a context manager or call :meth:`close`.
+    Every line is written when its sample arrives; the file is flushed and
+    synced to the disk (``os.fsync``; ``fsync=False`` only flushes) at every
+    pen-up (a sample with the tip up after one with it down), at every phase
+    change, on :meth:`close`, and during a long stroke every
+    ``flush_interval`` seconds of sample time, so a power cut loses at most
+    the stroke in progress. Use as a context manager or call :meth:`close`.
     """
 
     def __init__(
@@ -120,7 +125,7 @@ class SessionWriter:
         device: dict[str, Any] | str,
         surface: tuple[int, int],
         *,
-        fsync: bool = False,
+        fsync: bool = True,
         header: dict[str, Any] | None = None,
         flush_interval: float = 1.0,
     ) -> None:
@@ -215,8 +220,10 @@ class Session:
         surface = self.header.get("surface")
         try:
             if isinstance(surface, dict):
-                return int(surface["width"]), int(surface["height"])
-        except (KeyError, TypeError, ValueError):
+                width, height = int(surface["width"]), int(surface["height"])
+                if 0 < width <= MAX_SURFACE and 0 < height <= MAX_SURFACE:
+                    return width, height
+        except (KeyError, TypeError, ValueError, OverflowError):
             pass
         raise UnusableInput(f"{self.name}: the session header has no valid surface")
 
@@ -289,7 +296,9 @@ def read_session(path: str | Path) -> Session:
     """Read a session file; a cut-off last line is skipped, any other fault is ``UnusableInput``."""
     path = Path(path)
     try:
-        data = path.read_bytes()
+        data = read_regular_bytes(path)
+    except FileRefused as error:
+        raise UnusableInput(str(error)) from None
     except FileNotFoundError:
         raise UnusableInput(f"{path}: no such file") from None
     except IsADirectoryError:
@@ -306,7 +315,7 @@ def read_session(path: str | Path) -> Session:
         raise UnusableInput(f"{path}: empty, not a session recording")
     try:
         header = json.loads(lines[0], parse_constant=_reject_constant)
-    except (ValueError, UnicodeDecodeError):
+    except (ValueError, UnicodeDecodeError, RecursionError):
         header = None
     if not isinstance(header, dict) or header.get("format") != FORMAT_NAME:
         raise UnusableInput(f"{path}: not a motion-doodles session (no header on line 1)")
@@ -329,7 +338,7 @@ def read_session(path: str | Path) -> Session:
         items = json.loads(
             b"[" + b",".join(raw for _, raw in numbered) + b"]", parse_constant=_reject_constant
         )
-    except (ValueError, UnicodeDecodeError):
+    except (ValueError, UnicodeDecodeError, RecursionError):
         items = None
     last = len(lines)
     for index, (number, raw) in enumerate(numbered):
@@ -348,7 +357,9 @@ def read_session(path: str | Path) -> Session:
                 if not math.isfinite(t):
                     raise ValueError("non-finite time")
                 phases.append((t, str(item["phase"])))
-        except (ValueError, TypeError, KeyError, UnicodeDecodeError) as error:
+        except RecursionError:
+            raise UnusableInput(f"{path}: line {number}: nested too deeply") from None
+        except (ValueError, TypeError, KeyError, UnicodeDecodeError, OverflowError) as error:
             if items is None and number == last and not complete_end:
                 truncated = True  # cut off by a crash: everything before it stands
                 break
