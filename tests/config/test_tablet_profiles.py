@@ -1,4 +1,4 @@
-"""Every tablet profile under drivers/data/tablets: valid, unique, generated from the facts,
+"""Every tablet profile under config/tablets: valid, unique, generated from the facts,
 and true to its recording."""
 
 from __future__ import annotations
