@@ -36,6 +36,7 @@ COMMANDS: tuple[str, ...] = (
     "run",
     "replay",
     "devices",
+    "tablets",
     "record",
 )
 
