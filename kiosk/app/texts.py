@@ -15,6 +15,8 @@ from pathlib import Path
 from typing import Any
 
 from drivers.datafiles import package_data
+from drivers.notice import Notice
+from kiosk import motions
 from kiosk.settings import ConfigError
 
 __all__ = ["LOCALE_DIR", "Texts", "load_texts"]
@@ -65,7 +67,16 @@ class Texts:
         return self.get(f"parts.{name}") if f"parts.{name}" in self else name
 
     def motion(self, name: str) -> str:
-        return self.get(f"motions.{name}") if f"motions.{name}" in self else name
+        """The label of motion ``name`` (its key in the table of motions), else the name."""
+        entry = motions.motion(name)
+        if entry is None:
+            return name
+        return self.get(entry.label) if entry.label in self else entry.text
+
+    def notice(self, notice: Notice) -> str:
+        """The text of a device notice: ``notice.<code>`` with its values filled in."""
+        key = f"notice.{notice.code}"
+        return self.get(key, **notice.arguments) if key in self else notice.english
 
     def reason(self, code: str | None, sentence: str) -> str:
         """What to tell the visitor about a drawing that cannot be read.
