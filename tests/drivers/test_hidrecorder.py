@@ -42,9 +42,9 @@ def pen_down_strokes(recording: Recording) -> list[list[tuple[int, int]]]:
     ],
 )
 def test_every_recording_decodes_to_smooth_strokes_inside_its_range(
-    shared_data: Path, name: str
+    device_data: Path, name: str
 ) -> None:
-    recording = read_hid_recording(shared_data / "hid" / name)
+    recording = read_hid_recording(device_data / "hid" / name)
     ranges = recording.ranges
     strokes = pen_down_strokes(recording)
     assert len(strokes) >= 4
@@ -60,8 +60,8 @@ def test_every_recording_decodes_to_smooth_strokes_inside_its_range(
     assert all(0 <= frame.pressure <= ranges.pressure_max for frame in recording.frames)
 
 
-def test_the_pen_interface_is_chosen(shared_data: Path) -> None:
-    recording = read_hid_recording(shared_data / "hid" / "Wacom_Intuos_Pro_S_056a_0314.hid")
+def test_the_pen_interface_is_chosen(device_data: Path) -> None:
+    recording = read_hid_recording(device_data / "hid" / "Wacom_Intuos_Pro_S_056a_0314.hid")
     assert (recording.vendor_id, recording.product_id) == (0x056A, 0x0314)
     assert recording.ranges.x_max == 31496  # the pen's profile, not the touch interface
 
@@ -86,12 +86,12 @@ def test_errors_are_one_line_value_errors(tmp_path: Path) -> None:
         read_hid_recording(empty)
     mouse = tmp_path / "mouse.hid"
     mouse.write_text("R: 8 05 01 09 02 a1 01 c0 00\nN: Mouse\nI: 3 1 2\nE: 0.0 1 00\n")
-    with pytest.raises(HidRecordingError, match="no interface"):
+    with pytest.raises(HidRecordingError, match="declares no pen"):
         read_hid_recording(mouse)
 
 
-def test_writer_round_trips_a_recording(shared_data: Path, tmp_path: Path) -> None:
-    source = shared_data / "hid" / "n-trig_1b96_1000.hid"
+def test_writer_round_trips_a_recording(device_data: Path, tmp_path: Path) -> None:
+    source = device_data / "hid" / "n-trig_1b96_1000.hid"
     with source.open() as handle:
         (interface,) = parse_hid_recording(handle)
     output = tmp_path / "copy.hid"
@@ -140,3 +140,36 @@ def test_writer_flushes_every_line() -> None:
 def test_arbitrary_lines_never_raise(lines: list[str]) -> None:
     for interface in parse_hid_recording(lines):
         assert all(isinstance(report, bytes) for _, report in interface.reports)
+
+
+KEYBOARD = "05 01 09 06 a1 01 85 01 05 07 19 e0 29 e7 75 01 95 08 81 02 c0"
+
+
+def recording_text(vendor_product: str, reports: list[str], descriptor: str = KEYBOARD) -> str:
+    size = len(descriptor.split())
+    lines = [f"R: {size} {descriptor}", "N: Tablet", f"I: 3 {vendor_product}"]
+    lines += [f"E: 0.{i:06d} {len(r.split())} {r}" for i, r in enumerate(reports)]
+    return "\n".join(lines) + "\n"
+
+
+@pytest.mark.parametrize(
+    ("vendor_product", "reports", "says"),
+    [
+        # An Intuos2 recorded before the kernel switched it: boot-mouse reports only.
+        ("056a 0041", ["01 00 02 fe 00"] * 3, "mouse mode"),
+        # An Intuos3 used with its lens cursor: pen report id 2, mouse packets only.
+        ("056a 00b1", ["02 c2 09 40 00 00 00 00 00 00", "02 f0 10 00 10 00 00 00 00 00"],
+         "puck"),
+        # A Bamboo 2FG: the kernel's table knows it as a touch pad.
+        ("056a 00d0", ["02 00 00 00 00 00 00 00 00"], "a touch pad with no pen"),
+        # Any id no profile names.
+        ("056a 7fff", ["01 00 00 00 00 00 00 00 00"], "not a known tablet"),
+    ],
+)  # fmt: skip
+def test_a_recording_without_a_pen_says_why(
+    tmp_path: Path, vendor_product: str, reports: list[str], says: str
+) -> None:
+    path = tmp_path / "tablet.hid"
+    path.write_text(recording_text(vendor_product, reports))
+    with pytest.raises(HidRecordingError, match=says):
+        read_hid_recording(path)
