@@ -29,6 +29,7 @@ def make_application(
     source: str = "",
     use_gallery: bool = True,
     live_in_thread: bool = True,
+    background_reading: bool = False,
     species: str = "guess",
 ) -> KioskApp:
     """The kiosk for ``config`` on a ``surface_size`` surface, at simulated ``now``.
@@ -39,7 +40,9 @@ def make_application(
     (replays: their frames must not depend on what earlier runs left behind);
     ``live_in_thread`` False plays the doodle while it is drawn without a worker
     thread (a replay on a simulated clock: the same input, the same frames).
-    ``species`` the play screen's first choice of how the animal moves.
+    ``species`` the play screen's first choice of how the animal moves;
+    ``background_reading`` reads the drawing off the loop thread (the live
+    kiosk on the real clock; a simulated clock reads in line, deterministically).
     """
     return KioskApp(
         config,
@@ -52,5 +55,6 @@ def make_application(
         source=source,
         use_gallery=use_gallery,
         live_in_thread=live_in_thread,
+        background_reading=background_reading,
         species=species,
     )
