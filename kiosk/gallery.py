@@ -42,6 +42,7 @@ from collections.abc import Mapping, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from PIL import Image
 
@@ -79,6 +80,8 @@ class GalleryAnimation:
     character: Character
     segments: Sequence[Segment]
     speed: float = 1.0
+    #: How the animal moved on the play screen (``None``: the default body plan).
+    body: Any = None
 
 
 def frame_size(width: int) -> tuple[int, int]:
@@ -100,7 +103,9 @@ def render_animation(
     from kiosk.app.footage import footage
     from kiosk.export import FrameSource, write_animation
 
-    played = animate(animation.character, list(animation.segments), fps, animation.speed)
+    played = animate(
+        animation.character, list(animation.segments), fps, animation.speed, body=animation.body
+    )
     source = footage(animation.character, played, frame_size(width))
     count = min(source.count, max(1, int(MAX_SECONDS * fps)))
     return write_animation(path, FrameSource(count, source.size, fps, source.frame), fmt)

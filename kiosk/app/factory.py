@@ -28,6 +28,8 @@ def make_application(
     finish_after_play: bool = False,
     source: str = "",
     use_gallery: bool = True,
+    live_in_thread: bool = True,
+    background_reading: bool = False,
     species: str = "guess",
 ) -> KioskApp:
     """The kiosk for ``config`` on a ``surface_size`` surface, at simulated ``now``.
@@ -36,7 +38,11 @@ def make_application(
     animation has played through (replays); ``source`` names the pen device;
     ``use_gallery`` False keeps nothing and shows no earlier visitors' work
     (replays: their frames must not depend on what earlier runs left behind);
-    ``species`` the play screen's first choice of how the animal moves.
+    ``live_in_thread`` False plays the doodle while it is drawn without a worker
+    thread (a replay on a simulated clock: the same input, the same frames).
+    ``species`` the play screen's first choice of how the animal moves;
+    ``background_reading`` reads the drawing off the loop thread (the live
+    kiosk on the real clock; a simulated clock reads in line, deterministically).
     """
     return KioskApp(
         config,
@@ -48,5 +54,7 @@ def make_application(
         finish_after_play=finish_after_play,
         source=source,
         use_gallery=use_gallery,
+        live_in_thread=live_in_thread,
+        background_reading=background_reading,
         species=species,
     )

@@ -26,16 +26,18 @@ kept, and only when ``gallery.keep_visitor_drawings`` allows.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import logging
 import shutil
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TypeVar
 
 import numpy as np
 import pygame
 
+from drivers.notice import Notice
 from drivers.sample import PenSample, bounded_sample
 from kiosk.animation.body import BodyPlan
 from kiosk.animation.model import Animation, Pose
@@ -44,7 +46,9 @@ from kiosk.app import screens
 from kiosk.app.cursor import Cursor
 from kiosk.app.keypad import Keypad
 from kiosk.app.layout import Layout
+from kiosk.app.live import LivePlayer, Reading
 from kiosk.app.pipeline import Pipeline, SessionRecorder, Stages, StrokeFeeder
+from kiosk.app.reader import SketchReader
 from kiosk.app.render import stage_view
 from kiosk.app.screens.common import Painter
 from kiosk.app.state import PenTarget, Phase, StageView, VisitView
@@ -72,6 +76,7 @@ log = logging.getLogger(__name__)
 #: plenty of ears, whiskers and stripes); a stroke past it is not kept.
 MAX_VISIT_STROKES = 40
 TOO_MANY_STROKES = "That is plenty of strokes: undo a few, or start over."
+TOO_SLOW = "That drawing is too busy to read: undo a few strokes."
 
 #: Seconds the pen may be up before a stroke the segmenter still holds is taken as done.
 STROKE_SETTLE = 0.15
@@ -79,6 +84,8 @@ STROKE_SETTLE = 0.15
 PARTIAL_INTERVAL = 0.1
 #: Seconds a device notice stays on screen.
 NOTICE_SECONDS = 4.0
+#: Seconds over which the play screen's view eases in from the motion screen's.
+VIEW_EASE_SECONDS = 0.6
 #: The view of an animation that fits the stage as drawn.
 IDENTITY_VIEW: StageView = (1.0, (0.0, 0.0))
 
@@ -115,12 +122,19 @@ class KioskApp:
     ``finish_after_play`` :attr:`finished` becomes true once an animation
     has played through (replays).
 
+    While the doodle is drawn the motion screen plays it a short way behind
+    the pen (:class:`~kiosk.app.live.LivePlayer`; ``live_in_thread`` reads and
+    re-animates on a worker thread, off the loop's; replays on a simulated
+    clock do it in line so their frames do not depend on the machine), and
+    the play screen takes over from where that playback is, without a jump.
+    A finished animation goes to the gallery as what it is made of
+    (:class:`~kiosk.gallery.GalleryAnimation`), rendered there from the
+    skeleton, not captured off the screen.
+
     The app owns what serves the screens: its :class:`~kiosk.app.screens.common.Painter`
     (text and ink caches), the :class:`~kiosk.app.keypad.Keypad` and the
-    :class:`~kiosk.app.cursor.Cursor`. A finished animation goes to the gallery as
-    what it is made of (:class:`~kiosk.gallery.GalleryAnimation`), to be rendered
-    from the skeleton there, not captured off the screen.
-    It sets up no logging: that is the command line's job.
+    :class:`~kiosk.app.cursor.Cursor`. It sets up no logging: that is the command
+    line's job.
     """
 
     def __init__(
@@ -138,6 +152,8 @@ class KioskApp:
         kiosk_mode: bool | None = None,
         finish_after_play: bool = False,
         use_gallery: bool = True,
+        live_in_thread: bool = True,
+        background_reading: bool = False,
         species: str = "guess",
     ) -> None:
         self.config = config
@@ -153,6 +169,8 @@ class KioskApp:
         self.source = source
         self.kiosk_mode = config.display.fullscreen if kiosk_mode is None else kiosk_mode
         self.finish_after_play = finish_after_play
+        self.live_in_thread = live_in_thread
+        self.live_player: LivePlayer | None = None
         self.default_species = species
         self.gesture = CornerGesture.from_settings(config.lockdown)
         self.painter = Painter(self.layout)
@@ -190,12 +208,20 @@ class KioskApp:
         self.last_input = now
         self.live: list[tuple[float, float, float, float]] = []  # x, y, pressure, time
 
+        # Reading the drawing: off the loop thread for the live kiosk (a tick never waits
+        # for it), in line for tests and headless replays (the same input, the same frames).
+        self._reader = SketchReader(self._read) if background_reading else None
+        self._reading_version = 0
+        self._read_failure: BaseException | None = None
+        self._read_skin: Skin | None = None
+
         self._wipe()
 
     # --- the visit's state ---------------------------------------------------------------
 
     def _wipe(self) -> None:
         """Forget everything the visitor drew (screen and memory)."""
+        self._reading_version += 1  # a reading still under way is of a drawing gone
         self.strokes: list[Stroke] = []
         self.progress = _no_progress()
         self.character: Character | None = None
@@ -208,6 +234,10 @@ class KioskApp:
         self.play_at: float | None = None
         self.animation: Animation | None = None
         self.stage: StageView = IDENTITY_VIEW
+        self._drop_live_player()
+        self._live_now: float | None = None
+        #: When the play screen took over from the live playback (its view eases in).
+        self._takeover_at: float | None = None
         self.play_started = 0.0
         self.played_through = False
         self._saved_this_animation = False
@@ -359,9 +389,9 @@ class KioskApp:
         if event_requests_quit(kind, key, self.kiosk_mode):
             self.quit_requested = True
 
-    def show_notice(self, key: str, **values: str) -> None:
-        """Show the text ``key`` of ``kiosk/data/locale`` for a few seconds; the visit goes on."""
-        self.notice = self.texts.get(key, **values)
+    def show_notice(self, notice: Notice) -> None:
+        """Show ``notice``, translated, for a few seconds; the visit goes on."""
+        self.notice = self.texts.notice(notice)
         self.notice_until = self.now + NOTICE_SECONDS
 
     def command(self, name: str) -> None:
@@ -409,7 +439,7 @@ class KioskApp:
             playing_soon=self.play_at is not None,
             animation=self.animation,
             pose=self.current_pose(),
-            stage=self.stage,
+            stage=self._shown_stage(),
             ink_version=self.ink_version,
             notice=self.notice,
             message=self.message,
@@ -633,20 +663,67 @@ class KioskApp:
         elif name == "play_again" and self.animation is not None:
             self.play_started = self.now
             self.played_through = False
+            self._drop_live_player()
+            self._takeover_at = None
         elif name.startswith("species_") and self.phase is Phase.PLAY:
             # Replays at once, moving as the chosen animal.
             self.species_choice = name.removeprefix("species_")
+            self._drop_live_player()
             self._start_play()
 
     # --- drawing the animal -------------------------------------------------------------
 
     def _after_strokes_changed(self) -> None:
-        self.progress = self.pipeline.progress(self.strokes, self.config.sketch)
+        self._reading_version += 1
+        if self._reader is not None:
+            self._reader.submit(self._reading_version, self.strokes)  # taken up in _update
+            return
+        self._show_progress(self.pipeline.progress(self.strokes, self.config.sketch))
+        self._recognize(force=False)
+
+    def _read(
+        self, strokes: Sequence[Stroke]
+    ) -> tuple[SketchProgress, BaseException | None, Skin | None]:
+        """The worker's job: the live reading, the recognition and the animal's skin."""
+        progress = self.pipeline.progress(strokes, self.config.sketch)
+        if progress.character is None and len(strokes) >= len(PART_NAMES):
+            try:
+                character = self.pipeline.recognize(
+                    strokes, self.config.sketch, self.config.doodle.jump_line_factor
+                )
+            except MotionDoodlesError as failure:
+                return progress, failure, None
+            progress = dataclasses.replace(progress, character=character)
+        skin = None if progress.character is None else self.pipeline.skin(progress.character)
+        return progress, None, skin
+
+    def _take_reading(self) -> None:
+        """Apply the worker's reading of the current strokes, once it is there."""
+        assert self._reader is not None
+        reading = self._reader.poll()
+        if reading is None or reading.version != self._reading_version:
+            return
+        if self.phase not in (Phase.DRAW, Phase.DECORATE):
+            return
+        if reading.timed_out or reading.progress is None:
+            failure = reading.failure
+            if isinstance(failure, BaseException) and not isinstance(failure, Exception):
+                raise failure
+            if failure is not None and not isinstance(failure, MotionDoodlesError):
+                raise failure  # a bug in a stage: the visit's guard recovers
+            self.hint = self.texts.reason("too_many_parts", TOO_SLOW)
+            return
+        self._show_progress(reading.progress)
+        self._read_failure = reading.failure
+        self._read_skin = reading.extra if isinstance(reading.extra, Skin) else None
+        self._recognize(force=False)
+
+    def _show_progress(self, progress: SketchProgress) -> None:
+        self.progress = progress
         # The progress reader's hints are English sentences; other languages show the checklist.
         self.hint = None
         if self.progress.hint and (self.progress.hint_code or self.texts.language == "en"):
             self.hint = self.texts.reason(self.progress.hint_code, self.progress.hint)
-        self._recognize(force=False)
 
     def _recognize(self, force: bool) -> None:
         if len(self.strokes) < len(PART_NAMES) and not force:
@@ -657,10 +734,15 @@ class KioskApp:
             return
         if not self.strokes:
             return
+        failure, self._read_failure = self._read_failure, None
         try:
-            character = self.progress.character or self.pipeline.recognize(
-                self.strokes, self.config.sketch, self.config.doodle.jump_line_factor
-            )
+            character = self.progress.character
+            if character is None and failure is not None and not force:
+                raise failure  # the worker already tried: its reason, not a second try
+            if character is None:
+                character = self.pipeline.recognize(
+                    self.strokes, self.config.sketch, self.config.doodle.jump_line_factor
+                )
         except MotionDoodlesError as reason:
             code = reason.code if isinstance(reason, NotInterpretable) else None
             self.hint = self.texts.reason(code, reason.message)
@@ -669,8 +751,11 @@ class KioskApp:
             self.character = None
             self._set_phase(Phase.DRAW)
             return
+        skin, self._read_skin = self._read_skin, None
+        if character is not self.progress.character:
+            skin = None  # the worker bound the animal it recognised, not this one
         self.character = character
-        self.skin = self.pipeline.skin(character)
+        self.skin = skin if skin is not None else self.pipeline.skin(character)
         self.hint = None
         if self.phase is Phase.DRAW:
             self._set_phase(Phase.DECORATE)
@@ -686,6 +771,16 @@ class KioskApp:
         self.stage = IDENTITY_VIEW
         self.hint = None
         self.ink_version += 1
+        self._drop_live_player()
+        if self.character is not None:
+            animation = self.config.animation
+            self.live_player = LivePlayer(
+                self.character,
+                self._read_live,
+                fps=animation.fps,
+                speed=animation.speed,
+                threaded=self.live_in_thread,
+            )
         self._set_phase(Phase.MOTION)
 
     def _interpret_doodle(self) -> None:
@@ -702,15 +797,40 @@ class KioskApp:
             self.play_at = self.now + self.config.animation.play_delay
         else:
             self.hint = self.texts.get("motion.nothing")
+        if self.live_player is not None:
+            self.live_player.submit(self.doodle)
 
     def _interpret_live(self) -> None:
-        if self.character is None or len(self.live) < 3:
+        """Hand the doodle so far, the stroke being drawn included, to the live player."""
+        if self.character is None or len(self.live) < 3 or self.live_player is None:
             return
         live = np.array(self.live)
         stroke = Stroke.from_points(live[:, :2], live[:, 3], live[:, 2])
-        self.partial_segments = self.pipeline.interpret_partial(
-            [*self.doodle, stroke], self.character, self.config.doodle, self.size
-        )
+        self.live_player.submit([*self.doodle, stroke])
+
+    def _read_live(self, strokes: list[Stroke]) -> Reading:
+        """The live colouring's reading of ``strokes`` (on the live player's thread)."""
+        character = self.character
+        if character is None:
+            return Reading()
+        reading = self.pipeline.interpret_partial(strokes, character, self.config.doodle, self.size)
+        return Reading(tuple(reading.segments), reading.last_may_grow)
+
+    def _advance_live(self, now: float) -> None:
+        """One tick of the live playback; its reading colours the stroke being drawn."""
+        player = self.live_player
+        dt = 0.0 if self._live_now is None else now - self._live_now
+        self._live_now = now
+        if player is None:
+            return
+        player.advance(dt)
+        self.partial_segments = list(player.reading.segments)
+
+    def _drop_live_player(self) -> None:
+        player = getattr(self, "live_player", None)
+        if player is not None:
+            player.close()
+        self.live_player = None
 
     # --- playing ------------------------------------------------------------------------
 
@@ -727,9 +847,26 @@ class KioskApp:
         )
         self.stage = self._stage_view(self.animation)
         self.play_started = self.now
+        self._takeover_at = None
+        player = self.live_player
+        if player is not None and player.playing:
+            # Go on from where the live playback is, easing away any difference.
+            self.play_started = self.now - player.take_over(self.animation)
+            self._takeover_at = self.now
+        else:
+            self._drop_live_player()
         self.played_through = False
         self._saved_this_animation = False
         self._set_phase(Phase.PLAY)
+
+    def _shown_stage(self) -> StageView:
+        """The stage view, eased in from the motion screen's (as drawn) after a takeover."""
+        if self._takeover_at is None or self.phase is not Phase.PLAY:
+            return self.stage
+        x = min(max((self.now - self._takeover_at) / VIEW_EASE_SECONDS, 0.0), 1.0)
+        w = x * x * (3.0 - 2.0 * x)
+        scale, (dx, dy) = self.stage
+        return (1.0 + (scale - 1.0) * w, (dx * w, dy * w))
 
     def _stage_view(self, animation: Animation) -> StageView:
         """How to show ``animation`` so the animal stays on the stage (identity if it does)."""
@@ -740,12 +877,21 @@ class KioskApp:
         return stage_view(self.character, self.skin, animation, stage)
 
     def current_pose(self) -> Pose | None:
-        """The animation's pose now (the last one once it has played ``loops`` times)."""
+        """The pose on screen now: the live playback's while doodling, else the animation's.
+
+        The animation's is the last one once it has played ``loops`` times;
+        during the first play-through after the live playback, eased from it.
+        """
+        player = self.live_player
+        if self.phase is Phase.MOTION:
+            return player.pose() if player is not None and player.playing else None
         animation = self.animation
         if animation is None or not animation.frames:
             return None
         elapsed = self.now - self.play_started
         duration = max(animation.duration, len(animation.frames) / animation.fps)
+        if player is not None and 0.0 <= elapsed < duration:
+            return player.pose_in(animation, elapsed)
         loops = self.config.animation.loops
         if elapsed >= duration * loops:
             return animation.frames[-1]
@@ -776,13 +922,16 @@ class KioskApp:
             shutil.copyfile(self.recording, copy)
         if self.segments:
             speed = self.config.animation.speed
-            self.gallery.save_async(GalleryAnimation(self.character, self.segments, speed), copy)
+            kept = GalleryAnimation(self.character, self.segments, speed, body=self.body)
+            self.gallery.save_async(kept, copy)
         elif copy is not None:
             copy.unlink(missing_ok=True)
 
     # --- the tick -----------------------------------------------------------------------
 
     def _update(self, now: float) -> None:
+        if self._reader is not None:
+            self._take_reading()
         if self._input_seen:
             self._input_seen = False
             self.last_input = now
@@ -811,6 +960,7 @@ class KioskApp:
             ):
                 self._partial_at = now
                 self._interpret_live()
+            self._advance_live(now)
             if self.play_at is not None and not self._pen_down and now >= self.play_at:
                 self._flush_stroke()
                 if self.play_at is not None and self.segments:

@@ -44,11 +44,12 @@ def _speed(text: str) -> float:
 
 
 def _replayed_application(
-    species: str,
+    species: str, headless: bool = False
 ) -> Callable[[KioskConfig, tuple[int, int], float], Application]:
     def make(config: KioskConfig, surface_size: tuple[int, int], now: float) -> Application:
         # No gallery: a replay must neither add to the kiosk's gallery nor show what earlier
-        # runs left there, or the same input would not give the same frames.
+        # runs left there, or the same input would not give the same frames. Headless runs
+        # on a simulated clock, so the live playback reads in line, not on a thread.
         return make_application(
             config,
             surface_size,
@@ -57,6 +58,7 @@ def _replayed_application(
             source="replay",
             use_gallery=False,
             species=species,
+            live_in_thread=not headless,
         )
 
     return make
@@ -124,7 +126,7 @@ def run(args: argparse.Namespace) -> int:
             None,
             wrap=direct,
             before_tick=lambda now, queue: feed.feed_until(now, queue.put),
-            application=_replayed_application(species),
+            application=_replayed_application(species, headless=True),
         )
     else:
         from kiosk.app.inputs import InputPlan

@@ -12,13 +12,16 @@ import msgspec
 import numpy as np
 from msgspec import Meta
 
+from kiosk import motions
+
 __all__ = ["DEFAULT_CONTROLLERS", "MOTION_TYPES", "DoodleSettings", "Segment"]
 
-#: The motion types of the contract (``docs/contract.md``).
-MOTION_TYPES: tuple[str, ...] = ("stand", "walk", "trot", "gallop", "jump", "sit")
+#: The motion types of the contract (``docs/contract.md``), from the table of motions
+#: (:data:`kiosk.motions.MOTIONS`).
+MOTION_TYPES: tuple[str, ...] = motions.names()
 
-#: The order controllers are asked by default: the most specific shapes first.
-DEFAULT_CONTROLLERS: tuple[str, ...] = ("stand", "sit", "jump", "gallop", "trot", "walk")
+#: The order controllers are asked by default: the table's (the most specific shapes first).
+DEFAULT_CONTROLLERS: tuple[str, ...] = motions.names()
 
 
 @dataclass(frozen=True, eq=False)
@@ -63,7 +66,7 @@ class Segment:
         if self.type == "jump" and self.apex_height is not None:
             out["apex_height"] = float(self.apex_height)
             out["apex_x"] = float(self.apex_x if self.apex_x is not None else self.x_start)
-        if self.type in ("trot", "gallop"):
+        if motions.footholds(self.type):
             out["footholds"] = [float(x) for x in self.footholds]
         return out
 
@@ -101,7 +104,8 @@ class DoodleSettings(msgspec.Struct, frozen=True, kw_only=True, forbid_unknown_f
         Meta(
             description=(
                 "Controllers that read the doodle, in the order they are asked; names from "
-                "kiosk.doodle.registry (stand sit jump gallop trot walk), each at most once."
+                "the table of motions, kiosk.motions (stand sit jump gallop trot walk), "
+                "each at most once."
             )
         ),
     ] = DEFAULT_CONTROLLERS
@@ -158,8 +162,6 @@ class DoodleSettings(msgspec.Struct, frozen=True, kw_only=True, forbid_unknown_f
         # Checked here so that a configuration naming an unknown controller fails at start
         # (exit 2, naming the key) instead of when the first visitor doodles. A message
         # starts with the field's name (see drivers.schema).
-        from kiosk.doodle.registry import CONTROLLER_MODULES
-
         if self.ground_tolerance >= self.jump_line_factor:
             raise ValueError(
                 "ground_tolerance: must be below jump_line_factor "
@@ -167,9 +169,9 @@ class DoodleSettings(msgspec.Struct, frozen=True, kw_only=True, forbid_unknown_f
             )
         if not self.controllers:
             raise ValueError("controllers: must name at least one controller")
-        known = " ".join(CONTROLLER_MODULES)
+        known = " ".join(motions.names())
         for i, name in enumerate(self.controllers):
-            if name not in CONTROLLER_MODULES:
+            if motions.motion(name) is None:
                 raise ValueError(f"controllers[{i}]: unknown controller {name!r} (known: {known})")
             if name in self.controllers[:i]:
                 raise ValueError(f"controllers[{i}]: {name!r} is named twice")

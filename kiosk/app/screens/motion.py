@@ -1,4 +1,5 @@
-"""Draw the motion: the animal, its ground and jump lines, the doodle coloured by segment."""
+"""Draw the motion: the animal (moving along the doodle as it is drawn), its ground and
+jump lines, the doodle coloured by segment."""
 
 from __future__ import annotations
 
@@ -15,8 +16,8 @@ from kiosk.app.screens.common import (
     HINT,
     INK,
     JUMP_LINE,
-    MOTION_COLORS,
     Painter,
+    motion_colour,
 )
 from kiosk.app.state import VisitView
 from kiosk.doodle.model import Segment
@@ -28,7 +29,7 @@ def draw_segments(
     """Each segment's part of the doodle in its motion's colour, with a small label."""
     width = view.config.display.stroke_width + 2
     for segment in segments:
-        color = MOTION_COLORS.get(segment.type, INK)
+        color = motion_colour(segment.type)
         path = segment.path
         if len(path) >= 2:
             draw_stroke(surface, path, None, color, width)
@@ -56,13 +57,17 @@ def render(surface: pygame.Surface, view: VisitView, painter: Painter) -> None:
         painter.line_label(surface, texts.get("motion.ground"), GROUND, ground_y)
         painter.dashed_line(surface, JUMP_LINE, jump_y, 0, layout.width, painter.px(3))
         painter.line_label(surface, texts.get("motion.jump_line"), JUMP_LINE, jump_y)
-        painter.ink_layer(surface, view, character.strokes, "character")
+        if view.pose is None:
+            painter.ink_layer(surface, view, character.strokes, "character")
     for stroke in view.doodle:
         draw_stroke(surface, stroke.points, None, FAINT, view.config.display.stroke_width)
     draw_segments(surface, view, painter, view.segments)
     if view.live:
         painter.live_ink(surface, view)
         draw_segments(surface, view, painter, view.partial_segments)
+    if character is not None and view.pose is not None:
+        # Played along the doodle while it is drawn, over the ink.
+        painter.animal(surface, view)
     canvas = layout.canvas
     message = view.hint or (texts.get("motion.soon") if view.playing_soon else None)
     if message is None and not view.doodle and not view.live:

@@ -65,7 +65,7 @@ def test_intuos_needs_the_enter_packet_then_decodes_positions() -> None:
     parser = IntuosPenParser(INTUOS_RANGES)
     assert parser.decode(intuos(0xE0, 1001, 2001, 500), 0.0) is None  # tool unknown yet
     enter = bytes.fromhex("02c2802238 0a9a910000".replace(" ", ""))  # General Pen 0x100802
-    assert parser.decode(enter, 0.1) is not None
+    assert parser.decode(enter, 0.1) is None  # the tool is known now, with no position yet
     frame = parser.decode(intuos(0xE0, 20001, 12345, 1501, tilt_x=100, tilt_y=10), 0.2)
     assert frame is not None
     assert (frame.x, frame.y, frame.pressure) == (20001, 12345, 1501)
@@ -76,6 +76,17 @@ def test_intuos_needs_the_enter_packet_then_decodes_positions() -> None:
     leave = parser.decode(bytes([2, 0x80, 0, 0, 0, 0, 0, 0, 0, 0]), 0.4)
     assert leave is not None and not leave.in_range
     assert parser.decode(intuos(0xE0, 1, 1, 900), 0.5) is None  # the tool left
+
+
+def test_intuos_puck_packets_are_not_the_pen() -> None:
+    """A mouse or lens cursor (its enter packet's tool id says so) is not drawn with."""
+    parser = IntuosPenParser(INTUOS_RANGES)
+    assert parser.decode(bytes.fromhex("02c2017000000000 0000".replace(" ", "")), 0.0) is None
+    assert parser.decode(intuos(0xF0, 1000, 1000, 0), 0.1) is None  # a 2D mouse packet
+    assert parser.decode(intuos(0xE0, 1000, 1000, 900), 0.15) is None  # even if it looks so
+    assert parser.decode(bytes([2, 0x20, 0, 0, 0, 0, 0, 0, 0, 0]), 0.2) is None
+    assert parser.decode(bytes([2, 0x80, 0, 0, 0, 0, 0, 0, 0, 0]), 0.3) is None
+    assert parser.decode(bytes([0x10, 0x80] + [0] * 8), 0.4) is None
 
 
 def test_intuos_eraser_tool() -> None:
@@ -94,9 +105,9 @@ def test_intuos_eraser_tool() -> None:
     ],
 )
 def test_recorded_wacoms_decode_through_their_profiles(
-    shared_data: Path, name: str, x_max: int, y_max: int, pressure_max: int, strokes: int
+    device_data: Path, name: str, x_max: int, y_max: int, pressure_max: int, strokes: int
 ) -> None:
-    recording = read_hid_recording(shared_data / "hid" / name)
+    recording = read_hid_recording(device_data / "hid" / name)
     assert (recording.ranges.x_max, recording.ranges.y_max) == (x_max, y_max)
     assert recording.ranges.pressure_max == pressure_max
     down = [frame for frame in recording.frames if frame.tip_down]
@@ -142,8 +153,7 @@ def test_bamboo_is_in_range_only_once_a_position_was_reported() -> None:
 def test_intuos_enter_packet_is_not_a_hovering_pen_at_a_stale_position() -> None:
     parser = IntuosPenParser(INTUOS_RANGES)
     enter = bytes.fromhex("02c2802238 0a9a910000".replace(" ", ""))
-    frame = parser.decode(enter, 0.0)
-    assert frame is not None and not frame.in_range
+    assert parser.decode(enter, 0.0) is None  # no position yet: nothing to show
     high = parser.decode(bytes([2, 0x20, 0, 0, 0, 0, 0, 0, 0, 0]), 0.05)
     assert high is not None and not high.in_range
     moved = parser.decode(intuos(0xE0, 1001, 2001, 0), 0.1)
@@ -161,14 +171,14 @@ def test_intuos_enter_packet_is_not_a_hovering_pen_at_a_stale_position() -> None
     ],
 )
 def test_recorded_hover_never_starts_at_a_position_not_reported(
-    shared_data: Path, name: str
+    device_data: Path, name: str
 ) -> None:
     """Each time the pen comes into range its first frames are where it is.
 
     Before, every recording began with a pen hovering at (0, 0), and the
     kiosk's cursor would have jumped to the corner.
     """
-    recording = read_hid_recording(shared_data / "hid" / name)
+    recording = read_hid_recording(device_data / "hid" / name)
     ranges = recording.ranges
     diagonal = math.hypot(ranges.x_max, ranges.y_max)
     runs = [
