@@ -41,13 +41,19 @@ def tracked(*paths: str) -> list[Path]:
     return [REPO / line for line in out.stdout.splitlines()]
 
 
-@pytest.mark.parametrize("where", ["kiosk", "drivers", "README.md", "examples", "docs"])
+#: Paths outside the repository, spelt in parts so that this file does not name them itself.
+OUTSIDE = ("shared" + "/spec", "shared" + "/data", ".." + "/shared")
+
+
+@pytest.mark.parametrize(
+    "where", ["kiosk", "drivers", "tests", "benchmarks", "README.md", "examples", "docs"]
+)
 def test_nothing_cites_the_outside_spec(where: str) -> None:
     for path in tracked(where):
         if path.suffix in (".py", ".md", ".toml", ".inkml", ".txt"):
             text = path.read_text(encoding="utf-8", errors="replace")
-            assert "shared/spec" not in text, path
-            assert "../shared" not in text or path.suffix == ".py", path
+            for outside in OUTSIDE:
+                assert outside not in text, f"{path} names {outside}"
 
 
 def test_the_readmes_examples_use_files_in_the_repository() -> None:
