@@ -21,6 +21,7 @@ Pure: no file access.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, fields, replace
 from typing import Any
@@ -54,6 +55,20 @@ class Gait:
     reach: float = 0.5  # largest fore-aft reach of a foot from its hip, in leg lengths
     retraction: float = 0.0  # how far a swinging foot reaches past its path, in leg lengths
     anchor_shift: float = 0.6  # largest move of a landing onto a doodle's foothold, in strides
+    # Duty factor falls as speed rises: ``duty`` holds at Froude number ``duty_froude``, and
+    # changes by ``duty_per_decade`` for every tenfold Froude number, within
+    # ``duty_min``..``duty_max`` (:meth:`duty_at`).
+    duty_froude: float = 0.0  # 0: the duty factor does not follow speed
+    duty_per_decade: float = 0.0
+    duty_min: float = 0.05
+    duty_max: float = 0.95
+
+    def duty_at(self, froude: float) -> float:
+        """The duty factor at Froude number ``froude`` (see the fields above)."""
+        if self.duty_froude <= 0.0 or self.duty_per_decade == 0.0 or not froude > 0.0:
+            return self.duty
+        duty = self.duty + self.duty_per_decade * math.log10(froude / self.duty_froude)
+        return min(max(duty, self.duty_min), self.duty_max)
 
 
 @dataclass(frozen=True)
@@ -113,6 +128,10 @@ class BodyPlan:
 _CAT_WALK = Gait(
     footfall={"rear_near": 0.0, "fore_near": 0.25, "rear_far": 0.5, "fore_far": 0.75},
     duty=0.65,
+    duty_froude=0.12,
+    duty_per_decade=-0.12,
+    duty_min=0.55,
+    duty_max=0.75,
     lift=0.10,
     bob=0.012,
     bobs_per_cycle=2,
@@ -126,6 +145,10 @@ _CAT_WALK = Gait(
 _CAT_TROT = Gait(
     footfall={"fore_near": 0.0, "rear_far": 0.0, "fore_far": 0.5, "rear_near": 0.5},
     duty=0.5,
+    duty_froude=0.3,
+    duty_per_decade=-0.12,
+    duty_min=0.36,
+    duty_max=0.56,
     lift=0.14,
     bob=0.015,
     bobs_per_cycle=2,
@@ -140,6 +163,10 @@ _CAT_TROT = Gait(
 _CAT_GALLOP = Gait(
     footfall={"rear_near": 0.0, "rear_far": 0.1, "fore_far": 0.4, "fore_near": 0.5},
     duty=0.3,
+    duty_froude=1.0,
+    duty_per_decade=-0.1,
+    duty_min=0.2,
+    duty_max=0.4,
     lift=0.2,
     bob=0.0,
     bobs_per_cycle=1,

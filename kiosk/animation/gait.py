@@ -20,6 +20,7 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable
+from dataclasses import replace
 
 import numpy as np
 
@@ -225,11 +226,14 @@ def gait_for(context: SegmentContext, name: str) -> tuple[Gait, str]:
     """The body plan's gait for a ``walk``, ``trot`` or ``gallop`` segment, and its name.
 
     A gallop slower than the plan's ``canter_below_froude`` is its canter.
+    The duty factor is the one the gait has at the segment's Froude number
+    (:meth:`Gait.duty_at`): the faster, the shorter each foot is down.
     """
     body = context.body
     if name == "gallop" and "canter" in body.gaits and context.froude < body.canter_below_froude:
         name = "canter"
-    return body.gait(name), name
+    gait = body.gait(name)
+    return replace(gait, duty=gait.duty_at(context.froude)), name
 
 
 def plan_gait(
@@ -501,7 +505,7 @@ def _steady_head(
     skeleton = context.skeleton
     head, withers = NODE_INDEX["head"], NODE_INDEX["spine_3"]
     dt = max(float(context.times[1] - context.times[0]), 1e-6)
-    for _ in range(2):
+    for _ in range(3):
         angles, roots = posed_angles(skeleton, plan)
         nodes = skeleton.forward(roots, angles)
         y = nodes[:, head, 1]
@@ -509,8 +513,12 @@ def _steady_head(
         padded = np.pad(y, (width, width), mode="edge")
         target = np.convolve(padded, np.ones(width) / width, mode="same")[width:-width]
         lever = nodes[:, head, 0] - nodes[:, withers, 0]
-        lever = np.where(np.abs(lever) < 1e-3, 1e-3, lever)
-        turn = np.clip(-amount * (y - target) / lever, -0.3, 0.3) * fade
+        # Turning the neck by a small angle raises the head by about the lever times the
+        # angle; a short lever (a head held high over the withers) can do little, so the
+        # turn is damped there rather than thrown from one side to the other.
+        reach = 0.15 * skeleton.standing_height
+        turn = -amount * (y - target) * lever / (lever**2 + reach**2)
+        turn = _box(np.clip(turn, -0.3, 0.3), max(1, round(0.05 / dt))) * fade
         plan.add_angle("neck", turn)
         plan.add_angle("head_end", -turn)
 

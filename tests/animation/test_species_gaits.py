@@ -115,7 +115,8 @@ def test_a_horse_gallops_transverse_and_a_cat_rotary() -> None:
 
 
 def test_a_slow_horse_gallop_is_a_three_beat_canter() -> None:
-    segment = Segment("gallop", 0.0, 3.0, 650.0, 1650.0)
+    # Drawn clearly slowly for a horse (Froude number about 0.1: a horse would walk).
+    segment = Segment("gallop", 0.0, 3.0, 650.0, 1250.0)
     animation = animate(make_cat(), [segment], body=bodyplans.body_for("horse"))
     contacts = _contacts(animation)
     # The right hind and the left fore (near) land together: three beats.
@@ -185,3 +186,29 @@ def test_the_gallop_spine_flexes_as_the_feet_gather(body: str) -> None:
     chord_y = (nodes[:, NODE_INDEX["root"], 1] + nodes[:, NODE_INDEX["spine_3"], 1]) / 2
     arch = chord_y - middle_y
     assert np.corrcoef(spread[middle], arch[middle])[0, 1] < -0.5
+
+
+def _duty(animation: Animation) -> float:
+    """Share of the stepping time (first lift-off to last landing) the feet are down."""
+    contacts = _contacts(animation)
+    moving = np.flatnonzero(~contacts.all(axis=1))
+    return float(contacts[moving[0] : moving[-1] + 1].mean())
+
+
+@pytest.mark.parametrize("body", ["cat", "horse"])
+@pytest.mark.parametrize("motion", ["walk", "trot", "gallop"])
+def test_the_duty_factor_falls_as_speed_rises(body: str, motion: str) -> None:
+    plan = _body(body)
+    slow = animate(make_cat(), [Segment(motion, 0.0, 3.0, 650.0, 1250.0)], body=plan)
+    fast = animate(make_cat(), [Segment(motion, 0.0, 1.2, 650.0, 1850.0)], body=plan)
+    assert _duty(fast) < _duty(slow) - 0.02
+    if motion == "walk":
+        assert _duty(fast) > 0.5
+
+
+def test_a_horse_gallop_drawn_at_a_doodles_usual_pace_is_transverse() -> None:
+    # About 2 body lengths a second for the drawing (Froude number about 0.37 for a horse):
+    # slow for a horse, but a gallop all the same; only a clearly slow one canters.
+    segment = Segment("gallop", 0.0, 2.5, 650.0, 1650.0)
+    animation = animate(make_cat(), [segment], body=bodyplans.body_for("horse"))
+    assert _first_landings(animation) == ["rear_near", "rear_far", "fore_near", "fore_far"]
