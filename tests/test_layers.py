@@ -4,7 +4,8 @@ The import contracts live in ``pyproject.toml`` (``[tool.importlinter]``) and
 ``.ci/run`` runs ``lint-imports`` before the tests; this module runs them too, so
 the README's test command checks them, and adds what an import contract cannot
 see: calls of built-ins such as ``open()`` in the core, and cycles between single
-modules (``acyclic_siblings`` compares sibling packages).
+modules, imports inside functions and under ``TYPE_CHECKING`` included
+(``acyclic_siblings`` compares sibling packages and skips ``TYPE_CHECKING``).
 """
 
 from __future__ import annotations
@@ -15,7 +16,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import grimp
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
@@ -81,36 +81,76 @@ def test_the_core_calls_nothing_that_reaches_files_or_the_terminal(path: Path) -
     assert found == []
 
 
-def module_cycles(package: str) -> list[list[str]]:
-    """Strongly connected groups (more than one module) among ``package``'s modules."""
-    graph = grimp.build_graph(package.split(".")[0], exclude_type_checking_imports=True)
-    modules = sorted(m for m in graph.modules if m == package or m.startswith(package + "."))
-    edges = {m: sorted(graph.find_modules_directly_imported_by(m) & set(modules)) for m in modules}
-    # Tarjan's algorithm, iteratively.
+def _modules(package: str, root: Path) -> dict[str, Path]:
+    """``package``'s modules (the package itself included) and their source files."""
+    folder = root.joinpath(*package.split("."))
+    out = {}
+    for path in sorted(folder.rglob("*.py")):
+        parts = list(path.relative_to(root).with_suffix("").parts)
+        if parts[-1] == "__init__":
+            parts.pop()
+        out[".".join(parts)] = path
+    return out
+
+
+def _imports(name: str, path: Path, known: set[str]) -> set[str]:
+    """The modules of ``known`` that module ``name`` imports, anywhere in its source."""
+    tree = ast.parse(path.read_text(encoding="utf-8"), str(path))
+    is_package = path.name == "__init__.py"
+    found: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            found.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                anchor = name.split(".")
+                anchor = anchor if is_package else anchor[:-1]
+                anchor = anchor[: len(anchor) - (node.level - 1)]
+                base = ".".join([*anchor, base] if base else anchor)
+            for alias in node.names:
+                child = f"{base}.{alias.name}"
+                found.add(child if child in known else base)
+    return {module for module in found if module in known and module != name}
+
+
+def import_graph(package: str, root: Path = REPO) -> dict[str, set[str]]:
+    """Module -> the modules of ``package`` it imports, read from the source with :mod:`ast`.
+
+    Every ``import`` and ``from ... import`` counts, also inside functions and
+    under ``TYPE_CHECKING``: a cycle hidden in a function is still two modules
+    that need each other. ``from package import name`` is an edge to
+    ``package.name`` when that is a module, else to ``package``, as
+    import-linter counts them.
+    """
+    modules = _modules(package, root)
+    known = set(modules)
+    return {name: _imports(name, path, known) for name, path in modules.items()}
+
+
+def cycles(edges: dict[str, set[str]]) -> list[list[str]]:
+    """The strongly connected groups of more than one module (Tarjan, iteratively)."""
     index: dict[str, int] = {}
     low: dict[str, int] = {}
     stack: list[str] = []
     on_stack: set[str] = set()
     groups: list[list[str]] = []
-    counter = 0
-    for root in modules:
+    for root in sorted(edges):
         if root in index:
             continue
-        work = [(root, iter(edges[root]))]
-        index[root] = low[root] = counter
-        counter += 1
+        index[root] = low[root] = len(index)
         stack.append(root)
         on_stack.add(root)
+        work = [(root, iter(sorted(edges[root])))]
         while work:
             node, children = work[-1]
             child = next(children, None)
             if child is not None:
                 if child not in index:
-                    index[child] = low[child] = counter
-                    counter += 1
+                    index[child] = low[child] = len(index)
                     stack.append(child)
                     on_stack.add(child)
-                    work.append((child, iter(edges[child])))
+                    work.append((child, iter(sorted(edges.get(child, ())))))
                 elif child in on_stack:
                     low[node] = min(low[node], index[child])
                 continue
@@ -131,33 +171,46 @@ def module_cycles(package: str) -> list[list[str]]:
     return groups
 
 
-#: Cycles known today, to be removed (then deleted here): none may be added.
-KNOWN_CYCLES = {
-    # drivers.hid.profiles checks a profile's parser name against drivers.hid.parsers,
-    # which reads the profiles.
-    "drivers.hid": [["drivers.hid.parsers", "drivers.hid.profiles"]],
-}
-
-
 @pytest.mark.parametrize(
-    "package", ["kiosk.doodle", "kiosk.sketch", "kiosk.animation", "drivers.hid"]
+    "package", ["kiosk.app", "kiosk.doodle", "kiosk.sketch", "kiosk.animation", "drivers.hid"]
 )
-def test_no_new_import_cycles(package: str) -> None:
-    cycles = module_cycles(package)
-    known = KNOWN_CYCLES.get(package, [])
-    assert [c for c in cycles if c not in known] == [], cycles
+def test_no_import_cycles(package: str) -> None:
+    edges = import_graph(package)
+    assert len(edges) > 3  # the package was found
+    assert cycles(edges) == []
 
 
-def test_the_cycle_finder_finds_a_cycle(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_the_cycle_finder_finds_a_cycle() -> None:
+    assert cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+    assert cycles({"a": {"b"}, "b": set()}) == []
+    assert cycles({"a": {"b"}, "b": {"a"}, "c": {"d"}, "d": {"c"}}) == [["a", "b"], ["c", "d"]]
+
+
+def test_the_import_graph_sees_every_kind_of_import(tmp_path: Path) -> None:
     package = tmp_path / "loopy"
-    package.mkdir()
+    (package / "sub").mkdir(parents=True)
     (package / "__init__.py").write_text("")
+    (package / "sub" / "__init__.py").write_text("from . import e\n")
     (package / "a.py").write_text("from loopy import b\n")
-    (package / "b.py").write_text("from loopy import c\n")
-    (package / "c.py").write_text("import loopy.a\n")
-    (package / "d.py").write_text("import loopy.a\n")
-    monkeypatch.syspath_prepend(str(tmp_path))
-    assert module_cycles("loopy") == [["loopy.a", "loopy.b", "loopy.c"]]
+    (package / "b.py").write_text("def later():\n    from .c import thing\n")
+    (package / "c.py").write_text(
+        "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    import loopy.a\n"
+    )
+    (package / "d.py").write_text("import loopy.a\nfrom loopy.sub import e\n")
+    (package / "sub" / "e.py").write_text("from .. import d\n")
+    edges = import_graph("loopy", tmp_path)
+    assert edges["loopy.b"] == {"loopy.c"} and edges["loopy.c"] == {"loopy.a"}
+    assert edges["loopy.d"] == {"loopy.a", "loopy.sub.e"}
+    assert edges["loopy.sub"] == {"loopy.sub.e"} and edges["loopy.sub.e"] == {"loopy.d"}
+    assert cycles(edges) == [["loopy.a", "loopy.b", "loopy.c"], ["loopy.d", "loopy.sub.e"]]
+
+
+def test_the_screens_read_the_view_not_the_app() -> None:
+    edges = import_graph("kiosk.app")
+    for module, targets in edges.items():
+        if module.startswith("kiosk.app.screens"):
+            assert "kiosk.app.visit" not in targets, module
+    assert "kiosk.app.state" in edges["kiosk.app.screens"]
 
 
 @pytest.mark.parametrize(

@@ -1,7 +1,8 @@
 """The parser registry: names a profile can give, and choosing a parser for a device.
 
-What it is for: profiles name their report parser (``parser = "wacom-intuos"``);
-:data:`PARSERS` maps those names to factories, and :func:`parser_for_device`
+What it is for: profiles name their report parser (``parser = "wacom-intuos"``,
+one of :data:`drivers.hid.parser_names.PARSER_NAMES`); :data:`PARSERS` maps
+those names to factories, and :func:`parser_for_device`
 picks the parser for a device interface from its ids and report descriptor
 (profile first, else the generic digitizer). It must not open devices.
 
@@ -18,6 +19,7 @@ from typing import Protocol
 
 from drivers.hid.descriptor import DescriptorError, parse_report_descriptor
 from drivers.hid.digitizer import DigitizerParser, NoPenFound
+from drivers.hid.parser_names import GENERIC_DIGITIZER, PARSER_NAMES
 from drivers.hid.profiles import TabletProfile, default_profiles, find_profile
 from drivers.hid.uclogic import UCLogicV1Parser, UCLogicV2Parser, UGEEV2Parser
 from drivers.hid.wacom import BambooPenParser, IntuosPenParser
@@ -58,9 +60,6 @@ class ReportParser(Protocol):
 #: A vendor parser factory: the profile's ranges in, a parser out.
 ParserFactory = Callable[[AxisRanges], ReportParser]
 
-#: The name of the descriptor-driven parser (needs the report descriptor).
-GENERIC_DIGITIZER = "generic-digitizer"
-
 
 def _generic_digitizer(descriptor: bytes) -> ReportParser:
     return DigitizerParser(parse_report_descriptor(descriptor))
@@ -89,6 +88,12 @@ PARSERS: Mapping[str, ParserFactory | None] = MappingProxyType(
         **dict.fromkeys(DESCRIPTOR_PARSERS),
     }
 )
+
+if tuple(PARSERS) != PARSER_NAMES:  # the profiles validate against PARSER_NAMES
+    raise ImportError(
+        "drivers.hid.parsers.PARSERS and drivers.hid.parser_names.PARSER_NAMES differ: "
+        f"{sorted(set(PARSERS) ^ set(PARSER_NAMES))}"
+    )
 
 
 def build_parser(

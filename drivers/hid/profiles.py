@@ -18,7 +18,7 @@ Most files are generated from fact tables (``tools/tablet_facts``) by
     product_id         = 0x030e
     interface          = 0          # USB interface number of the pen
     report_length      = 10         # bytes of one pen report, id included
-    parser             = "wacom-bamboo"   # a name in drivers.hid.parsers.PARSERS
+    parser             = "wacom-bamboo"   # one of drivers.hid.parser_names.PARSER_NAMES
     report_ids         = [2]        # pen report ids the parser reads
     max_x              = 15200      # digitizer size in device units
     max_y              = 9500
@@ -52,6 +52,7 @@ from typing import Annotated, Literal
 import msgspec
 
 from drivers.datafiles import TABLET_DIRECTORY
+from drivers.hid.parser_names import PARSER_NAMES
 from drivers.raw import AxisRanges
 
 __all__ = [
@@ -100,7 +101,7 @@ class ProfileFile(msgspec.Struct, forbid_unknown_fields=True, frozen=True, kw_on
     report_length: Annotated[
         int, msgspec.Meta(ge=1, le=1024, description="bytes of one pen report, id included")
     ]
-    parser: Annotated[str, msgspec.Meta(description="a name in drivers.hid.parsers.PARSERS")]
+    parser: Annotated[str, msgspec.Meta(description="one of drivers.hid.parser_names.PARSER_NAMES")]
     report_ids: Annotated[
         list[_ReportId], msgspec.Meta(min_length=1, description="pen report ids it reads")
     ]
@@ -178,8 +179,6 @@ def _key_of(error: msgspec.ValidationError) -> str:
 
 def load_profile(path: Path) -> TabletProfile:
     """Load and validate one profile file."""
-    from drivers.hid.parsers import PARSERS
-
     try:
         with path.open("rb") as handle:
             table = tomllib.load(handle)
@@ -198,8 +197,8 @@ def load_profile(path: Path) -> TabletProfile:
         raise ProfileError(f"{path}: {key}: {error}") from error
     if not data.name.strip():
         raise ProfileError(f"{path}: name: must be a non-empty string")
-    if data.parser not in PARSERS:
-        known = ", ".join(PARSERS)
+    if data.parser not in PARSER_NAMES:
+        known = ", ".join(PARSER_NAMES)
         raise ProfileError(f"{path}: parser: unknown parser {data.parser!r} (known: {known})")
     return TabletProfile(
         name=data.name,

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 
+from drivers.hid.parser_names import DESCRIPTOR_PARSER_NAMES, PARSER_NAMES
 from drivers.hid.parsers import DESCRIPTOR_PARSERS, PARSERS, build_parser
 from drivers.hid.profiles import (
     PROFILE_DIRECTORY,
@@ -183,6 +184,24 @@ def test_a_good_profile_loads(tmp_path: Path) -> None:
 def test_bad_profiles_name_the_key(tmp_path: Path, change: tuple[str, str], key: str) -> None:
     with pytest.raises(ProfileError, match=key):
         load_profile(write(tmp_path, GOOD.replace(*change)))
+
+
+def test_the_profiles_check_the_same_parser_names_the_registry_builds() -> None:
+    assert tuple(PARSERS) == PARSER_NAMES
+    assert tuple(DESCRIPTOR_PARSERS) == DESCRIPTOR_PARSER_NAMES
+    assert all(PARSERS[name] is None for name in DESCRIPTOR_PARSER_NAMES)
+
+
+def test_loading_profiles_does_not_import_the_parsers(tmp_path: Path) -> None:
+    path = write(tmp_path, GOOD)
+    code = (
+        "import sys; from pathlib import Path; from drivers.hid.profiles import load_profile;"
+        f" load_profile(Path({str(path)!r})); print('drivers.hid.parsers' in sys.modules)"
+    )
+    result = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, cwd=REPO, check=True
+    )
+    assert result.stdout.strip() == "False"
 
 
 def test_two_profiles_for_one_device_are_refused(tmp_path: Path) -> None:
