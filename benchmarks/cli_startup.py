@@ -4,7 +4,15 @@ Issue 13's target: each command within 1.2 times the wall time of
 ``python -c "import numpy, scipy.spatial, scipy.ndimage"`` (what the core
 genuinely needs), and none imports ``scipy.signal``, pygame, Pillow or the
 kiosk application. The runs are interleaved (baseline, then each command, over
-and over) so a busy machine slows all of them alike; the figures are medians.
+and over) so a busy machine slows all of them alike; the figures are medians,
+of wall time and of the CPU time (user + system) each process used, which a
+machine busy with other work disturbs less.
+
+Every run finds its modules compiled, as an installed package's are (pip
+writes the bytecode at install): the runs use a private bytecode cache
+(``PYTHONPYCACHEPREFIX``, filled by one warm-up run of each) even where
+``PYTHONDONTWRITEBYTECODE`` is set, so no command is charged for compiling
+``kiosk`` from source while numpy and scipy come compiled.
 
     .venv/bin/python benchmarks/cli_startup.py [--runs 9]
 """
@@ -16,6 +24,7 @@ import os
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -34,22 +43,30 @@ UNWANTED = ("scipy.signal", "pygame", "PIL", "kiosk.app")
 TARGET = 1.2
 
 
+#: The runs' own bytecode cache (see the module docstring).
+BYTECODE = Path(tempfile.gettempdir()) / "motion-doodles-cli-startup-pycache"
+
+
 def environment() -> dict[str, str]:
     env = {**os.environ, "PYTHONPATH": str(REPO), "SDL_VIDEODRIVER": "dummy"}
-    env.pop("PYTHONPROFILEIMPORTTIME", None)
+    env["PYTHONPYCACHEPREFIX"] = str(BYTECODE)
+    for name in ("PYTHONPROFILEIMPORTTIME", "PYTHONDONTWRITEBYTECODE"):
+        env.pop(name, None)
     return env
 
 
-def wall_time(arguments: list[str]) -> float:
+def timed_run(arguments: list[str]) -> tuple[float, float]:
+    """Wall time and CPU time (user + system) of one run, in seconds."""
     start = time.perf_counter()
-    subprocess.run(
-        [sys.executable, *arguments],
-        check=True,
-        stdout=subprocess.DEVNULL,
-        env=environment(),
-        cwd=REPO,
+    process = subprocess.Popen(
+        [sys.executable, *arguments], stdout=subprocess.DEVNULL, env=environment(), cwd=REPO
     )
-    return time.perf_counter() - start
+    _, status, usage = os.wait4(process.pid, 0)
+    process.returncode = os.waitstatus_to_exitcode(status)
+    wall = time.perf_counter() - start
+    if process.returncode != 0:
+        raise subprocess.CalledProcessError(process.returncode, arguments)
+    return wall, usage.ru_utime + usage.ru_stime
 
 
 def unwanted_imports(arguments: list[str]) -> list[str]:
@@ -70,28 +87,38 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=9, help="runs of each (default 9)")
     args = parser.parse_args()
-    wall_time(BASELINE)  # warm the file cache
-    times: dict[str, list[float]] = {"baseline": [], **{name: [] for name in COMMANDS}}
+    every = {"baseline": BASELINE, **COMMANDS}
+    for arguments in every.values():  # fill the bytecode cache and the file cache
+        timed_run(arguments)
+    wall: dict[str, list[float]] = {name: [] for name in every}
+    cpu: dict[str, list[float]] = {name: [] for name in every}
     for _ in range(args.runs):
-        times["baseline"].append(wall_time(BASELINE))
-        for name, arguments in COMMANDS.items():
-            times[name].append(wall_time(arguments))
-    base = statistics.median(times["baseline"])
+        for name, arguments in every.items():
+            seconds, used = timed_run(arguments)
+            wall[name].append(seconds)
+            cpu[name].append(used)
+    base_wall = statistics.median(wall["baseline"])
+    base_cpu = statistics.median(cpu["baseline"])
     print(f"python {sys.version.split()[0]}, {args.runs} interleaved runs, medians (min)")
-    print(f"{'baseline import':<16} {base * 1000:7.0f} ms ({min(times['baseline']) * 1000:.0f})")
+    print(
+        f"{'baseline import':<16} wall {base_wall * 1000:6.0f} ms"
+        f" ({min(wall['baseline']) * 1000:.0f})"
+        f"  cpu {base_cpu * 1000:6.0f} ms ({min(cpu['baseline']) * 1000:.0f})"
+    )
     worst = 0.0
     for name, arguments in COMMANDS.items():
-        median = statistics.median(times[name])
-        ratio = median / base
+        ratio = statistics.median(wall[name]) / base_wall
+        cpu_ratio = statistics.median(cpu[name]) / base_cpu
         worst = max(worst, ratio)
         extra = unwanted_imports(arguments)
         verdict = "ok" if ratio <= TARGET and not extra else "MISSED"
         print(
-            f"{name:<16} {median * 1000:7.0f} ms ({min(times[name]) * 1000:.0f})"
-            f"  ratio {ratio:.2f} (target <= {TARGET})  {verdict}"
-            + (f"  imports {', '.join(extra)}" if extra else "")
+            f"{name:<16} wall {statistics.median(wall[name]) * 1000:6.0f} ms"
+            f" ({min(wall[name]) * 1000:.0f})  cpu {statistics.median(cpu[name]) * 1000:6.0f} ms"
+            f" ({min(cpu[name]) * 1000:.0f})  ratio wall {ratio:.2f} cpu {cpu_ratio:.2f}"
+            f" (target <= {TARGET})  {verdict}" + (f"  imports {', '.join(extra)}" if extra else "")
         )
-    print(f"worst ratio {worst:.2f}")
+    print(f"worst wall ratio {worst:.2f}")
     return 0
 
 

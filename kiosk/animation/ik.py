@@ -68,52 +68,57 @@ def solve_ccd(
     lengths = np.broadcast_to(np.asarray(lengths, dtype=np.float64), (rows, joints))
     lower = np.broadcast_to(np.asarray(lower, dtype=np.float64), (rows, joints))
     upper = np.broadcast_to(np.asarray(upper, dtype=np.float64), (rows, joints))
-    # Buffers reused by every step.
-    absolute = np.empty((rows, joints))
-    step_x = np.empty((rows, joints))
-    step_y = np.empty((rows, joints))
-    base_x, base_y = base[:, 0], base[:, 1]
-    goal_x, goal_y = goals[:, 0], goals[:, 1]
+    base_angle = np.asarray(base_angle, dtype=np.float64)
+    base = np.asarray(base, dtype=np.float64)
+    goals = np.asarray(goals, dtype=np.float64)
+    factors = [stiffness * (1.0 if weights is None else weights[j]) for j in range(joints)]
 
-    def positions() -> tuple[np.ndarray, np.ndarray]:
-        np.cumsum(angles, axis=1, out=absolute)
-        np.add(absolute, base_angle[:, None], out=absolute)
-        np.cos(absolute, out=step_x)
-        np.sin(absolute, out=step_y)
-        np.multiply(step_x, lengths, out=step_x)
-        np.multiply(step_y, lengths, out=step_y)
-        xs = np.cumsum(step_x, axis=1)
-        ys = np.cumsum(step_y, axis=1)
-        xs += base_x[:, None]
-        ys += base_y[:, None]
+    def positions(
+        chain: np.ndarray, turned: np.ndarray, reach: np.ndarray, start: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """``(m, J)`` x and y of each joint after the base (the last is the effector)."""
+        absolute = np.cumsum(chain, axis=1)
+        absolute += turned[:, None]
+        xs = np.cumsum(np.cos(absolute) * reach, axis=1)
+        ys = np.cumsum(np.sin(absolute) * reach, axis=1)
+        xs += start[:, 0, None]
+        ys += start[:, 1, None]
         return xs, ys
 
-    xs, ys = positions()
+    # Only the chains still off their goal are worked on: a chain on its goal stops turning,
+    # so its answer does not depend on which other chains share the batch, and the batch
+    # shrinks as chains arrive (with a good start most are there before the first sweep).
+    live = np.arange(rows)
+    chain, reach, turned, start = angles, lengths, base_angle, base
+    low, high, goal = lower, upper, goals
+    xs, ys = positions(chain, turned, reach, start)
     for _ in range(iterations):
-        error = np.hypot(xs[:, -1] - goal_x, ys[:, -1] - goal_y)
-        # A chain stops turning once it is on its goal, so each chain's answer does not
-        # depend on which other chains share the batch.
-        active = error > tolerance
-        if not active.any():
+        away = np.hypot(xs[:, -1] - goal[:, 0], ys[:, -1] - goal[:, 1]) > tolerance
+        if not away.any():
             break
+        if not away.all():
+            live = live[away]
+            chain, xs, ys = chain[away], xs[away], ys[away]
+            reach, turned, start = reach[away], turned[away], start[away]
+            low, high, goal = low[away], high[away], goal[away]
         for j in range(joints - 1, -1, -1):
             if j == 0:
-                pivot_x, pivot_y = base_x, base_y
+                pivot_x, pivot_y = start[:, 0], start[:, 1]
             else:
                 pivot_x, pivot_y = xs[:, j - 1], ys[:, j - 1]
             to_effector_x = xs[:, -1] - pivot_x
             to_effector_y = ys[:, -1] - pivot_y
-            to_goal_x = goal_x - pivot_x
-            to_goal_y = goal_y - pivot_y
+            to_goal_x = goal[:, 0] - pivot_x
+            to_goal_y = goal[:, 1] - pivot_y
             turn = np.arctan2(
                 to_effector_x * to_goal_y - to_effector_y * to_goal_x,
                 to_effector_x * to_goal_x + to_effector_y * to_goal_y,
             )
-            factor = stiffness * (1.0 if weights is None else weights[j])
-            step = np.where(active, np.clip(factor * turn, -max_turn, max_turn), 0.0)
-            column = angles[:, j] + step
-            np.clip(column, lower[:, j], upper[:, j], out=column)
-            angles[:, j] = np.where(active, column, angles[:, j])
-            xs, ys = positions()
-    error = np.hypot(xs[:, -1] - goal_x, ys[:, -1] - goal_y)
+            column = chain[:, j] + np.clip(factors[j] * turn, -max_turn, max_turn)
+            chain[:, j] = np.clip(column, low[:, j], high[:, j])
+            xs, ys = positions(chain, turned, reach, start)
+        if chain is not angles:
+            angles[live] = chain
+    xs, ys = positions(angles, base_angle, lengths, base)
+    error = np.hypot(xs[:, -1] - goals[:, 0], ys[:, -1] - goals[:, 1])
     return angles, error

@@ -42,10 +42,12 @@ class Pose:
     yaw: float | None = None
 
     def to_json(self) -> dict[str, Any]:
+        # tolist() gives the same Python floats as float() of each value, in one call.
+        joints = np.asarray(self.joints, dtype=np.float64)[: len(JOINT_NAMES)].tolist()
         return {
             "t": round(float(self.t), 6),
             "segment": int(self.segment),
-            "joints": {n: [float(v) for v in self.joints[i]] for i, n in enumerate(JOINT_NAMES)},
+            "joints": dict(zip(JOINT_NAMES, joints, strict=True)),
             "contacts": {leg: bool(self.contacts.get(leg, False)) for leg in LEG_NAMES},
         }
 

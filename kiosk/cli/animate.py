@@ -18,10 +18,15 @@ order. Exit codes as the contract says.
 from __future__ import annotations
 
 import argparse
-import json
+import gc
 import math
 import os
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import Any
+
+import msgspec
+import numpy as np
 
 from kiosk.animation.body import BodyPlan
 from kiosk.animation.model import Animation
@@ -136,6 +141,42 @@ def load_with_body(args: argparse.Namespace) -> tuple[Character, Animation, Body
     return character, animation, body
 
 
+def _plain(value: Any) -> Any:
+    """msgspec's hook for what it cannot encode itself: numpy scalars and arrays."""
+    if isinstance(value, np.generic | np.ndarray):
+        return value.tolist()
+    raise TypeError(f"cannot write {type(value).__name__} as JSON")
+
+
+#: The animation's JSON writer: the same values as ``json.dumps``, about ten times faster
+#: (a few thousand floats per second of animation), written without spaces.
+_ENCODER = msgspec.json.Encoder(enc_hook=_plain)
+
+
+def to_json_line(data: dict[str, Any]) -> str:
+    """``data`` as one line of JSON (an animation has thousands of numbers)."""
+    return _ENCODER.encode(data).decode("utf-8")
+
+
+@contextmanager
+def collector_paused() -> Iterator[None]:
+    """Hold off Python's cyclic garbage collector for a burst of short-lived containers.
+
+    An animation's JSON is thousands of small lists and dicts without cycles,
+    freed by their reference counts as soon as the text is written. Built with
+    the collector on, they set off a full collection of everything the command
+    imported (about 30 ms on the kiosk's machine, more than the animation
+    itself takes). The collector's previous state is restored.
+    """
+    was_on = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_on:
+            gc.enable()
+
+
 def animate_one(args: argparse.Namespace) -> str:
     """The output for the one animation ``args`` names: its JSON, or a summary."""
     from kiosk.bodyplans import mix_json
@@ -143,11 +184,12 @@ def animate_one(args: argparse.Namespace) -> str:
     character, animation, body = load_with_body(args)
     metres_per_pixel = body.standing_height_m / max(character.standing_height, 1e-6)
     if args.json:
-        out = animation.to_json(list(character.bones))
-        out["species"] = mix_json(body)
-        out["species_form"] = body.form
-        out["metres_per_pixel"] = metres_per_pixel
-        return json.dumps(out)
+        with collector_paused():
+            out = animation.to_json(list(character.bones))
+            out["species"] = mix_json(body)
+            out["species_form"] = body.form
+            out["metres_per_pixel"] = metres_per_pixel
+            return to_json_line(out)
     counts: dict[int, int] = {}
     for pose in animation.frames:
         counts[pose.segment] = counts.get(pose.segment, 0) + 1

@@ -24,7 +24,6 @@ import os
 import sys
 import time
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, TextIO
@@ -179,6 +178,9 @@ def run_jobs(
     if len(jobs) == 1:
         print(work(jobs[0].arguments(args)))
         return 0
+    # Imported here: one drawing needs no multiprocessing (about 15 ms of start-up).
+    from concurrent.futures import ProcessPoolExecutor
+
     progress = Progress(label)
     worst = 0
     workers = max(1, min(len(jobs), os.cpu_count() or 1))

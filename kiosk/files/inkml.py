@@ -249,12 +249,14 @@ def _decode_plain(text: str, channel_count: int) -> np.ndarray | None:
         spaced = re.sub(r"(?<=[\d.])([-+])", r" \1", text)
     else:  # no exponents: every sign may take a space before it
         spaced = text.replace("-", " -").replace("+", " +")
-    points = [p for p in spaced.split(",") if p.strip()]
+    # Every point (blank ones aside) has one value per channel; then numpy reads all the
+    # values as one flat list (a nested list of strings takes it twice as long).
+    counts = set(map(len, map(str.split, spaced.split(","))))
+    counts.discard(0)
+    if counts - {channel_count}:
+        return None
     try:
-        values = [p.split() for p in points]
-        if any(len(v) != channel_count for v in values):
-            return None
-        array = np.array(values, dtype=np.float64)
+        array = np.array(spaced.replace(",", " ").split(), dtype=np.float64)
     except ValueError:
         return None
     return array.reshape(-1, channel_count)

@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 from drivers.raw import AxisRanges, RawPenFrame, Recording
 from kiosk.errors import UnusableInput
 from kiosk.files.inkml import (
+    _decode_plain,
     _decode_tokens,
     decode_trace,
     pen_down_runs,
@@ -125,6 +126,19 @@ def test_any_mix_of_encodings_decodes_to_the_values(trace: tuple[str, np.ndarray
     np.testing.assert_array_equal(decode_trace(text, values.shape[1]), values)
     # The numpy decoder of marked numbers and the general one agree.
     np.testing.assert_array_equal(_decode_tokens(text, values.shape[1], None), values)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    st.text(alphabet="0123456789 ,.-+eE\n", max_size=60),
+    st.integers(min_value=1, max_value=3),
+)
+def test_the_fast_decoder_of_plain_numbers_reads_what_the_general_one_reads(
+    text: str, channels: int
+) -> None:
+    fast = _decode_plain(text, channels)
+    if fast is not None:  # None: the general decoders take over
+        np.testing.assert_array_equal(fast, _decode_tokens(text, channels, None))
 
 
 @pytest.mark.parametrize(
