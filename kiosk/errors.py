@@ -3,13 +3,16 @@
 ``UnusableInput`` (exit 2): a file that is missing, unreadable or malformed,
 bad arguments, no strokes, NaN coordinates, a configuration error.
 ``NotInterpretable`` (exit 3): the drawing was read but is not a quadruped (or
-not a motion) the system can interpret; its message is one sentence a visitor
-could act on and its ``code`` a stable machine-readable name.
+not a motion) the system can interpret; it carries a :class:`~kiosk.reasons.Reason`
+(a stable machine-readable ``code`` and its values, which the kiosk translates)
+and, as its message, the reason's English sentence a visitor could act on.
 
 Both carry a one-line message; the CLI prints it and never a traceback.
 """
 
 from __future__ import annotations
+
+from kiosk.reasons import Reason
 
 __all__ = ["MotionDoodlesError", "NotInterpretable", "UnusableInput"]
 
@@ -36,12 +39,31 @@ class UnusableInput(MotionDoodlesError):
 class NotInterpretable(MotionDoodlesError):
     """A drawing that was read but has no consistent reading (exit code 3).
 
-    ``code`` is a short stable identifier such as ``"too_few_parts"`` or
-    ``"not_standing"``, for ``--json`` output and for translated messages.
+    ``reason`` says why as data; ``code`` (its code) is a short stable
+    identifier such as ``"too_few_parts"`` or ``"not_standing"``, for
+    ``--json`` output, and ``message`` its English sentence. The core raises
+    it with a :class:`~kiosk.reasons.Reason`; ``NotInterpretable(message, code)``
+    (a sentence of one's own, no values) serves stand-in stages in tests.
     """
 
     exit_code = 3
 
-    def __init__(self, message: str, code: str) -> None:
+    def __init__(self, reason: Reason | str, code: str | None = None) -> None:
+        if isinstance(reason, Reason):
+            if code is not None and code != reason.code:
+                raise ValueError(f"code {code!r} is not the reason's {reason.code!r}")
+            self.reason = reason
+            message = reason.english
+        else:
+            if code is None:
+                raise TypeError("NotInterpretable(message, code) needs the code")
+            self.reason = Reason(code)
+            message = reason
         super().__init__(message)
-        self.code = code
+        self.code = self.reason.code
+
+    def __reduce__(self) -> tuple[type[NotInterpretable], tuple[Reason | str, ...]]:
+        # Across processes (batch workers): the reason, or the stand-in's sentence and code.
+        if self.message == self.reason.english:
+            return (type(self), (self.reason,))
+        return (type(self), (self.message, self.code))

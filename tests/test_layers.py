@@ -19,7 +19,14 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
-CORE = ("kiosk/strokes.py", "kiosk/peaks.py", "kiosk/sketch", "kiosk/doodle", "kiosk/animation")
+CORE = (
+    "kiosk/strokes.py",
+    "kiosk/peaks.py",
+    "kiosk/reasons.py",
+    "kiosk/sketch",
+    "kiosk/doodle",
+    "kiosk/animation",
+)
 
 #: Built-ins that reach files, the terminal or the interpreter.
 FORBIDDEN_CALLS = {"open", "print", "input", "exec", "eval", "compile", "breakpoint", "__import__"}

@@ -3,9 +3,11 @@
 Keys are ``section.name`` (``draw.counter``); values may hold ``{placeholders}``
 filled by :meth:`Texts.get`. A key missing in a language falls back to English,
 and a key missing in English shows as the key itself, so a gap in a
-translation never breaks a screen. Reasons from the recogniser are looked up by
-their ``code`` under ``reasons.``; an unknown code shows the recogniser's own
-sentence.
+translation never breaks a screen. Reasons from the recogniser and the doodle
+reader (:class:`~kiosk.reasons.Reason`, a code and values) are looked up by
+their code under ``reasons.`` and filled in by :func:`kiosk.reasons.render`
+(which also picks singular or plural, ``{count:part|parts}``); device notices
+(:class:`~drivers.notice.Notice`) under ``notice.``.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from typing import Any
 from drivers.datafiles import package_data
 from drivers.notice import Notice
 from kiosk import motions
+from kiosk.reasons import Reason, render
 from kiosk.settings import ConfigError
 
 __all__ = ["LOCALE_DIR", "Texts", "load_texts"]
@@ -78,19 +81,22 @@ class Texts:
         key = f"notice.{notice.code}"
         return self.get(key, **notice.arguments) if key in self else notice.english
 
-    def reason(self, code: str | None, sentence: str) -> str:
-        """What to tell the visitor about a drawing that cannot be read.
+    def reason(self, reason: Reason) -> str:
+        """What to tell the visitor: ``reasons.<code>`` with the reason's values filled in.
 
-        English screens show the recogniser's own ``sentence`` (it can be more
-        precise than a translation by ``code``); other languages the
-        translation for ``code``, else their generic hint rather than mix
-        languages.
+        A code this language does not translate shows its ``reasons.generic``
+        rather than mix languages; English, without the code, shows the core's
+        own sentence (:attr:`Reason.english`).
         """
-        if self.language == "en":
-            return sentence
-        if code and f"reasons.{code}" in self._table:
-            return self.get(f"reasons.{code}")
-        return self.get("reasons.generic") if "reasons.generic" in self._table else sentence
+        key = f"reasons.{reason.code}"
+        template = self._table.get(key)
+        if template is None and self.language != "en":
+            template = self._table.get("reasons.generic")
+        if template is None:
+            template = self._fallback.get(key)
+        if template is None:
+            return reason.english
+        return render(template, reason.arguments)
 
     def __contains__(self, key: str) -> bool:
         return key in self._table or key in self._fallback

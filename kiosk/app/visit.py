@@ -60,6 +60,7 @@ from kiosk.doodle.model import Segment
 from kiosk.errors import MotionDoodlesError, NotInterpretable
 from kiosk.gallery import Gallery, GalleryAnimation
 from kiosk.lockdown import CornerGesture, event_requests_quit
+from kiosk.reasons import Reason
 from kiosk.service import Notifier
 from kiosk.sketch.model import PART_NAMES, Character
 from kiosk.sketch.progress import SketchProgress
@@ -75,8 +76,11 @@ log = logging.getLogger(__name__)
 #: The most strokes kept per visit for the animal, and for the doodle (twelve links and
 #: plenty of ears, whiskers and stripes); a stroke past it is not kept.
 MAX_VISIT_STROKES = 40
-TOO_MANY_STROKES = "That is plenty of strokes: undo a few, or start over."
-TOO_SLOW = "That drawing is too busy to read: undo a few strokes."
+#: What the visitor is told then, and when the drawing is too busy to read in time, and
+#: for input that cannot be read at all (``reasons.<code>`` in ``config/locale``).
+TOO_MANY_STROKES = Reason.of("plenty_of_strokes")
+TOO_SLOW = Reason.of("too_busy")
+GENERIC = Reason.of("generic")
 
 #: Seconds the pen may be up before a stroke the segmenter still holds is taken as done.
 STROKE_SETTLE = 0.15
@@ -628,7 +632,7 @@ class KioskApp:
         ):
             # Reading grows with the strokes: past the cap a stroke is not kept, and the
             # visitor is told why rather than the kiosk slowing down.
-            self.hint = self.texts.reason("too_many_parts", TOO_MANY_STROKES)
+            self.hint = self.texts.reason(TOO_MANY_STROKES)
             self.ink_version += 1
             return
         if self.phase in (Phase.DRAW, Phase.DECORATE):
@@ -711,7 +715,7 @@ class KioskApp:
                 raise failure
             if failure is not None and not isinstance(failure, MotionDoodlesError):
                 raise failure  # a bug in a stage: the visit's guard recovers
-            self.hint = self.texts.reason("too_many_parts", TOO_SLOW)
+            self.hint = self.texts.reason(TOO_SLOW)
             return
         self._show_progress(reading.progress)
         self._read_failure = reading.failure
@@ -720,10 +724,7 @@ class KioskApp:
 
     def _show_progress(self, progress: SketchProgress) -> None:
         self.progress = progress
-        # The progress reader's hints are English sentences; other languages show the checklist.
-        self.hint = None
-        if self.progress.hint and (self.progress.hint_code or self.texts.language == "en"):
-            self.hint = self.texts.reason(self.progress.hint_code, self.progress.hint)
+        self.hint = None if progress.hint is None else self.texts.reason(progress.hint)
 
     def _recognize(self, force: bool) -> None:
         if len(self.strokes) < len(PART_NAMES) and not force:
@@ -744,8 +745,9 @@ class KioskApp:
                     self.strokes, self.config.sketch, self.config.doodle.jump_line_factor
                 )
         except MotionDoodlesError as reason:
-            code = reason.code if isinstance(reason, NotInterpretable) else None
-            self.hint = self.texts.reason(code, reason.message)
+            # Unusable input (no strokes, NaN) has no reason of its own for a visitor.
+            why = reason.reason if isinstance(reason, NotInterpretable) else GENERIC
+            self.hint = self.texts.reason(why)
             if self.phase is Phase.DECORATE and self.character is not None:
                 return  # keep the animal recognised before this stroke
             self.character = None
@@ -790,7 +792,7 @@ class KioskApp:
             self.segments = self.pipeline.interpret(self.doodle, self.character, self.config.doodle)
         except NotInterpretable as reason:
             self.segments = []
-            self.hint = self.texts.reason(reason.code, reason.message)
+            self.hint = self.texts.reason(reason.reason)
             return
         if self.segments:
             self.hint = None

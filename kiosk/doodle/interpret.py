@@ -3,8 +3,8 @@
 :func:`interpret` is the whole doodle, finished: it raises
 :class:`~kiosk.errors.UnusableInput` for an empty doodle, a single tap, NaN
 coordinates or a doodle entirely off the drawing surface, and
-:class:`~kiosk.errors.NotInterpretable` (code ``"no_motion"``, message
-:data:`HINT`) when no controller recognises any of it.
+:class:`~kiosk.errors.NotInterpretable` (the reason :data:`NO_MOTION`, whose
+English sentence is :data:`HINT`) when no controller recognises any of it.
 
 :func:`interpret_partial` and :class:`DoodleInterpreter` are for the kiosk
 while the visitor draws: they never raise for what is drawn, and say which
@@ -38,10 +38,12 @@ from kiosk.doodle.model import DoodleSettings, Segment
 from kiosk.doodle.pieces import AnalysedDoodle, Piece, analyse
 from kiosk.doodle.registry import load_controllers
 from kiosk.errors import NotInterpretable, UnusableInput
+from kiosk.reasons import Reason
 from kiosk.strokes import Stroke
 
 __all__ = [
     "HINT",
+    "NO_MOTION",
     "DoodleInterpreter",
     "PartialInterpretation",
     "Reading",
@@ -50,8 +52,10 @@ __all__ = [
     "read",
 ]
 
-#: What the visitor is told when the doodle matches no controller.
-HINT = "Draw bumps along the ground to trot, a tall arc to jump, a loop to sit."
+#: What the visitor is told when the doodle matches no controller (the screens translate it).
+NO_MOTION = Reason.of("no_motion")
+#: Its English sentence, as the command line prints it.
+HINT = NO_MOTION.english
 
 _DEFAULT_SETTINGS = DoodleSettings()
 
@@ -74,7 +78,7 @@ class PartialInterpretation:
     ``segments`` recognised so far; ``last_may_grow`` True when the last one
     ends where the doodle ends so far, so more drawing may lengthen or change
     it; ``unmatched`` the (t_start, t_end) of drawn stretches no controller
-    recognised; ``hint`` :data:`HINT` when something was drawn but nothing
+    recognised; ``hint`` :data:`NO_MOTION` when something was drawn but nothing
     recognised; ``problem`` the one-line reason when the doodle cannot be
     read at all yet (empty, a tap, off the surface).
     """
@@ -82,7 +86,7 @@ class PartialInterpretation:
     segments: tuple[Segment, ...] = ()
     last_may_grow: bool = False
     unmatched: tuple[tuple[float, float], ...] = ()
-    hint: str | None = None
+    hint: Reason | None = None
     problem: str | None = None
 
     def __iter__(self) -> Iterator[Segment]:
@@ -243,7 +247,7 @@ def interpret(
     """
     reading = read(doodle, character, settings, surface=surface)
     if not reading.segments:
-        raise NotInterpretable(HINT, "no_motion")
+        raise NotInterpretable(NO_MOTION)
     return list(reading.segments)
 
 
@@ -270,7 +274,7 @@ def interpret_partial(
         segments=reading.segments,
         last_may_grow=reading.reaches_end and not finished,
         unmatched=unmatched,
-        hint=HINT if not reading.segments else None,
+        hint=NO_MOTION if not reading.segments else None,
     )
 
 

@@ -33,6 +33,7 @@ from typing import Any
 import numpy as np
 
 from kiosk.errors import NotInterpretable
+from kiosk.reasons import Reason
 from kiosk.sketch.geometry import Contacts, LinkGeometry, levelled
 from kiosk.sketch.model import Facing, RecognitionSettings
 
@@ -84,12 +85,9 @@ class Labelling:
     extra: dict[str, Any] = field(default_factory=dict)
 
 
-def parts_so_far(count: int) -> str:
-    """The visitor's sentence for a drawing of ``count`` links, fewer than twelve."""
-    missing = LINK_COUNT - count
-    parts = "part" if count == 1 else "parts"
-    more = "one more" if missing == 1 else f"{missing} more"
-    return f"{count} {parts} so far, {more}."
+def parts_so_far(count: int) -> Reason:
+    """The visitor's reason for a drawing of ``count`` links, fewer than twelve."""
+    return Reason.of("too_few_parts", count=count, missing=LINK_COUNT - count)
 
 
 def find_duplicates(
@@ -459,7 +457,7 @@ def label_links(
     """
     candidate_list = sorted(int(i) for i in candidates)
     if len(candidate_list) < LINK_COUNT:
-        raise NotInterpretable(parts_so_far(len(candidate_list)), "too_few_parts")
+        raise NotInterpretable(parts_so_far(len(candidate_list)))
     drawing = _Drawing(links, contacts, settings)
     best: Labelling | None = None
     best_progress = _Progress()
@@ -524,18 +522,12 @@ def _better_progress(new: _Progress, old: _Progress) -> bool:
 
 def _explain_failure(progress: _Progress) -> NotInterpretable:
     if progress.legs < 2:
-        return NotInterpretable(
-            "Draw two legs, each in four strokes from the body down to the ground:"
-            " upper leg, lower leg, heel and toes.",
-            "no_legs",
-        )
+        return NotInterpretable(Reason.of("no_legs"))
     if progress.heads == 0:
-        return NotInterpretable("Draw a neck and a head at one end of the body.", "no_head")
+        return NotInterpretable(Reason.of("no_head"))
     if progress.tails == 0:
-        return NotInterpretable("Draw a tail at the other end of the body.", "no_tail")
-    return NotInterpretable(
-        "The neck and the tail must be at opposite ends of the body.", "no_consistent_reading"
-    )
+        return NotInterpretable(Reason.of("no_tail"))
+    return NotInterpretable(Reason.of("no_consistent_reading"))
 
 
 #: An unfinished drawing's body is named only when it is this much longer than any other stroke...
@@ -765,21 +757,17 @@ def _annotations_inside(
 
 
 def explain_missing(labels: Sequence[str | None]) -> NotInterpretable | None:
-    """The visitor's sentence for what a partial reading lacks, or None if it lacks nothing."""
+    """The visitor's reason for what a partial reading lacks, or None if it lacks nothing."""
     found = {label for label in labels if label not in (None, ANNOTATION)}
     if "torso" not in found:
         return None
     if not {"neck", "head"} <= found:
-        return NotInterpretable("Draw a neck and a head at one end of the body.", "no_head")
+        return NotInterpretable(Reason.of("no_head"))
     if "tail" not in found:
-        return NotInterpretable("Draw a tail at the other end of the body.", "no_tail")
-    for prefix, name in (("fore", "front"), ("rear", "back")):
+        return NotInterpretable(Reason.of("no_tail"))
+    for prefix in ("fore", "rear"):
         if any(f"{prefix}_{segment}" not in found for segment in _LEG_SEGMENTS):
-            return NotInterpretable(
-                f"The {name} leg needs four strokes from the body down to the ground:"
-                " upper leg, lower leg, heel and toes.",
-                f"incomplete_{prefix}_leg",
-            )
+            return NotInterpretable(Reason.of(f"incomplete_{prefix}_leg"))
     if None in labels:
-        return NotInterpretable("Make each part touch the one it joins.", "disconnected")
+        return NotInterpretable(Reason.of("disconnected"))
     return None

@@ -13,7 +13,9 @@ right unless a bent hind knee points left). Small strokes inside the head or
 body are annotations.
 Once there are twelve candidate links it runs the full
 :func:`~kiosk.sketch.recognize.recognize` and reports its reading, or its
-sentence when the drawing has no consistent reading.
+reason when the drawing has no consistent reading. Hints are
+:class:`~kiosk.reasons.Reason` data (a code and values), which the kiosk
+translates; nothing here is a sentence for the screen.
 
 Cheap enough for every pen-up (a few milliseconds for a full drawing). Pure:
 numpy and scipy only; never changes the strokes.
@@ -27,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from kiosk.errors import NotInterpretable, UnusableInput
+from kiosk.reasons import Reason
 from kiosk.sketch.geometry import contact_table, link_geometries
 from kiosk.sketch.labels import ANNOTATION, LINK_COUNT, partial_labels
 from kiosk.sketch.model import PART_NAMES, Character, RecognitionSettings
@@ -52,22 +55,27 @@ class SketchProgress:
     indices of the strokes read as annotations (ears, whiskers, stripes,
     eyes). ``links`` counts the strokes that look like links (placed or not),
     at most twelve; ``missing`` lists the parts not yet found, in contract
-    order; ``hint`` is one sentence for the visitor or None, and
-    ``hint_code`` its stable name (a :class:`~kiosk.errors.NotInterpretable`
-    code). While fewer than twelve links are drawn the hint is None (the
-    counter and the checklist say what is left) unless something is really
-    wrong, such as two strokes drawn over each other. ``character`` is the recognised
-    skeleton once the drawing is complete and consistent.
+    order; ``hint`` is what to tell the visitor, a :class:`~kiosk.reasons.Reason`
+    (a code of :data:`~kiosk.reasons.ENGLISH`, as a
+    :class:`~kiosk.errors.NotInterpretable` carries), or None. While fewer
+    than twelve links are drawn the hint is None (the counter and the
+    checklist say what is left) unless something is really wrong, such as two
+    strokes drawn over each other. ``character`` is the recognised skeleton
+    once the drawing is complete and consistent.
     """
 
     labels: tuple[str | None, ...]
     links: int
     missing: tuple[str, ...]
-    hint: str | None
-    hint_code: str | None = None
+    hint: Reason | None
     annotations: tuple[int, ...] = ()
     character: Character | None = None
     total: int = LINK_COUNT
+
+    @property
+    def hint_code(self) -> str | None:
+        """The hint's stable code, or None."""
+        return None if self.hint is None else self.hint.code
 
     @property
     def counter(self) -> str:
@@ -88,8 +96,7 @@ def _progress(
     kinds: Sequence[str | None],
     links: int,
     missing: tuple[str, ...],
-    hint: str | None,
-    hint_code: str | None,
+    hint: Reason | None,
     character: Character | None = None,
 ) -> SketchProgress:
     return SketchProgress(
@@ -97,7 +104,6 @@ def _progress(
         links=links,
         missing=missing,
         hint=hint,
-        hint_code=hint_code,
         annotations=tuple(i for i, kind in enumerate(kinds) if kind == ANNOTATION),
         character=character,
     )
@@ -113,9 +119,7 @@ def describe_progress(
             (),
             0,
             PART_NAMES,
-            "Draw the animal from the side in twelve strokes: body, head, neck, tail "
-            "and two legs of four strokes each.",
-            "start",
+            Reason.of("start"),
         )
     usable = [i for i, s in enumerate(strokes) if _usable(s)]
     kinds: list[str | None] = [None] * len(strokes)
@@ -124,19 +128,17 @@ def describe_progress(
             [ANNOTATION if i in usable else None for i in range(len(strokes))],
             0,
             PART_NAMES,
-            "Draw each part as one line: press, draw, lift.",
-            "no_lines",
+            Reason.of("no_lines"),
         )
     if len(strokes) > MAX_STROKES:
         problem = too_many_strokes(len(strokes))
-        return _progress(kinds, LINK_COUNT, (), problem.message, problem.code)
-    hint: str | None = None
-    hint_code: str | None = None
+        return _progress(kinds, LINK_COUNT, (), problem.reason)
+    hint: Reason | None = None
     if len(usable) >= LINK_COUNT and len(usable) == len(strokes):
         try:
             character = recognize(strokes, settings)
         except NotInterpretable as error:
-            hint, hint_code = error.message, error.code
+            hint = error.reason
         except UnusableInput:
             pass
         else:
@@ -144,13 +146,13 @@ def describe_progress(
                 kinds[index] = part
             for index in character.annotations:
                 kinds[index] = ANNOTATION
-            return _progress(kinds, LINK_COUNT, (), None, None, character)
+            return _progress(kinds, LINK_COUNT, (), None, character)
     kept = [strokes[i] for i in usable]
     links = link_geometries(kept)
     contacts = contact_table(links)
     candidates, duplicates = link_candidates(links, contacts)
-    if hint_code == "too_few_parts":
-        hint = hint_code = None  # counted again below, over the strokes that look like links
+    if hint is not None and hint.code == "too_few_parts":
+        hint = None  # counted again below, over the strokes that look like links
     for position, label in enumerate(partial_labels(links, contacts, candidates, settings)):
         kinds[usable[position]] = label
     found = {kind for kind in kinds if kind not in (None, ANNOTATION)}
@@ -159,10 +161,9 @@ def describe_progress(
     if count < LINK_COUNT:
         # The visitor cannot be finished yet: the counter and checklist say enough, and a
         # hint now would only discourage. Only a real mistake is worth a sentence.
-        hint = hint_code = None
+        hint = None
         if duplicates:
-            problem = duplicate_message(links, duplicates[0])
-            hint, hint_code = problem.message, problem.code
+            hint = duplicate_message(links, duplicates[0]).reason
     elif hint is None and None in kinds:
-        hint, hint_code = "Make each part touch the one it joins.", "disconnected"
-    return _progress(kinds, count, missing, hint, hint_code)
+        hint = Reason.of("disconnected")
+    return _progress(kinds, count, missing, hint)

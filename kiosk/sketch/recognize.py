@@ -19,6 +19,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from kiosk.errors import NotInterpretable, UnusableInput
+from kiosk.reasons import Reason
 from kiosk.sketch.geometry import Contacts, LinkGeometry, contact_table, link_geometries
 from kiosk.sketch.labels import (
     LINK_COUNT,
@@ -53,11 +54,8 @@ MAX_COORDINATE = 1e6
 
 
 def too_many_strokes(count: int) -> NotInterpretable:
-    """The visitor's sentence for a drawing of more than :data:`MAX_STROKES` strokes."""
-    return NotInterpretable(
-        f"There are too many strokes ({count}; at most {MAX_STROKES}): undo a few.",
-        "too_many_parts",
-    )
+    """The visitor's reason for a drawing of more than :data:`MAX_STROKES` strokes."""
+    return NotInterpretable(Reason.of("too_many_parts", count=count, most=MAX_STROKES))
 
 
 def check_strokes(strokes: Sequence[Stroke]) -> None:
@@ -94,13 +92,11 @@ def link_candidates(
 
 
 def duplicate_message(links: Sequence[LinkGeometry], pair: tuple[int, int]) -> NotInterpretable:
-    """The visitor's sentence for two strokes drawn over each other."""
+    """The visitor's reason for two strokes drawn over each other."""
     middle = np.mean([link.centre[1] for link in links])
     if all(links[i].centre[1] > middle for i in pair):
-        return NotInterpretable("These two strokes look like the same leg.", "same_leg")
-    return NotInterpretable(
-        "These two strokes are drawn over each other; undo one of them.", "duplicate_stroke"
-    )
+        return NotInterpretable(Reason.of("same_leg"))
+    return NotInterpretable(Reason.of("duplicate_stroke"))
 
 
 def _check_standing(
@@ -126,7 +122,7 @@ def _check_standing(
     # A drawing tilted a few degrees lifts one foot a little above the other.
     level = settings.ground_tolerance * height + np.tan(np.radians(6.0)) * feet_apart
     if height <= 0 or abs(fore_low - rear_low) > level or steep:
-        raise NotInterpretable("Draw the legs standing on the ground.", "not_standing")
+        raise NotInterpretable(Reason.of("not_standing"))
     direction = character.direction
     fore_toe = character.joint("fore_near_toe")[0] * direction
     rear_toe = character.joint("rear_near_toe")[0] * direction
@@ -139,10 +135,7 @@ def _check_standing(
         rear = [parts[f"rear_{s}"] for s in ("lower", "heel", "toes")]
         crossing = bool(np.min(contacts.gap[np.ix_(fore, rear)]) <= tolerance)
     if crossing:
-        raise NotInterpretable(
-            "The front and back legs cross; draw them apart, each under its end of the body.",
-            "crossed_legs",
-        )
+        raise NotInterpretable(Reason.of("crossed_legs"))
 
 
 #: Quarter and half turns (y down): a drawing that reads once turned is not standing.
@@ -192,16 +185,14 @@ def recognize(
     if len(candidates) < LINK_COUNT:
         if duplicates and len(candidates) + len(duplicates) >= LINK_COUNT:
             raise duplicate_message(links, duplicates[0])
-        raise NotInterpretable(parts_so_far(len(candidates)), "too_few_parts")
+        raise NotInterpretable(parts_so_far(len(candidates)))
     try:
         labelling = label_links(links, contacts, candidates, settings)
     except NotInterpretable as failure:
         if duplicates:
             raise duplicate_message(links, duplicates[0]) from None
         if _reads_turned(strokes, candidates, settings):
-            raise NotInterpretable(
-                "Draw the legs standing on the ground.", "not_standing"
-            ) from None
+            raise NotInterpretable(Reason.of("not_standing")) from None
         # Say what is missing from the closest partial reading, when that is clear.
         missing = explain_missing(partial_labels(links, contacts, candidates, settings))
         raise (missing or failure) from None

@@ -21,6 +21,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from kiosk.errors import NotInterpretable
+from kiosk.reasons import Reason
 from kiosk.sketch.geometry import Contacts, LinkGeometry, aligned, levelled
 from kiosk.sketch.labels import Labelling
 from kiosk.sketch.model import (
@@ -141,10 +142,7 @@ def build_character(
     spine_3 = joint("torso", "fore_upper")
     torso_length = float(np.linalg.norm(spine_3 - root))
     if torso_length < 0.1 * link("torso").length:
-        raise NotInterpretable(
-            "Draw the front legs under the chest and the back legs under the hips.",
-            "legs_together",
-        )
+        raise NotInterpretable(Reason.of("legs_together"))
     named["root"] = root
     named["spine_3"] = spine_3
     first, second = settings.spine_fractions[:2]

@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 from kiosk.doodle.interpret import (
     HINT,
+    NO_MOTION,
     DoodleInterpreter,
     PartialInterpretation,
     interpret,
@@ -345,7 +346,7 @@ def test_partial_reading_never_raises_for_the_drawing() -> None:
     sky = Stroke.from_points(np.c_[np.linspace(300, 900, 200), np.full(200, 300.0)])
     result = interpret_partial([sky], CAT)
     assert isinstance(result, PartialInterpretation)
-    assert result.hint == HINT and not result.segments
+    assert result.hint == NO_MOTION and NO_MOTION.english == HINT and not result.segments
     assert result.unmatched and result.unmatched[0][1] > result.unmatched[0][0]
 
 

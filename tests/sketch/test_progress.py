@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from kiosk.reasons import Reason
 from kiosk.sketch.model import PART_NAMES
 from kiosk.sketch.progress import describe_progress
 from kiosk.strokes import Stroke
@@ -106,8 +107,9 @@ def test_a_finished_drawing_with_a_problem_keeps_its_labels_and_says_why() -> No
     strokes[drawing.parts["tail"]] = strokes[drawing.parts["tail"]].translated(-500, -300)
     progress = describe_progress(strokes)
     assert not progress.complete
-    assert progress.hint == "Draw a tail at the other end of the body."
+    assert progress.hint == Reason.of("no_tail")  # data, which the kiosk translates
     assert progress.hint_code == "no_tail"
+    assert progress.hint.english == "Draw a tail at the other end of the body."
     assert "tail" in progress.missing
     assert progress.labels[drawing.parts["head"]] == "head"
 
