@@ -33,7 +33,7 @@ from kiosk.animation.plan import (
     posed_angles,
     smoothstep,
 )
-from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX
+from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX, wrap_angle
 from kiosk.peaks import find_peaks
 from kiosk.sketch.model import LEG_NAMES
 
@@ -188,6 +188,21 @@ def _lift_times(gait: Gait, cycles: int, period: float, pad: float = PAD) -> np.
     return pad * period + _unpadded_lifts(gait, cycles, _squeeze(gait)) * period
 
 
+#: Share of a swing's forward travel at constant speed (the rest eases in and out).
+SWING_LAUNCH = 0.3
+
+#: Shortest swing of a foot, seconds: at 60 frames a second a quicker one turns the leg's
+#: bones more than 30 degrees a frame. (Cats swing a foot in about 0.2-0.3 s.)
+MIN_SWING = 0.12
+
+
+def _swing_time(context: SegmentContext, gait: Gait, cycles: int, gallop: bool = False) -> float:
+    """Seconds each foot swings with ``cycles`` cycles over the segment."""
+    period = wanted_period(context, gait, gallop)
+    pad = pad_for(context.duration, gait, cycles, period)
+    return period_of(context.duration, gait, cycles, pad) * (1.0 - gait.duty)
+
+
 def wanted_period(context: SegmentContext, gait: Gait, gallop: bool = False) -> float:
     """The cycle period the body takes at the segment's speed: its stride over the speed."""
     speed = context.distance / max(context.duration, 1e-6)
@@ -214,7 +229,7 @@ def timed_cycles(context: SegmentContext, gait: Gait, gallop: bool = False) -> i
     for cycles in range(1, max(2, math.ceil(3.0 * context.distance / stride) + 3)):
         pad = pad_for(context.duration, gait, cycles, period)
         planned = period_of(context.duration, gait, cycles, pad)
-        if planned < gait.min_period and cycles > 1:
+        if (planned < gait.min_period or planned * (1.0 - gait.duty) < MIN_SWING) and cycles > 1:
             break
         error = abs(math.log(planned / period)) + abs(math.log(context.distance / cycles / stride))
         if error < best_error:
@@ -282,6 +297,7 @@ def plan_gait(
         if reach < best_reach:
             best, best_reach = plan, reach
     best.notes.update(predicted_frequency=predicted_frequency(context), froude=context.froude)
+    _smooth_legs(context, best)
     return best
 
 
@@ -373,7 +389,10 @@ def _plan_cycles(
             reach_out = gait.retraction * leg_lengths[k] * np.sin(np.pi * s) ** 2 * s
         else:
             reach_out = -gait.retraction * leg_lengths[k] * np.sin(np.pi * s) ** 2 * (1.0 - s)
-        swung = before + (after - before) * smoothstep(s) + reach_out
+        # The foot leaves and lands with a little speed (as feet do), which keeps the
+        # swing's peak speed, and so the leg's fastest turn, lower than an ease in and out.
+        along = SWING_LAUNCH * s + (1.0 - SWING_LAUNCH) * smoothstep(s)
+        swung = before + (after - before) * along + reach_out
         plan.goals[:, k, 0] = np.where(in_swing, swung, planted)
         plan.goals[:, k, 1] = toe_y[k] - np.where(in_swing, lift[k] * np.sin(np.pi * s), 0.0)
         plan.contacts[:, k] = ~in_swing
@@ -460,7 +479,7 @@ def _lower_smoothly(context: SegmentContext, plan: MotionPlan, period: float) ->
         )
         plan.body[:, 1] += (front + rear) / 2.0
         plan.pitch += np.arctan2(front - rear, chord)
-    _lower_to_reach(context, plan)
+    _lower_to_reach(context, plan, anticipate=True)
 
 
 def _running(values: np.ndarray, width: int, reduce: Callable[..., np.ndarray]) -> np.ndarray:
@@ -691,7 +710,11 @@ FOLD = 0.6
 
 
 def _lower_to_reach(
-    context: SegmentContext, plan: MotionPlan, only: np.ndarray | None = None
+    context: SegmentContext,
+    plan: MotionPlan,
+    only: np.ndarray | None = None,
+    *,
+    anticipate: bool = False,
 ) -> None:
     """Move the body up or down in any frame where a foot goal would be out of its leg's range.
 
@@ -700,6 +723,8 @@ def _lower_to_reach(
     foot is too close for its leg to fold; when both cannot hold (a very long
     stride for short legs), reaching wins. ``only`` ``(F, 4) bool`` are the feet
     that count (default: the planted ones for reaching, all for folding).
+    ``anticipate`` also starts each drop :data:`SETTLE` seconds early (a gait's
+    body goes down into a landing rather than in the frame the foot lands).
     """
     skeleton = context.skeleton
     angles, roots = posed_angles(skeleton, plan)
@@ -736,6 +761,204 @@ def _lower_to_reach(
         for lag in range(1, width + 1):
             fading = np.r_[np.zeros(lag), down[:-lag]] * (1.0 - lag / (width + 1))
             held = np.maximum(held, fading)
+            if anticipate:
+                early = np.r_[down[lag:], np.zeros(lag)] * (1.0 - lag / (width + 1))
+                held = np.maximum(held, early)
         settled = np.maximum(np.minimum(before + held, np.maximum(highest, lowest)), lowest)
         lowered = np.where(lowered < before, lowered, settled)
     plan.body[:, 1] = lowered
+
+
+#: Heel-link angles (radians about the seed the solver would take) the leg smoothing tries.
+HEEL_CHOICES = np.linspace(-1.2, 1.2, 25)
+#: Most heel candidates the leg smoothing moves by from one frame to the next.
+BAND = 4
+#: Turn of a leg bone between two frames (radians) above which the leg smoothing pays
+#: steeply: a bone should never turn 30 degrees in a frame.
+EASY_TURN = 0.22
+#: Shoulder- or hip-to-wrist distance, over the two long links' length, above which a leg is
+#: near its straight-knee singularity (where its angles change fastest).
+NEAR_STRAIGHT = 0.96
+
+
+def _smooth_legs(context: SegmentContext, plan: MotionPlan) -> None:
+    """Choose each leg's heel-link angle (cannon, metatarsus) frame by frame so that the legs
+    move smoothly, and hand it to inverse kinematics (``plan.heel``, weight 1).
+
+    Given the heel link, the two long links follow from the law of cosines, so the choice
+    fixes the whole leg. Per frame the candidates are the solver's own seed (the rest
+    angle tilted with the leg, folded with a lifted foot) turned by :data:`HEEL_CHOICES`;
+    a candidate costs its distance from the seed, more where the knee comes near straight
+    (:data:`NEAR_STRAIGHT`), and is ruled out outside the joint limits; a leg whose carpus is
+    locked (``plan.locked``) has the one candidate the locked leg gives. Dynamic programming
+    then picks the sequence with the least total cost plus a price on how far each of the
+    three bones turns from one frame to the next (steep above :data:`EASY_TURN`), so a leg
+    neither flips between two solutions nor snaps straight when a foot lands.
+    """
+    skeleton = context.skeleton
+    frames = len(plan.body)
+    if frames < 2:
+        return
+    angles, roots = posed_angles(skeleton, plan)
+    nodes = skeleton.forward(roots, angles)
+    absolute = skeleton.absolute_angles(angles)
+    rest_nodes = skeleton.rest
+    rest_absolute = skeleton.absolute_angles(skeleton.rest_angles[None])[0]
+    heel_out = np.full((frames, len(LEG_NAMES)), np.nan) if plan.heel is None else plan.heel
+    weight_out = (
+        np.zeros((frames, len(LEG_NAMES))) if plan.heel_weight is None else plan.heel_weight
+    )
+    legs: list[tuple[int, np.ndarray, np.ndarray, np.ndarray]] = []
+    for k, (base_name, chain, toe, _) in enumerate(LEG_CHAINS.values()):
+        if np.any(weight_out[:, k] > 0.0):
+            continue  # the plan already names this leg's heel (a sit's flat hock)
+        base_i = NODE_INDEX[base_name]
+        chain_i = [NODE_INDEX[n] for n in chain]
+        upper, lower, heel_len = (float(skeleton.lengths[i]) for i in chain_i)
+        base = nodes[:, base_i]
+        base_angle = absolute[:, base_i]
+        goal = _within_reach(plan.goals[:, k], base, ~plan.contacts[:, k], upper + lower + heel_len)
+        plan.goals[:, k] = goal
+        side = 1.0 if base_name.startswith("fore") else -1.0
+        rest_reach = rest_nodes[NODE_INDEX[toe]] - rest_nodes[base_i]
+        tilt = np.arctan2(goal[:, 1] - base[:, 1], goal[:, 0] - base[:, 0]) - math.atan2(
+            rest_reach[1], rest_reach[0]
+        )
+        fold = 0.8 if base_name.startswith("fore") else 0.0
+        seed = (
+            rest_absolute[chain_i[2]]
+            + np.clip(0.5 * wrap_angle(tilt), -0.5, 0.5)
+            + fold * plan.toes_flex[:, k]
+        )
+        heel = seed[:, None] + HEEL_CHOICES[None, :]  # (F, C)
+        if plan.locked is not None and plan.locked[:, k].any():
+            locked = plan.locked[:, k]
+            heel[locked] = _locked_heel(
+                base[locked],
+                goal[locked],
+                upper,
+                lower,
+                heel_len,
+                skeleton.rest_angles[chain_i[2]],
+                side,
+            )[:, None]
+        wrist = goal[:, None, :] - heel_len * np.stack([np.cos(heel), np.sin(heel)], axis=-1)
+        to_wrist = wrist - base[:, None, :]
+        distance = np.hypot(to_wrist[..., 0], to_wrist[..., 1])
+        shortest, longest = abs(upper - lower) + 1e-3, upper + lower - 1e-3
+        reach = np.clip(distance, shortest, longest)
+        cos_knee = (upper**2 + reach**2 - lower**2) / (2.0 * upper * reach)
+        first = np.arctan2(to_wrist[..., 1], to_wrist[..., 0]) + side * np.arccos(
+            np.clip(cos_knee, -1.0, 1.0)
+        )
+        knee = base[:, None, :] + upper * np.stack([np.cos(first), np.sin(first)], axis=-1)
+        second = np.arctan2(wrist[..., 1] - knee[..., 1], wrist[..., 0] - knee[..., 0])
+        relative = np.stack(
+            [
+                wrap_angle(first - base_angle[:, None]),
+                wrap_angle(second - first),
+                wrap_angle(heel - second),
+            ],
+            axis=-1,
+        )
+        low = skeleton.lower[chain_i]
+        high = skeleton.upper[chain_i]
+        middle = (low + high) / 2.0
+        relative = middle + wrap_angle(relative - middle)
+        outside = np.maximum(low - relative, 0.0) + np.maximum(relative - high, 0.0)
+        straightness = np.maximum(distance / (upper + lower) - NEAR_STRAIGHT, 0.0)
+        unreachable = np.maximum(distance - longest, 0.0) + np.maximum(shortest - distance, 0.0)
+        cost = (
+            wrap_angle(heel - seed[:, None]) ** 2
+            + 400.0 * straightness**2
+            + 100.0 * outside.sum(axis=-1) ** 2
+            + 100.0 * (unreachable / upper) ** 2
+        )
+        links = np.stack([first, second, heel], axis=-1)  # (F, C, 3) absolute
+        legs.append((k, heel, cost, links))
+    if legs:
+        chosen = _cheapest_paths(
+            np.stack([c for _, _, c, _ in legs]), np.stack([w for _, _, _, w in legs])
+        )
+        for (k, heel, _, _), path in zip(legs, chosen, strict=True):
+            heel_out[:, k] = heel[np.arange(frames), path]
+            weight_out[:, k] = 1.0
+    plan.heel, plan.heel_weight = heel_out, weight_out
+
+
+#: A swinging foot's goal is drawn in toward its shoulder or hip beyond this share of the
+#: leg's full length (never beyond :data:`SWING_REACH`): a lifted leg is not thrown straight.
+SWING_EASE = 0.8
+SWING_REACH = 0.92
+
+
+def _within_reach(
+    goal: np.ndarray, base: np.ndarray, swinging: np.ndarray, length: float
+) -> np.ndarray:
+    """``(F, 2)`` foot goals with the swinging ones pulled softly within :data:`SWING_REACH`
+    of the leg's full ``length`` from ``base`` ``(F, 2)``."""
+    out = goal.copy()
+    offset = goal - base
+    distance = np.hypot(offset[:, 0], offset[:, 1])
+    knee, cap = SWING_EASE * length, SWING_REACH * length
+    far = swinging & (distance > knee)
+    eased = knee + (cap - knee) * np.tanh((distance[far] - knee) / (cap - knee))
+    out[far] = base[far] + offset[far] * (eased / distance[far])[:, None]
+    return out
+
+
+def _locked_heel(
+    base: np.ndarray,
+    goal: np.ndarray,
+    upper: float,
+    lower: float,
+    heel_len: float,
+    straight: float,
+    side: float,
+) -> np.ndarray:
+    """``(M,)`` absolute heel-link angle of a leg whose third joint is held at ``straight``
+    (forearm and cannon one rigid link), reaching from ``base`` to ``goal`` ``(M, 2)``."""
+    rigid = np.array([lower + heel_len * math.cos(straight), heel_len * math.sin(straight)])
+    rigid_len = float(np.hypot(*rigid))
+    bend = math.atan2(rigid[1], rigid[0])
+    to_goal = goal - base
+    reach = np.clip(
+        np.hypot(to_goal[:, 0], to_goal[:, 1]),
+        abs(upper - rigid_len) + 1e-3,
+        upper + rigid_len - 1e-3,
+    )
+    cos_base = (upper**2 + reach**2 - rigid_len**2) / (2.0 * upper * reach)
+    first = np.arctan2(to_goal[:, 1], to_goal[:, 0]) + side * np.arccos(np.clip(cos_base, -1, 1))
+    elbow = base + upper * np.c_[np.cos(first), np.sin(first)]
+    forearm = np.arctan2(goal[:, 1] - elbow[:, 1], goal[:, 0] - elbow[:, 0]) - bend
+    return np.asarray(forearm + straight)
+
+
+def _cheapest_paths(cost: np.ndarray, links: np.ndarray) -> np.ndarray:
+    """``(L, F)`` candidate per frame for each of ``L`` legs, minimising ``cost`` ``(L, F, C)``
+    plus the price of each step's bone turns (``links`` ``(L, F, C, 3)`` absolute angles;
+    see :func:`_smooth_legs`)."""
+    legs, frames, count = cost.shape
+    # Angles within half a turn of the middle candidate's, which is unwrapped over time, so
+    # that plain differences are turns.
+    reference = np.unwrap(links[:, :, count // 2, :], axis=1)
+    links = reference[:, :, None, :] + wrap_angle(links - reference[:, :, None, :])
+    # A step moves at most BAND candidates (0.4 rad of heel) from the last frame's.
+    band = np.arange(-BAND, BAND + 1)
+    before = np.arange(count)[:, None] + band[None, :]  # (C, B)
+    outside = (before < 0) | (before >= count)
+    before = np.clip(before, 0, count - 1)
+    total = cost[:, 0].copy()
+    back = np.zeros((legs, frames, count), dtype=np.int64)
+    for f in range(1, frames):
+        turn = np.abs(links[:, f, :, None, :] - links[:, f - 1][:, before])  # (L, C, B, 3)
+        step = (turn**2 + 200.0 * np.maximum(turn - EASY_TURN, 0.0) ** 2).sum(axis=-1)
+        options = np.where(outside, np.inf, total[:, before] + step)  # (L, C, B)
+        best = np.argmin(options, axis=2)
+        back[:, f] = before[np.arange(count)[None, :], best]
+        total = np.take_along_axis(options, best[..., None], axis=2)[..., 0] + cost[:, f]
+    chosen = np.empty((legs, frames), dtype=np.int64)
+    chosen[:, -1] = np.argmin(total, axis=1)
+    for f in range(frames - 1, 0, -1):
+        chosen[:, f - 1] = back[np.arange(legs), f, chosen[:, f]]
+    return chosen

@@ -13,6 +13,7 @@ import pytest
 from kiosk.animation.skeleton import NODE_INDEX, Skeleton
 from kiosk.sketch.model import LEG_NAMES
 from tests.animation.quality import (
+    BODIES,
     body,
     flight_gravity,
     metres_per_pixel,
@@ -103,3 +104,14 @@ def test_no_bone_turns_more_than_30_degrees_a_frame(motion: str, name: str) -> N
     animation, _ = played(motion, name)
     turn, _ = smoothness(animation, body(name))
     assert turn <= 30.0
+
+
+@pytest.mark.parametrize("name", list(BODIES))
+@pytest.mark.parametrize("motion", ["walk", "trot", "gallop"])
+def test_every_gait_is_smooth_for_every_body(motion: str, name: str) -> None:
+    # Issue 11, item 6, for the gaits: at 60 fps no bone turns more than 30 degrees and no
+    # joint moves more than 0.35 H relative to the root between two frames.
+    animation, _ = played(motion, name)
+    turn, step = smoothness(animation, body(name))
+    assert turn <= 30.0
+    assert step <= 0.35
