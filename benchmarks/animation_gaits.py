@@ -16,9 +16,10 @@ and gallop segment the animation's own feet are measured:
   type: rotary (the fore pair lands in the opposite order to the hind pair),
   transverse (the same order) or a three-beat canter;
 - stance length (walk, trot): planted legs' shoulder- or hip-to-toe
-  distance over the drawn one; gallop stride in hip heights, spine flexion
-  (angle between the first and last spine bone, range over the segment's
-  middle) and head bob (in standing heights).
+  distance over the drawn one (side-on frames: not while turning round);
+  gallop stride in hip heights, spine flexion (angle between the first and
+  last spine bone, range over the segment's middle) and head bob (in
+  standing heights).
 
 Then the same cat drawing and doodles played as ``--species cat``, ``horse``
 and a 50/50 mix: strides per second of each, and the horse over the cat.
@@ -178,9 +179,13 @@ def measure(
     middle = slice(len(frames) // 4, max(len(frames) // 4 + 1, 3 * len(frames) // 4))
     if segment.type in ("walk", "trot"):
         ratios = []
+        # While the animal turns round the side view foreshortens its legs: those frames
+        # do not show how long a leg is.
+        yaw = np.array([float(getattr(f, "yaw", 0.0) or 0.0) for f in frames])
+        side_on = np.abs(np.cos(yaw)) > 0.999
         for k, (base, _, toe, _) in enumerate(LEG_CHAINS.values()):
             rest = float(np.hypot(*(character.joint(toe) - character.joint(base))))
-            planted = contacts[:, k]
+            planted = contacts[:, k] & side_on
             length = np.hypot(
                 *(nodes[planted, NODE_INDEX[toe]] - nodes[planted, NODE_INDEX[base]]).T
             )

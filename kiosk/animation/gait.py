@@ -67,7 +67,7 @@ COMFORTABLE_REACH = 0.5
 #: Shortest gallop or canter stride, in hip heights: a gallop reaches out whatever its speed.
 GALLOP_STRIDE = 2.1
 #: Longest gallop stride over dynamic similarity's prediction.
-GALLOP_STRETCH = 1.5
+GALLOP_STRETCH = 1.55
 #: How much quicker than the body's own period a gait may step to give each of the doodle's
 #: ground touches a landing.
 TOUCH_HURRY = 1.55
@@ -259,7 +259,8 @@ def plan_gait(
     ``cycles`` ``None`` takes the count the body's size and speed ask for
     (:func:`timed_cycles`; ``gallop`` for a gallop or canter), or a few more
     so that each of the doodle's ground touches gets a landing (at most
-    :data:`TOUCH_HURRY` quicker). When a foot would have to reach further
+    :data:`TOUCH_HURRY` quicker, and never so many that a gallop's stride
+    falls below :data:`GALLOP_STRIDE` hip heights). When a foot would have to reach further
     than the gait's ``reach`` from where it stands in the drawing, the
     segment is replanned with more, shorter cycles (a short segment with a
     long way to go gets quick steps).
@@ -278,6 +279,18 @@ def plan_gait(
                 pad_for(context.duration, gait, cycles + 1, period),
             )
             if quicker < period / TOUCH_HURRY:
+                break
+            # A gallop keeps its two-hip-height stride rather than take one more touch, as
+            # long as its timing stays within 1.5 times dynamic similarity's.
+            shortest = GALLOP_STRIDE * context.hip_height_m / context.metres_per_pixel
+            now = period_of(
+                context.duration, gait, cycles, pad_for(context.duration, gait, cycles, period)
+            )
+            if (
+                gallop
+                and context.distance / (cycles + 1) < shortest <= context.distance / cycles
+                and now * predicted_frequency(context) <= 1.5
+            ):
                 break
             cycles += 1
     cycles = max(1, int(cycles))
