@@ -188,6 +188,9 @@ def _lift_times(gait: Gait, cycles: int, period: float, pad: float = PAD) -> np.
     return pad * period + _unpadded_lifts(gait, cycles, _squeeze(gait)) * period
 
 
+#: Largest rise and fall (in H) of the body's ends from the gait's pitch swing.
+PITCH_ROCK = 0.04
+
 #: Share of a swing's forward travel at constant speed (the rest eases in and out).
 SWING_LAUNCH = 0.3
 
@@ -422,7 +425,10 @@ def _plan_cycles(
     if gait.hop > 0.0:
         quiet = _suspension_phase(gait)
         rise = gait.hop * height * np.maximum(0.0, np.cos(2.0 * np.pi * (phase - quiet))) ** 3
-    plan.pitch[:] = gait.pitch_swing * np.sin(2.0 * np.pi * phase) * fade
+    # The pitch rocks the withers and the head by about half the body's length times the
+    # angle: a long body (a dachshund's) rocks by a smaller angle, at most PITCH_ROCK H.
+    pitch = min(gait.pitch_swing, PITCH_ROCK * height / max(0.5 * skeleton.body_length, 1e-6))
+    plan.pitch[:] = pitch * np.sin(2.0 * np.pi * phase) * fade
     plan.spine_bend[:] = _spine_wave(plan, offsets, gait.spine_swing * (1.0 - body.spine_stiffness))
     plan.spine_bend *= fade
     crouch = 0.0 * _crouch_needed(context, plan, gait, grid, body_x_of, period)

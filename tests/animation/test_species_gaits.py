@@ -212,3 +212,27 @@ def test_a_horse_gallop_drawn_at_a_doodles_usual_pace_is_transverse() -> None:
     segment = Segment("gallop", 0.0, 2.5, 650.0, 1650.0)
     animation = animate(make_cat(), [segment], body=bodyplans.body_for("horse"))
     assert _first_landings(animation) == ["rear_near", "rear_far", "fore_near", "fore_far"]
+
+
+@pytest.mark.parametrize("body", BODIES)
+def test_a_gallop_strides_about_two_hip_heights_or_more(body: str) -> None:
+    # Issue 11 asks for 2 hip heights; issue 10 for timing within 1.6x of dynamic
+    # similarity. Whole cycles over a 1.8 s segment give the cat-sized bodies 3 strides of
+    # 1.94 h (2 strides would be 2.1x too slow for their size); the larger ones take 2 h+.
+    cat = make_cat()
+    hip = cat.ground_y - cat.joint("rear_near_hip")[1]
+    segment = SEGMENTS["gallop"]
+    speed = (segment.x_end - segment.x_start) / segment.duration
+    stride = speed / _frequency(_played(body, "gallop")) / hip
+    assert stride >= (2.0 if body in ("dog", "horse", "cat:0.5,horse:0.5") else 1.9)
+
+
+@pytest.mark.parametrize("name", ["kitten", "cat", "dachshund", "horse", "long_front"])
+def test_the_head_is_held_steady_in_a_gallop(name: str) -> None:
+    from tests.animation.quality import body as drawn
+    from tests.animation.quality import played
+
+    animation, _ = played("gallop", name)
+    head = np.array([p.joints[NODE_INDEX["head"], 1] for p in animation.frames])
+    middle = head[len(head) // 4 : 3 * len(head) // 4]
+    assert np.ptp(middle) <= 0.15 * drawn(name).standing_height
