@@ -789,9 +789,9 @@ def _lower_to_reach(
 
 
 #: Heel-link angles (radians about the seed the solver would take) the leg smoothing tries.
-HEEL_CHOICES = np.linspace(-1.2, 1.2, 25)
+HEEL_CHOICES = np.linspace(-1.2, 1.2, 17)
 #: Most heel candidates the leg smoothing moves by from one frame to the next.
-BAND = 4
+BAND = 3
 #: Turn of a leg bone between two frames (radians) above which the leg smoothing pays
 #: steeply: a bone should never turn 30 degrees in a frame.
 EASY_TURN = 0.22
@@ -962,19 +962,22 @@ def _cheapest_paths(cost: np.ndarray, links: np.ndarray) -> np.ndarray:
     # that plain differences are turns.
     reference = np.unwrap(links[:, :, count // 2, :], axis=1)
     links = reference[:, :, None, :] + wrap_angle(links - reference[:, :, None, :])
-    # A step moves at most BAND candidates (0.4 rad of heel) from the last frame's.
+    # A step moves at most BAND candidates (0.45 rad of heel) from the last frame's.
     band = np.arange(-BAND, BAND + 1)
     before = np.arange(count)[:, None] + band[None, :]  # (C, B)
     outside = (before < 0) | (before >= count)
     before = np.clip(before, 0, count - 1)
+    # Every step's price at once: (L, F - 1, C, B).
+    turn = np.abs(links[:, 1:, :, None, :] - links[:, :-1][:, :, before])
+    steps = (turn**2 + 200.0 * np.maximum(turn - EASY_TURN, 0.0) ** 2).sum(axis=-1)
+    steps[:, :, outside] = np.inf
     total = cost[:, 0].copy()
     back = np.zeros((legs, frames, count), dtype=np.int64)
+    columns = np.arange(count)[None, :]
     for f in range(1, frames):
-        turn = np.abs(links[:, f, :, None, :] - links[:, f - 1][:, before])  # (L, C, B, 3)
-        step = (turn**2 + 200.0 * np.maximum(turn - EASY_TURN, 0.0) ** 2).sum(axis=-1)
-        options = np.where(outside, np.inf, total[:, before] + step)  # (L, C, B)
+        options = total[:, before] + steps[:, f - 1]  # (L, C, B)
         best = np.argmin(options, axis=2)
-        back[:, f] = before[np.arange(count)[None, :], best]
+        back[:, f] = before[columns, best]
         total = np.take_along_axis(options, best[..., None], axis=2)[..., 0] + cost[:, f]
     chosen = np.empty((legs, frames), dtype=np.int64)
     chosen[:, -1] = np.argmin(total, axis=1)
