@@ -341,12 +341,17 @@ class FrameWriter:
         self._previous: tuple[bytes, tuple[int, int], Path] | None = None
         self._copies: list[tuple[Path, Path]] = []
 
-    def write(self, surface: pygame.Surface) -> Path:
+    def write(self, surface: pygame.Surface, *, repeated: bool = False) -> Path:
+        """Save ``surface`` as the next frame; ``repeated``: it is unchanged since the last one."""
         self.count += 1
         path = self.directory / f"frame_{self.count:06d}.png"
-        pixels = pygame.image.tobytes(surface, "RGB")
         size = surface.get_size()
         previous = self._previous
+        if repeated and previous is not None and previous[1] == size:
+            # The application left the surface as it was: no need to read its pixels.
+            self._copies.append((previous[2], path))
+            return path
+        pixels = pygame.image.tobytes(surface, "RGB")
         if previous is not None and previous[1] == size and previous[0] == pixels:
             self._copies.append((previous[2], path))
             return path
@@ -579,7 +584,8 @@ class FixedRateLoop:
         self._force_frame = False
         self.frame_count += 1
         if self.frames_out is not None:
-            self.frames_out.write(self.display.surface)
+            repeated = bool(getattr(self.app, "last_frame_repeated", False))
+            self.frames_out.write(self.display.surface, repeated=repeated)
         if self.frame_count == 1 and self.hooks.on_first_frame is not None:
             self.hooks.on_first_frame()
         return True

@@ -404,6 +404,11 @@ class ReplayDirector:
         self.app.render(surface)
 
     @property
+    def last_frame_repeated(self) -> bool:
+        """The application's: True when its last render left the surface unchanged."""
+        return bool(getattr(self.app, "last_frame_repeated", False))
+
+    @property
     def timed_out(self) -> bool:
         return self._timed_out
 

@@ -7,13 +7,16 @@ shows, built by :meth:`kiosk.app.visit.KioskApp.view` for each frame: the
 screens (``kiosk.app.screens``) read it and nothing else, so they cannot
 change the visit and need not know :class:`~kiosk.app.visit.KioskApp`.
 
+:func:`same_frame` tells when two views give the same pixels, so a screen
+waiting for the pen need not be drawn again.
+
 This module imports no other module of ``kiosk.app`` that imports it back:
 ``visit`` and ``screens`` both depend on it, never the other way.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from enum import Enum
 
 from kiosk.animation.model import Animation, Pose
@@ -28,7 +31,7 @@ from kiosk.sketch.model import Character
 from kiosk.sketch.progress import SketchProgress
 from kiosk.strokes import Stroke
 
-__all__ = ["KeypadView", "PenTarget", "Phase", "StageView", "VisitView"]
+__all__ = ["KeypadView", "PenTarget", "Phase", "StageView", "VisitView", "same_frame"]
 
 
 class Phase(Enum):
@@ -109,3 +112,38 @@ class VisitView:
     show_gallery: bool
     #: What the play screen says about the animal: the guess and how it moves.
     species_text: str | None = None
+
+
+#: The fields no screen but attract's reads (attract animates with them).
+_CLOCK_FIELDS = frozenset({"now", "attract_since"})
+#: Small immutable values compared by value; everything else by identity.
+_BY_VALUE = (str, int, float, Enum, Button, KeypadView)
+
+
+def same_frame(a: VisitView, b: VisitView) -> bool:
+    """True when ``a`` and ``b`` draw the same frame (so ``b`` need not be drawn again).
+
+    Conservative: attract mode animates with the clock, so two attract views
+    are never the same; otherwise every field but the clock must match, the
+    small values by value and the rest (strokes, the character, the pose, the
+    texts...) by identity, as the visit replaces them rather than changing them.
+    A pose is a new object every frame of an animation, so playing always draws.
+    """
+    if a.phase is Phase.ATTRACT or b.phase is Phase.ATTRACT:
+        return False
+    return all(
+        _same(getattr(a, field.name), getattr(b, field.name))
+        for field in fields(VisitView)
+        if field.name not in _CLOCK_FIELDS
+    )
+
+
+def _same(a: object, b: object) -> bool:
+    if a is b:
+        return True
+    if type(a) is not type(b):
+        return False
+    if isinstance(a, tuple):
+        assert isinstance(b, tuple)
+        return len(a) == len(b) and all(map(_same, a, b))
+    return isinstance(a, _BY_VALUE) and a == b

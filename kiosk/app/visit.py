@@ -51,7 +51,7 @@ from kiosk.app.pipeline import Pipeline, SessionRecorder, Stages, StrokeFeeder
 from kiosk.app.reader import SketchReader
 from kiosk.app.render import stage_view
 from kiosk.app.screens.common import Painter
-from kiosk.app.state import PenTarget, Phase, StageView, VisitView
+from kiosk.app.state import PenTarget, Phase, StageView, VisitView, same_frame
 from kiosk.app.texts import Texts, load_texts
 from kiosk.app.widgets import Button, button_at
 from kiosk.bodyplans import KIOSK_CHOICES
@@ -137,6 +137,10 @@ class KioskApp:
     line's job.
     """
 
+    #: Leave the surface as it is when the view draws what it already shows
+    #: (:func:`~kiosk.app.state.same_frame`); False draws every frame afresh.
+    repeat_unchanged_frames: bool = True
+
     def __init__(
         self,
         config: KioskConfig,
@@ -191,6 +195,9 @@ class KioskApp:
         self.message_until = 0.0
         self.rendered_frames = 0
         self.ink_version = 0  # bumped whenever the strokes on screen change
+        #: True when the last :meth:`render` left the surface as it was.
+        self.last_frame_repeated = False
+        self._shown: tuple[pygame.Surface, tuple[int, int], VisitView] | None = None
         self.attract_gallery_ok = True
 
         # Pen routing.
@@ -405,9 +412,30 @@ class KioskApp:
         self._guard("update", self._update, now)
 
     def render(self, surface: pygame.Surface) -> None:
+        """Draw the frame, or leave ``surface`` as it is when it already shows this view.
+
+        A screen waiting for the pen looks the same frame after frame; drawing
+        it again (a full-screen fill, the ink layer, the texts) is most of a
+        headless replay's time. :attr:`last_frame_repeated` says which it was.
+        """
+        self.last_frame_repeated = False
         try:
-            screens.render(surface, self.view(), self.painter)
+            view = self.view()
+            shown = self._shown
+            if (
+                self.repeat_unchanged_frames
+                and shown is not None
+                and shown[0] is surface
+                and shown[1] == surface.get_size()
+                and same_frame(shown[2], view)
+            ):
+                self.last_frame_repeated = True
+            else:
+                self._shown = None
+                screens.render(surface, view, self.painter)
+                self._shown = (surface, surface.get_size(), view)
         except Exception as error:
+            self._shown = None
             self._fail("render", error)
             try:
                 screens.render_fallback(surface, self.texts.get("error.sorry"), self.painter)
@@ -587,10 +615,22 @@ class KioskApp:
             return
         if self.phase is Phase.ATTRACT:
             self._start_visit()
+        if self._full():
+            # Past the cap the pen leaves no ink: the sentence says why at once, and the
+            # screen stays as it is (a visit of hundreds of strokes costs no more to show).
+            self.hint = self.texts.reason("too_many_parts", TOO_MANY_STROKES)
+            self._target = PenTarget.SWALLOW
+            return
         if self.phase is Phase.MOTION:
             self.play_at = None  # the visitor goes on drawing: play waits
         self._target = PenTarget.CANVAS
         self.live = []
+
+    def _full(self) -> bool:
+        """True when the drawing (or the doodle) holds :data:`MAX_VISIT_STROKES` strokes."""
+        if self.phase in (Phase.DRAW, Phase.DECORATE):
+            return len(self.strokes) >= MAX_VISIT_STROKES
+        return self.phase is Phase.MOTION and len(self.doodle) >= MAX_VISIT_STROKES
 
     def _on_pen_up(self, x: float, y: float) -> None:
         target = self._target
@@ -622,12 +662,10 @@ class KioskApp:
 
     def _on_stroke(self, stroke: Stroke) -> None:
         self.live = []
-        kept = self.strokes if self.phase in (Phase.DRAW, Phase.DECORATE) else self.doodle
-        if self.phase in (Phase.DRAW, Phase.DECORATE, Phase.MOTION) and (
-            len(kept) >= MAX_VISIT_STROKES
-        ):
+        if self._full():
             # Reading grows with the strokes: past the cap a stroke is not kept, and the
-            # visitor is told why rather than the kiosk slowing down.
+            # visitor is told why rather than the kiosk slowing down (a stroke whose
+            # pen-down came before the cap; later ones leave no ink, see _on_pen_down).
             self.hint = self.texts.reason("too_many_parts", TOO_MANY_STROKES)
             self.ink_version += 1
             return
