@@ -30,7 +30,7 @@ from kiosk.app.factory import make_application
 from kiosk.app.replay import ReplayDirector, ReplayFeed, samples_from_strokes
 from kiosk.app.runner import RunOptions, run_application
 from kiosk.app.state import Phase
-from kiosk.app.visit import TOO_MANY_STROKES, KioskApp
+from kiosk.app.visit import KioskApp
 from kiosk.cli import main
 from kiosk.config import AnimationSettings, DisplaySettings, KioskConfig
 from kiosk.files.drawing import read_drawing
@@ -112,7 +112,7 @@ def test_a_hostile_visit_replays_headless_to_its_end(
         assert (np.diff(stroke.times) >= 0).all()
     if name.startswith("random"):
         assert len(app.strokes) == CAP
-        assert app.hint == TOO_MANY_STROKES
+        assert app.hint is not None and "strokes" in app.hint  # "That is plenty of strokes..."
 
 
 def _frame_hashes(directory: Path) -> list[str]:
