@@ -54,10 +54,22 @@ GATHER_REACH = 0.35
 DEEPEST = 0.3
 #: Seconds of the crouch, the landing absorption and the follow-through: (shortest, longest).
 CROUCH = (0.15, 0.45)
-ABSORB = (0.083, 0.1)
+ABSORB = (0.05, 0.1)
 FOLLOW = (0.25, 0.45)
+#: How far the forelegs give when they take the landing, in leg lengths (of the shortest leg;
+#: from 0.87 of their length at touch-down to about 0.57: the elbows fold, the chest goes down).
+GIVE = 0.3
 #: Height the body centre rises above standing as the legs extend at take-off, in H.
 EXTENSION = 0.08
+#: How far the hind legs reach (fraction of their length) when their feet leave the ground:
+#: the push has straightened them, and they go on extending back in the air.
+TAKEOFF_REACH = 0.85
+#: The nose-up pitch at take-off lifts the shoulders by at most this many foreleg lengths
+#: (a long body on short legs pitches less).
+SHOULDER_LIFT = 0.5
+#: Fastest a body pitch change may move any node relative to the root, in H per second
+#: (0.2 H a frame at 60 fps, under the 0.35 H rule with room for the legs' own motion).
+PITCH_SWEEP = 12.0
 
 
 class JumpTiming:
@@ -91,10 +103,13 @@ def timing(
     context: SegmentContext,
     crouch: float,
     rise_fall: Callable[[float], tuple[float, float]],
+    give: float = 0.0,
 ) -> JumpTiming:
     """The phases of the jump (see the module docstring); ``crouch`` is its depth in pixels,
     ``rise_fall(apex)`` how far the root rises from take-off to the top and falls from the top
-    to the landing for an apex that high (pixels)."""
+    to the landing for an apex that high (pixels), ``give`` how far the forelegs fold to take
+    the landing (pixels): the absorption lasts as long as stopping the fall in that distance at
+    a constant deceleration takes (3-6 frames at 60 fps)."""
     skeleton = context.skeleton
     height = skeleton.standing_height
     duration = max(context.duration, 1e-6)
@@ -125,7 +140,8 @@ def timing(
     push = float(np.clip(2.0 * (crouch + extension) / max(up_speed, 1e-6), 0.05, 0.25))
     spare = max(duration - flight - push, 0.0)
     crouch_time = float(np.clip(0.4 * spare, CROUCH[0], CROUCH[1]))
-    absorb = float(np.clip(0.1 * spare, ABSORB[0], ABSORB[1]))
+    down_speed = math.sqrt(2.0 * gravity * fall)
+    absorb = float(np.clip(2.0 * give / max(down_speed, 1e-6), ABSORB[0], ABSORB[1]))
     follow = float(np.clip(0.5 * spare, FOLLOW[0], FOLLOW[1]))
     total = crouch_time + push + flight + absorb + follow
     if total > duration:
@@ -191,12 +207,15 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
     landing_x = max(distance, 0.1 * body_length)
     final_x = landing_x + gather
     extension = EXTENSION * height
-    takeoff_y = rest_y - extension
+    extended_y = rest_y - extension
     chord_vector = skeleton.node("spine_3") - skeleton.node("root")
     half_chord = 0.5 * float(np.hypot(*chord_vector))
     rest_angle = math.atan2(chord_vector[1], chord_vector[0])
 
     hind_reach = min(skeleton.leg_length(leg) for leg in LEG_NAMES[2:])
+    fore_reach = min(skeleton.leg_length(leg) for leg in LEG_NAMES[:2])
+    # The farthest node from the root: a pitch of dp radians moves it r dp relative to it.
+    lever = float(np.hypot(*(skeleton.rest - skeleton.node("root")).T).max())
 
     def root_below_centre(pitch: float) -> float:
         return -half_chord * math.sin(rest_angle + pitch)
@@ -207,8 +226,10 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
         fall_slope = math.atan2(2.0 * apex, landing_x / 2.0)
         # Landing nose down lifts the hips: no more than the hind legs can still reach down.
         steepest = math.asin(min(1.0, 0.25 * hind_reach / max(half_chord, 1e-6)))
+        # Nose up lifts the shoulders: no more than the forelegs can push them.
+        highest = math.asin(min(1.0, SHOULDER_LIFT * fore_reach / max(half_chord, 1e-6)))
         return (
-            -float(np.clip(0.35 * rise_slope, 0.0, 0.4)),
+            -float(np.clip(0.35 * rise_slope, 0.0, min(0.4, highest))),
             float(np.clip(0.3 * fall_slope, 0.0, min(0.3, steepest))),
         )
 
@@ -227,14 +248,31 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
             y = max(y, context.toe_y(leg) - down - (sin_l * base[0] + cos_l * base[1]))
         return y
 
+    def takeoff_centre(pitch: float) -> float:
+        """Body centre y at take-off: at least ``EXTENSION`` above standing, and as high as
+        the hind legs put it when they leave the ground reaching ``TAKEOFF_REACH`` (the nose-up
+        pitch lowers the hips about the body centre; the legs straighten under them)."""
+        y = extended_y
+        cos_p, sin_p = math.cos(pitch), math.sin(pitch)
+        ahead = 0.1 * landing_x  # about where the body centre is when the feet lift
+        for leg in LEG_NAMES[2:]:
+            base = context.base_offset(leg)
+            across = ahead + cos_p * base[0] - sin_p * base[1] - context.foot_offset(leg)
+            length = TAKEOFF_REACH * skeleton.leg_length(leg)
+            down = math.sqrt(max(length**2 - across**2, 0.0))
+            y = min(y, context.toe_y(leg) - down - (sin_p * base[0] + cos_p * base[1]))
+        return y
+
     def rise_fall(apex: float) -> tuple[float, float]:
         up, down = pitches(apex)
         top = rest_y + root_below_centre(0.0) - apex
-        start = takeoff_y + root_below_centre(up)
+        start = takeoff_centre(up) + root_below_centre(up)
         end = landing_height(down) + root_below_centre(down)
         return max(start - top, 0.0), max(end - top, 0.0)
 
-    phases = timing(context, crouch, rise_fall)
+    # (the hind legs, coming forward under the dipping body to land, must have room too)
+    give = GIVE * min(skeleton.leg_length(leg) for leg in LEG_NAMES)
+    phases = timing(context, crouch, rise_fall, give)
     apex_height = phases.apex_height
     t_crouch, t_push, t_off = phases.crouch_start, phases.push_start, phases.takeoff
     t_land, t_absorbed, t_settled = phases.landing, phases.absorbed, phases.settled
@@ -245,9 +283,19 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
     takeoff_x = 0.5 * push * speed
     takeoff_pitch, landing_pitch = pitches(apex_height)
     landing_y = landing_height(landing_pitch)
+    takeoff_y = takeoff_centre(takeoff_pitch)
     pitch = np.zeros(len(times))
     pushing = (times > t_push) & (times <= t_off)
-    pitch = np.where(pushing, takeoff_pitch * smoothstep((times - t_push) / push), pitch)
+    # The front rises over the push, or longer (from late in the crouch) so that no node
+    # sweeps faster than PITCH_SWEEP relative to the root.
+    pitch_time = max(push, 1.5 * abs(takeoff_pitch) * lever / (PITCH_SWEEP * height))
+    pitch_start = max(t_off - pitch_time, t_crouch)
+    rising = (times > pitch_start) & (times <= t_off)
+    pitch = np.where(
+        rising,
+        takeoff_pitch * smoothstep((times - pitch_start) / max(t_off - pitch_start, 1e-6)),
+        pitch,
+    )
     flying = (times > t_off) & (times < t_land)
     in_flight = (times - t_off) / flight
     pitch = np.where(
@@ -258,6 +306,7 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
     level_at = t_land + 0.5 * (phases.absorbed - t_land) + 0.25 * (t_settled - phases.absorbed)
     # (not before the forelegs have taken the landing: the front goes on down with them)
     relax = t_land + 0.5 * (phases.absorbed - t_land)
+    level_at = max(level_at, relax + 1.5 * landing_pitch * lever / (PITCH_SWEEP * height))
     pitch = np.where(
         after,
         landing_pitch * (1.0 - smoothstep((times - relax) / max(level_at - relax, 1e-6))),
@@ -276,9 +325,8 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
     down_speed = math.sqrt(2.0 * gravity * phases.fall)
     crouch_y = rest_y + crouch
     absorb_time = max(t_absorbed - t_land, 1e-6)
-    # The forelegs give, but keep 0.72 of their length (they fold no further in their limits).
-    give = 0.15 * min(skeleton.leg_length(leg) for leg in LEG_NAMES[:2])
-    lowest_y = min(landing_y + 0.5 * down_speed * absorb_time, rest_y + deepest, landing_y + give)
+    # The forelegs give: the fall stops at a constant deceleration over the absorption.
+    lowest_y = min(landing_y + 0.5 * down_speed * absorb_time, landing_y + give)
     y = np.full(len(times), rest_y)
     x = np.zeros(len(times))
     crouching = (times > t_crouch) & (times <= t_push)
@@ -329,7 +377,7 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
     t_rear_land = t_land + 0.5 * (t_absorbed - t_land) + 0.25 * (t_settled - t_absorbed)
     schedules = {
         "fore_near": (t_push, t_land, fore_land["fore_near"]),
-        "fore_far": (t_push - lead, t_land + 0.3 * absorb_time, fore_land["fore_far"]),
+        "fore_far": (t_push - lead, t_land, fore_land["fore_far"]),
         "rear_near": (t_off, t_rear_land, rear_land["rear_near"]),
         "rear_far": (t_off - 0.3 * lead, t_rear_land + 0.3 * absorb_time, rear_land["rear_far"]),
     }
@@ -407,11 +455,20 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
         plan.contacts[stepping, k] = False
         plan.toes_flex[stepping, k] = 0.4 * np.sin(np.pi * s[stepping])
 
-    grounded = ~flying
     lowered = plan.body[:, 1].copy()
-    _lower_to_reach(context, plan, only=plan.contacts)
+    # Once the forefeet are down, the hind feet coming forward to land count too: the body
+    # does not dip lower than they can fold under it (else it would spring up when they land).
+    counted = plan.contacts | (times >= t_land)[:, None]
+    _lower_to_reach(context, plan, only=counted)
     plan.body[flying, 1] = lowered[flying]
-    del grounded
+    # A lifted foot's goal is in the body's frame: it moves with the body (a foot left where
+    # it was while the body is raised over folded hind legs would stretch its leg straight).
+    moved = plan.body[:, 1] - lowered
+    for k, leg in enumerate(LEG_NAMES):
+        lifted = ~plan.contacts[:, k]
+        plan.goals[lifted, k, 1] = np.minimum(
+            plan.goals[lifted, k, 1] + moved[lifted], context.toe_y(leg)
+        )
 
     # The head stays on the target; the tail swings against the pitch.
     fade = np.clip(plan.pitch, -1.0, 1.0)
