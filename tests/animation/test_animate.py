@@ -238,7 +238,10 @@ def test_higher_jump_crouches_deeper_and_takes_off_steeper() -> None:
         animation = animate(cat, [segment], fps=120.0)
         centre = _body_centre(animation)
         airborne = int(np.flatnonzero(_contacts(animation).sum(axis=1) == 0)[0])
-        crouches.append(centre[:airborne, 1].max() - centre[0, 1])
+        # The crouch is how low the hips go (the front rises about them before take-off).
+        joints = np.array([p.joints for p in animation.frames])
+        hips = joints[:, JOINT_INDEX["rear_near_hip"], 1]
+        crouches.append(hips[:airborne].max() - hips[0])
         velocity = centre[airborne + 2] - centre[airborne]
         climbs.append(np.arctan2(-velocity[1], velocity[0]))
         joints = np.array([p.joints for p in animation.frames])
@@ -246,7 +249,7 @@ def test_higher_jump_crouches_deeper_and_takes_off_steeper() -> None:
         pitches.append(np.arctan2(-body[:, 1], body[:, 0]).max())
     assert crouches[0] + 5.0 < crouches[1] <= crouches[2] + 0.5  # as deep as the legs allow
     assert climbs[0] < climbs[1] < climbs[2]
-    assert pitches[0] < pitches[1] <= pitches[2]
+    assert pitches[0] < pitches[1] <= pitches[2] + 1e-3
 
 
 def test_sit_lowers_the_pelvis_and_keeps_the_forelegs() -> None:

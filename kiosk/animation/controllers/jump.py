@@ -57,8 +57,11 @@ CROUCH = (0.15, 0.45)
 ABSORB = (0.05, 0.1)
 FOLLOW = (0.25, 0.45)
 #: How far the forelegs give when they take the landing, in leg lengths (of the shortest leg;
-#: from 0.87 of their length at touch-down to about 0.57: the elbows fold, the chest goes down).
-GIVE = 0.3
+#: from 0.92 of their length at touch-down to 0.67, just above the fold limit the gait's
+#: lowering keeps: the elbows fold, the chest goes down).
+GIVE = 0.25
+#: How far ahead of its rest spot under the shoulder a forefoot lands, in foreleg lengths.
+FORE_AHEAD = 0.2
 #: Height the body centre rises above standing as the legs extend at take-off, in H.
 EXTENSION = 0.08
 #: How far the hind legs reach (fraction of their length) when their feet leave the ground:
@@ -70,6 +73,9 @@ SHOULDER_LIFT = 0.5
 #: Fastest a body pitch change may move any node relative to the root, in H per second
 #: (0.2 H a frame at 60 fps, under the 0.35 H rule with room for the legs' own motion).
 PITCH_SWEEP = 12.0
+#: Fastest pitch change at take-off, radians per second (3 degrees a frame at 60 fps: the
+#: legs' own swing adds to every bone's turn).
+PITCH_RATE = 3.0
 
 
 class JumpTiming:
@@ -233,14 +239,21 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
             float(np.clip(0.3 * fall_slope, 0.0, min(0.3, steepest))),
         )
 
+    # The forefeet land ahead of the shoulders, reaching: the body then comes forward over
+    # them as it goes down, instead of the upper arms swinging back under a falling body.
+    ahead = FORE_AHEAD * fore_reach
+
     def landing_height(pitch: float) -> float:
         """Body centre y when the forefeet touch down, the legs reaching but not locked
-        straight (0.87 of their length), so that they can start to fold at once."""
+        straight (0.92 of their length), so that they can start to fold at once."""
         y = rest_y
         cos_l, sin_l = math.cos(pitch), math.sin(pitch)
-        for leg, spot in (("fore_near", landing_x), ("fore_far", landing_x - 0.04 * body_length)):
+        for leg, spot in (
+            ("fore_near", landing_x + ahead),
+            ("fore_far", landing_x + ahead - 0.04 * body_length),
+        ):
             base = context.base_offset(leg)
-            length = 0.87 * skeleton.leg_length(leg)
+            length = 0.92 * skeleton.leg_length(leg)
             across = (
                 spot + context.foot_offset(leg) - (landing_x + cos_l * base[0] - sin_l * base[1])
             )
@@ -288,7 +301,11 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
     pushing = (times > t_push) & (times <= t_off)
     # The front rises over the push, or longer (from late in the crouch) so that no node
     # sweeps faster than PITCH_SWEEP relative to the root.
-    pitch_time = max(push, 1.5 * abs(takeoff_pitch) * lever / (PITCH_SWEEP * height))
+    pitch_time = max(
+        push,
+        1.5 * abs(takeoff_pitch) * lever / (PITCH_SWEEP * height),
+        1.5 * abs(takeoff_pitch) / PITCH_RATE,
+    )
     pitch_start = max(t_off - pitch_time, t_crouch)
     rising = (times > pitch_start) & (times <= t_off)
     pitch = np.where(
@@ -300,17 +317,6 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
     in_flight = (times - t_off) / flight
     pitch = np.where(
         flying, takeoff_pitch + (landing_pitch - takeoff_pitch) * smoothstep(in_flight), pitch
-    )
-    after = times >= t_land
-    # Level again by the time the hind feet come down.
-    level_at = t_land + 0.5 * (phases.absorbed - t_land) + 0.25 * (t_settled - phases.absorbed)
-    # (not before the forelegs have taken the landing: the front goes on down with them)
-    relax = t_land + 0.5 * (phases.absorbed - t_land)
-    level_at = max(level_at, relax + 1.5 * landing_pitch * lever / (PITCH_SWEEP * height))
-    pitch = np.where(
-        after,
-        landing_pitch * (1.0 - smoothstep((times - relax) / max(level_at - relax, 1e-6))),
-        pitch,
     )
     plan.pitch[:] = pitch
     bend = np.where(
@@ -326,7 +332,8 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
     crouch_y = rest_y + crouch
     absorb_time = max(t_absorbed - t_land, 1e-6)
     # The forelegs give: the fall stops at a constant deceleration over the absorption.
-    lowest_y = min(landing_y + 0.5 * down_speed * absorb_time, landing_y + give)
+    # (at a constant deceleration over 3-6 frames, or as far as the forelegs give)
+    lowest_y = landing_y + min(0.5 * down_speed * absorb_time, give)
     y = np.full(len(times), rest_y)
     x = np.zeros(len(times))
     crouching = (times > t_crouch) & (times <= t_push)
@@ -335,6 +342,20 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
     )
     y = np.where(pushing, _hermite(times, t_push, t_off, crouch_y, takeoff_y, 0.0, -up_speed), y)
     x = np.where(pushing, _hermite(times, t_push, t_off, 0.0, takeoff_x, 0.0, speed), x)
+    # Before the feet leave the ground the front rises about the hips, not the body centre:
+    # the centre goes up with the pitch so that the hips only ever rise over the push.
+    hip = np.mean([context.base_offset(leg) for leg in LEG_NAMES[2:]], axis=0)
+
+    def hip_sink(p: np.ndarray | float) -> np.ndarray:
+        return np.asarray(np.sin(p) * hip[0] + (np.cos(p) - 1.0) * hip[1])
+
+    grounded = times <= t_off
+    progress = np.clip((y - crouch_y) / min(takeoff_y - crouch_y, -1e-9), 0.0, 1.0)
+    y = np.where(
+        grounded & (times > pitch_start),
+        y - hip_sink(pitch) + hip_sink(takeoff_pitch) * np.where(pushing, progress, 0.0),
+        y,
+    )
     x = np.where(flying, takeoff_x + speed * (times - t_off), x)
     absorbing = (times >= t_land) & (times < t_absorbed)
     y = np.where(
@@ -349,11 +370,23 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
         + (rest_y - lowest_y) * smoothstep((times - t_absorbed) / (t_settled - t_absorbed)),
         y,
     )
+    # The front goes on down with the forelegs, nose down, while they take the landing; then
+    # the body levels out (no faster than PITCH_SWEEP) by the time the hind feet come down.
+    pitch = np.where(absorbing, landing_pitch, pitch)
+    level_at = t_absorbed + 0.25 * (t_settled - t_absorbed)
+    level_at = max(level_at, t_absorbed + 1.5 * landing_pitch * lever / (PITCH_SWEEP * height))
+    pitch = np.where(
+        settling,
+        landing_pitch * (1.0 - smoothstep((times - t_absorbed) / max(level_at - t_absorbed, 1e-6))),
+        pitch,
+    )
+    plan.pitch[:] = pitch
     # After landing the body slows from its flight speed to a stop at the gathered stance:
     # x = landing + d (1 - (1 - s)^k) starts at that speed and never overshoots.
     follow_time = max(t_settled - t_land, 1e-6)
     power = max(speed * follow_time / max(final_x - landing_x, 1e-6), 2.0)
     s_after = np.clip((times - t_land) / follow_time, 0.0, 1.0)
+    after = times >= t_land
     x = np.where(after, landing_x + (final_x - landing_x) * (1.0 - (1.0 - s_after) ** power), x)
     plan.body[:, 0] = x
     plan.body[:, 1] = y
@@ -369,15 +402,17 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
 
     # Feet: where each lands, and a tuck-and-reach in the body's frame while it flies.
     fore_land = {
-        "fore_near": landing_x + context.foot_offset("fore_near"),
-        "fore_far": landing_x + context.foot_offset("fore_far") - 0.04 * body_length,
+        "fore_near": landing_x + ahead + context.foot_offset("fore_near"),
+        "fore_far": landing_x + ahead + context.foot_offset("fore_far") - 0.04 * body_length,
     }
     rear_land = {leg: final_x + context.foot_offset(leg) for leg in ("rear_near", "rear_far")}
     lead = 0.2 * push
     t_rear_land = t_land + 0.5 * (t_absorbed - t_land) + 0.25 * (t_settled - t_absorbed)
+    # The forefeet push the front up and leave the ground half-way through its rise.
+    fore_lift = min(t_push, pitch_start + 0.5 * (t_off - pitch_start))
     schedules = {
-        "fore_near": (t_push, t_land, fore_land["fore_near"]),
-        "fore_far": (t_push - lead, t_land, fore_land["fore_far"]),
+        "fore_near": (fore_lift, t_land, fore_land["fore_near"]),
+        "fore_far": (fore_lift - lead, t_land, fore_land["fore_far"]),
         "rear_near": (t_off, t_rear_land, rear_land["rear_near"]),
         "rear_far": (t_off - 0.3 * lead, t_rear_land + 0.3 * absorb_time, rear_land["rear_far"]),
     }
@@ -469,6 +504,10 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
         plan.goals[lifted, k, 1] = np.minimum(
             plan.goals[lifted, k, 1] + moved[lifted], context.toe_y(leg)
         )
+        # Toes fold only as far as the foot is off the ground (a foot skimming it keeps them
+        # flat rather than have them flipped up out of the ground in one frame).
+        clearance = (context.toe_y(leg) - plan.goals[:, k, 1]) / (0.15 * skeleton.leg_length(leg))
+        plan.toes_flex[:, k] *= np.clip(clearance, 0.0, 1.0)
 
     # The head stays on the target; the tail swings against the pitch.
     fade = np.clip(plan.pitch, -1.0, 1.0)
