@@ -178,7 +178,7 @@ def run_jobs(
     if len(jobs) == 1:
         print(work(jobs[0].arguments(args)))
         return 0
-    # Imported here: one drawing needs no multiprocessing (about 15 ms of start-up).
+    # Imported here: one drawing needs no multiprocessing (20-35 ms of start-up).
     from concurrent.futures import ProcessPoolExecutor
 
     progress = Progress(label)
