@@ -14,6 +14,8 @@ one line and exit code 1.
 from __future__ import annotations
 
 import argparse
+import atexit
+import gc
 import importlib
 import json
 import logging
@@ -83,7 +85,27 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     return parser
 
 
+_EXIT_COLLECTION_SKIPPED = False
+
+
+def skip_collection_at_exit() -> None:
+    """Let the interpreter skip its last full garbage collection when the command ends.
+
+    At exit CPython walks every object still alive (some 45,000 after one
+    drawing's command: the modules and numpy's and scipy's tables) for cycles
+    whose memory the operating system takes back a moment later, which costs a
+    one-drawing command nearly a tenth of its time. Freezing the heap once the
+    command is done (:func:`gc.freeze`, from ``atexit``) leaves the collector
+    nothing to walk; the output is flushed all the same. Registered once.
+    """
+    global _EXIT_COLLECTION_SKIPPED
+    if not _EXIT_COLLECTION_SKIPPED:
+        atexit.register(gc.freeze)
+        _EXIT_COLLECTION_SKIPPED = True
+
+
 def main(argv: Sequence[str] | None = None) -> int:
+    skip_collection_at_exit()
     argv = sys.argv[1:] if argv is None else list(argv)
     parser = build_parser(argv)
     args = parser.parse_args(argv)
