@@ -782,6 +782,7 @@ def _lower_to_reach(
             held = np.maximum(held, fading)
             if anticipate:
                 early = np.r_[down[lag:], np.zeros(lag)] * (1.0 - lag / (width + 1))
+                early[0] = 0.0  # the first frame stands as planned
                 held = np.maximum(held, early)
         settled = np.maximum(np.minimum(before + held, np.maximum(highest, lowest)), lowest)
         lowered = np.where(lowered < before, lowered, settled)
@@ -893,6 +894,11 @@ def _smooth_legs(context: SegmentContext, plan: MotionPlan) -> None:
             + 100.0 * outside.sum(axis=-1) ** 2
             + 100.0 * (unreachable / upper) ** 2
         )
+        # The first and the last frame stand as the solver would put them (the standing
+        # pose is the same whatever the segment: segments chain, and a live animation's
+        # first frame is the final one's).
+        for f in (0, frames - 1):
+            cost[f] = np.where(HEEL_CHOICES == 0.0, cost[f], np.inf)
         links = np.stack([first, second, heel], axis=-1)  # (F, C, 3) absolute
         legs.append((k, heel, cost, links))
     if legs:
@@ -901,7 +907,7 @@ def _smooth_legs(context: SegmentContext, plan: MotionPlan) -> None:
         )
         for (k, heel, _, _), path in zip(legs, chosen, strict=True):
             heel_out[:, k] = heel[np.arange(frames), path]
-            weight_out[:, k] = 1.0
+            weight_out[1:-1, k] = 1.0
     plan.heel, plan.heel_weight = heel_out, weight_out
 
 

@@ -236,3 +236,16 @@ def test_the_head_is_held_steady_in_a_gallop(name: str) -> None:
     head = np.array([p.joints[NODE_INDEX["head"], 1] for p in animation.frames])
     middle = head[len(head) // 4 : 3 * len(head) // 4]
     assert np.ptp(middle) <= 0.15 * drawn(name).standing_height
+
+
+@pytest.mark.parametrize("body", ["cat", "horse"])
+@pytest.mark.parametrize("motion", ["walk", "trot", "gallop"])
+def test_a_gait_starts_from_the_same_standing_pose_whatever_follows(body: str, motion: str) -> None:
+    # A live animation shows the first frame before the segment is fully read: the leg
+    # smoothing must not make it depend on the rest of the segment.
+    short = Segment(motion, 0.0, 0.8, 650.0, 900.0, footholds=(750.0, 850.0))
+    long = Segment(motion, 0.0, 1.5, 650.0, 1100.0, footholds=(750.0, 850.0, 1000.0))
+    plan = _body(body)
+    first = [animate(make_cat(), [s], fps=60.0, body=plan).frames[0] for s in (short, long)]
+    assert np.array_equal(first[0].joints, first[1].joints)
+    assert np.array_equal(first[0].ends, first[1].ends)
