@@ -8,6 +8,17 @@ dots up to 12, 50, 100, 300, 600, 800 strokes) this prints:
 - ``recognize()`` wall time and its peak traced memory (tracemalloc), or
   that it was refused (more than ``kiosk.sketch.recognize.MAX_STROKES``
   strokes: a sentence, exit 3 on the command line);
+- a pen-up's reading as the kiosk does it (``describe_progress``, then
+  ``recognize`` when that found no animal): wall time and peak memory; the
+  contact table is kept between the two (``kiosk.sketch.geometry``), so
+  this is less than twice ``recognize()``;
+- the contact table alone (``kiosk.sketch.geometry.contact_table``, dense in
+  blocks of links) against its sample-to-link distances computed with one
+  ``scipy.spatial.cKDTree`` per link (exact too, ``M log M`` instead of
+  ``M^2`` per pair of links): the table holds every distance of every sample
+  to every link, which the labeller reads for far links too, so no exact
+  table is sub-quadratic in strokes, and with 32 samples a link the trees
+  lose to the dense blocks;
 - a visit through the real kiosk app (:class:`~kiosk.app.visit.KioskApp`
   with the real pipeline) fed those strokes as pen samples at the loop's
   tick rate: the worst tick (samples handled plus one ``update``; wall clock
@@ -17,17 +28,20 @@ dots up to 12, 50, 100, 300, 600, 800 strokes) this prints:
   and how many strokes the visit kept (at most
   ``kiosk.app.visit.MAX_VISIT_STROKES``).
 
-Run: ``.venv/bin/python benchmarks/recognize_scaling.py [--counts 12 50 100 300 600 800]``.
+Run: ``.venv/bin/python benchmarks/recognize_scaling.py [--counts 12 50 100 300 600 800]
+[--no-visit]`` (``--no-visit``: recognition only, without the kiosk's ticks).
 Timings depend on the machine's load; compare the columns, not the absolute figures.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import sys
 import time
 import tracemalloc
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -43,6 +57,7 @@ from kiosk.app.visit import KioskApp  # noqa: E402
 from kiosk.config import KioskConfig  # noqa: E402
 from kiosk.errors import MotionDoodlesError  # noqa: E402
 from kiosk.files.drawing import read_drawing  # noqa: E402
+from kiosk.sketch.progress import describe_progress  # noqa: E402
 from kiosk.sketch.recognize import recognize  # noqa: E402
 from kiosk.strokes import Stroke  # noqa: E402
 
@@ -62,18 +77,76 @@ def drawing(count: int, rng: np.random.Generator) -> list[Stroke]:
     return (cat + extra)[:count]
 
 
-def time_recognize(strokes: list[Stroke]) -> tuple[float, float, str]:
-    tracemalloc.start()
+def _forget() -> None:
+    """Drop kept contact tables, so that each figure computes its own."""
+    from kiosk.sketch import geometry
+
+    forget = getattr(geometry, "forget_contacts", None)  # absent before issue 14's cache
+    if forget is not None:
+        forget()
+
+
+def _measured(job: Callable[[], object]) -> tuple[float, float]:
+    """``job``'s wall time (untraced: tracemalloc slows Python code several times) and its
+    peak traced memory in MB (a second run, traced), each from no kept contact table."""
+    _forget()
     started = time.perf_counter()
-    try:
-        recognize(strokes)
-        outcome = "read"
-    except MotionDoodlesError as error:
-        outcome = getattr(error, "code", "unusable")
+    job()
     elapsed = time.perf_counter() - started
+    _forget()
+    tracemalloc.start()
+    job()
     peak = tracemalloc.get_traced_memory()[1] / 1e6
     tracemalloc.stop()
+    return elapsed, peak
+
+
+def time_recognize(strokes: list[Stroke]) -> tuple[float, float, str]:
+    outcome = "read"
+
+    def job() -> None:
+        nonlocal outcome
+        try:
+            recognize(strokes)
+        except MotionDoodlesError as error:
+            outcome = getattr(error, "code", "unusable")
+
+    elapsed, peak = _measured(job)
     return elapsed, peak, outcome
+
+
+def time_reading(strokes: list[Stroke]) -> tuple[float, float]:
+    """A pen-up's reading, as ``KioskApp._read`` does it: the progress, then recognition."""
+
+    def job() -> None:
+        progress = describe_progress(strokes)
+        if progress.character is None and len(strokes) >= 12:
+            with contextlib.suppress(MotionDoodlesError):
+                recognize(strokes)
+
+    return _measured(job)
+
+
+def time_tables(strokes: list[Stroke]) -> tuple[float, float]:
+    """Seconds for the contact table (dense, in blocks) and for its distances by cKDTree."""
+    from scipy.spatial import cKDTree
+
+    from kiosk.sketch.geometry import contact_table, link_geometries
+
+    links = link_geometries(strokes)
+    _forget()
+    started = time.perf_counter()
+    table = contact_table(links)
+    dense = time.perf_counter() - started
+    started = time.perf_counter()
+    flat = np.concatenate([link.samples for link in links])
+    by_tree = np.stack([cKDTree(link.samples).query(flat)[0] for link in links], axis=-1)
+    trees = time.perf_counter() - started
+    # The same numbers where no closed stroke's area replaces them (the table's own rule).
+    open_links = [not link.area_like for link in links]
+    expected = table.point_distance[:, :, open_links].reshape(-1, sum(open_links))
+    assert np.allclose(by_tree[:, open_links], expected, rtol=0, atol=1e-9)
+    return dense, trees
 
 
 def worst_tick(strokes: list[Stroke], background: bool) -> tuple[float, float, int, int]:
@@ -125,18 +198,31 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--counts", type=int, nargs="+", default=[12, 50, 100, 300, 600, 800])
     parser.add_argument("--seed", type=int, default=14)
+    parser.add_argument("--no-visit", action="store_true", help="recognition only, no ticks")
     args = parser.parse_args()
     import pygame
 
     pygame.font.init()
-    print(
-        "strokes  recognize() s  peak MB  outcome         "
-        "| in line: worst tick ms (CPU)  > frame | background: worst tick ms (CPU)  > frame | kept"
+    header = (
+        "strokes  recognize() s  peak MB  outcome         | reading s  peak MB | table s  cKDTree s"
     )
+    if not args.no_visit:
+        header += (
+            " | in line: worst tick ms (CPU)  > frame"
+            " | background: worst tick ms (CPU)  > frame | kept"
+        )
+    print(header)
     for count in args.counts:
         strokes = drawing(count, np.random.default_rng(args.seed))
         elapsed, peak, outcome = time_recognize(strokes)
+        reading, reading_peak = time_reading(strokes)
         line = f"{count:7d}  {elapsed:13.3f}  {peak:7.1f}  {outcome:15s}"
+        line += f" | {reading:9.3f}  {reading_peak:7.1f}"
+        dense, trees = time_tables(strokes)
+        line += f" | {dense:7.3f}  {trees:9.3f}"
+        if args.no_visit:
+            print(line, flush=True)
+            continue
         for background in (False, True):
             worst, cpu, kept, over = worst_tick(strokes, background)
             line += f" | {worst * 1e3:17.1f} ({cpu * 1e3:6.1f})  {over:7d}"

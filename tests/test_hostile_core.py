@@ -112,7 +112,9 @@ def test_contact_table_in_blocks_is_the_same_table(monkeypatch: pytest.MonkeyPat
     strokes = read_drawing(REPO / "examples" / "cat_with_ears.inkml")
     links = link_geometries(strokes)
     whole = contact_table(links)
+    geometry.forget_contacts()  # or the kept table would come back
     monkeypatch.setattr(geometry, "_BLOCK_BYTES", 1)  # one link per block
     blocked = contact_table(links)
+    assert blocked is not whole
     for name in ("gap", "meeting", "position", "inside", "point_distance", "end_side"):
         np.testing.assert_array_equal(getattr(blocked, name), getattr(whole, name), name)

@@ -61,6 +61,7 @@ from kiosk.errors import MotionDoodlesError, NotInterpretable
 from kiosk.gallery import Gallery, GalleryAnimation
 from kiosk.lockdown import CornerGesture, event_requests_quit
 from kiosk.service import Notifier
+from kiosk.sketch.geometry import forget_contacts
 from kiosk.sketch.model import PART_NAMES, Character
 from kiosk.sketch.progress import SketchProgress
 from kiosk.sketch.species import SpeciesGuess
@@ -257,6 +258,7 @@ class KioskApp:
         self.recording: Path | None = None
         self.ink_version += 1
         self.painter.forget()
+        forget_contacts()
         # A stroke half-held by the segmenter is part of the drawing too.
         self._segmenter = self.pipeline.make_segmenter()
         self._segmenter_pending = False

@@ -16,8 +16,11 @@ Pure: numpy and scipy only; never changes the strokes it is given.
 
 from __future__ import annotations
 
+import hashlib
+import threading
+from collections import OrderedDict
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 from functools import cached_property
 
 import numpy as np
@@ -31,6 +34,7 @@ __all__ = [
     "LinkGeometry",
     "aligned",
     "contact_table",
+    "forget_contacts",
     "levelled",
     "link_geometries",
     "link_geometry",
@@ -41,10 +45,18 @@ __all__ = [
 SAMPLES_PER_LINK = 32
 
 #: Bytes of temporaries :func:`contact_table` works in at once (it works in row blocks).
-_BLOCK_BYTES = 64 * 1024 * 1024
+_BLOCK_BYTES = 8 * 1024 * 1024
 
 #: A stroke whose path is at least this many times its box length covers an area.
 _AREA_PATH_RATIO = 1.8
+
+#: Contact tables kept, newest last, by a digest of the links they were measured on.
+#: Reading one drawing asks for the same table several times (the live reading, then
+#: the recognition, each with the drawing turned three ways when it fails), and the
+#: table is most of the cost: kept, a pen-up computes 4 tables instead of 9.
+_KEPT_TABLES = 4
+_tables: OrderedDict[bytes, Contacts] = OrderedDict()
+_tables_lock = threading.Lock()  # the kiosk reads drawings on a worker thread
 
 
 @dataclass(frozen=True, eq=False)
@@ -289,7 +301,49 @@ class Contacts:
 
 
 def contact_table(links: Sequence[LinkGeometry]) -> Contacts:
-    """Gaps, meeting points and positions along the axes for every pair of ``links``."""
+    """Gaps, meeting points and positions along the axes for every pair of ``links``.
+
+    The same links (the same numbers, not only the same objects) give the same
+    table, kept from an earlier call when it is one of the last few; its
+    arrays are read-only.
+    """
+    key = _links_digest(links)
+    with _tables_lock:
+        kept = _tables.get(key)
+        if kept is not None:
+            _tables.move_to_end(key)
+            return kept
+    table = _measure_contacts(links)
+    for field in fields(Contacts):
+        getattr(table, field.name).setflags(write=False)
+    with _tables_lock:
+        _tables[key] = table
+        while len(_tables) > _KEPT_TABLES:
+            _tables.popitem(last=False)
+    return table
+
+
+def forget_contacts() -> None:
+    """Drop the kept contact tables: a wiped drawing must not linger in memory either."""
+    with _tables_lock:
+        _tables.clear()
+
+
+def _links_digest(links: Sequence[LinkGeometry]) -> bytes:
+    """A digest of everything :func:`_measure_contacts` reads from ``links``."""
+    digest = hashlib.blake2b(digest_size=20)
+    digest.update(len(links).to_bytes(8, "little"))
+    for link in links:
+        for array in (link.samples, link.centre, link.axis, link.normal):
+            digest.update(np.ascontiguousarray(array, dtype=np.float64).tobytes())
+        digest.update(
+            np.array([link.half_length, link.half_width, float(link.area_like)]).tobytes()
+        )
+    return digest.digest()
+
+
+def _measure_contacts(links: Sequence[LinkGeometry]) -> Contacts:
+    """:func:`contact_table` computed afresh."""
     count = len(links)
     samples = np.stack([link.samples for link in links])  # (L, M, 2)
     per_link = samples.shape[1]
@@ -298,20 +352,25 @@ def contact_table(links: Sequence[LinkGeometry]) -> Contacts:
     frames = np.stack([np.stack([link.axis, link.normal]) for link in links])  # (L, 2, 2)
     halves = np.array([[link.half_length, link.half_width] for link in links])
     ends = np.stack([link.ends for link in links])  # (L, 2, 2)
-    # Row blocks of links: the sample-to-sample distances of a block are the largest
+    # Blocks of links: the sample-to-sample distances of a block are the largest
     # temporary, so memory stays near _BLOCK_BYTES whatever the number of strokes
     # (all of them at once is (L * M)^2 floats: 5 GB for 800 strokes).
     distance = np.empty((count, per_link, count))  # (L, M, L): sample (a, i) to link b
     box = np.empty((count, per_link, count))
     end_points = np.empty((count, 2, count))
-    rows_per_block = max(1, _BLOCK_BYTES // (8 * per_link * count * per_link * 4))
-    for start in range(0, count, rows_per_block):
-        block = slice(start, min(count, start + rows_per_block))
+    links_per_block = max(1, _BLOCK_BYTES // (8 * per_link * count * per_link * 4))
+    for start in range(0, count, links_per_block):
+        block = slice(start, min(count, start + links_per_block))
         rows = samples[block].reshape(-1, 2)
         size = len(rows) // per_link
-        squared = cdist(rows, flat, "sqeuclidean").reshape(size, per_link, count, per_link)
-        distance[block] = np.sqrt(squared.min(axis=3))
+        # The block's links as b: the squares of every sample (a, i) to each of their
+        # samples j, ``(size, M_j, L * M_i)``, reduced over j. Over a leading axis numpy
+        # takes elementwise minima of whole rows, several times faster than reducing a
+        # short last axis, and the minimum (so the table) is exactly the same.
+        squared = cdist(rows, flat, "sqeuclidean").reshape(size, per_link, count * per_link)
+        nearest = np.minimum.reduce(squared, axis=1)  # (size, L * M)
         del squared
+        distance[:, :, block] = np.sqrt(nearest).reshape(size, count, per_link).transpose(1, 2, 0)
         box[block] = _ellipse_distance(_local(rows, centres, frames), halves).reshape(
             size, per_link, count
         )
