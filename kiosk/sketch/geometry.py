@@ -11,14 +11,14 @@ are and where they meet. A closed or filled stroke (an ellipse, a scribble)
 stands for the area it encloses, so a leg that starts inside the body's
 ellipse touches it; an open stroke (a line, an arc) is only its points.
 
-Pure: numpy and scipy only; never changes the strokes it is given.
+Pure: numpy and scipy only; never changes the strokes it is given. The last
+few contact tables are kept (the same links give the same, read-only table),
+until :func:`forget_contacts`.
 """
 
 from __future__ import annotations
 
 import hashlib
-import threading
-from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass, fields, replace
 from functools import cached_property
@@ -54,9 +54,10 @@ _AREA_PATH_RATIO = 1.8
 #: Reading one drawing asks for the same table several times (the live reading, then
 #: the recognition, each with the drawing turned three ways when it fails), and the
 #: table is most of the cost: kept, a pen-up computes 4 tables instead of 9.
+#: Each step on it is one dict operation, whole under the GIL, so the kiosk's reading
+#: thread and its loop (which drops them) need no lock; oldest first, as inserted.
 _KEPT_TABLES = 4
-_tables: OrderedDict[bytes, Contacts] = OrderedDict()
-_tables_lock = threading.Lock()  # the kiosk reads drawings on a worker thread
+_tables: dict[bytes, Contacts] = {}
 
 
 @dataclass(frozen=True, eq=False)
@@ -308,25 +309,24 @@ def contact_table(links: Sequence[LinkGeometry]) -> Contacts:
     arrays are read-only.
     """
     key = _links_digest(links)
-    with _tables_lock:
-        kept = _tables.get(key)
-        if kept is not None:
-            _tables.move_to_end(key)
-            return kept
+    kept = _tables.get(key)
+    if kept is not None:
+        return kept
     table = _measure_contacts(links)
     for field in fields(Contacts):
         getattr(table, field.name).setflags(write=False)
-    with _tables_lock:
-        _tables[key] = table
-        while len(_tables) > _KEPT_TABLES:
-            _tables.popitem(last=False)
+    _tables[key] = table
+    while len(_tables) > _KEPT_TABLES:
+        try:
+            del _tables[next(iter(_tables))]
+        except (KeyError, StopIteration, RuntimeError):  # another thread got there first
+            break
     return table
 
 
 def forget_contacts() -> None:
     """Drop the kept contact tables: a wiped drawing must not linger in memory either."""
-    with _tables_lock:
-        _tables.clear()
+    _tables.clear()
 
 
 def _links_digest(links: Sequence[LinkGeometry]) -> bytes:

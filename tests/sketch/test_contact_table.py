@@ -46,9 +46,7 @@ def dense_contacts(links: Sequence[LinkGeometry]) -> Contacts:
     ends = np.stack([link.ends for link in links])
     squared = cdist(flat, flat, "sqeuclidean").reshape(count, per_link, count, per_link)
     distance = np.sqrt(squared.min(axis=3))
-    box = _ellipse_distance(_local(flat, centres, frames), halves).reshape(
-        count, per_link, count
-    )
+    box = _ellipse_distance(_local(flat, centres, frames), halves).reshape(count, per_link, count)
     end_points = cdist(ends.reshape(-1, 2), flat).reshape(count, 2, count, per_link).min(axis=3)
     area = np.array([link.area_like for link in links])
     distance[:, :, area] = np.minimum(distance[:, :, area], box[:, :, area])
