@@ -21,6 +21,7 @@ import argparse
 import json
 import math
 import os
+from collections.abc import Callable
 from typing import Any
 
 from kiosk.animation.body import BodyPlan
@@ -44,6 +45,25 @@ def positive(text: str) -> float:
     return value
 
 
+#: ``--fps`` and ``--speed`` accepted: the configuration's ``animation.fps`` and
+#: ``animation.speed`` ranges. Outside them the frames are too many to hold
+#: (``--speed 1e-300`` or ``--fps 1e300`` asked for more than memory) or none.
+FPS_RANGE = (1.0, 240.0)
+SPEED_RANGE = (0.1, 10.0)
+
+
+def within(low: float, high: float) -> Callable[[str], float]:
+    """argparse type: a number from ``low`` to ``high``."""
+
+    def parse(text: str) -> float:
+        value = positive(text)
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"must be from {low:g} to {high:g}: {text!r}")
+        return value
+
+    return parse
+
+
 def add_inputs(parser: argparse.ArgumentParser, fps: float) -> None:
     """The arguments ``animate`` and ``render`` share."""
     parser.add_argument("cat", metavar="CAT", help="the character drawing")
@@ -55,9 +75,17 @@ def add_inputs(parser: argparse.ArgumentParser, fps: float) -> None:
         "recording or a folder of them)",
     )
     parser.add_argument(
-        "--fps", type=positive, default=fps, help=f"frames per second (default {fps:g})"
+        "--fps",
+        type=within(*FPS_RANGE),
+        default=fps,
+        help=f"frames per second, {FPS_RANGE[0]:g} to {FPS_RANGE[1]:g} (default {fps:g})",
     )
-    parser.add_argument("--speed", type=positive, default=1.0, help="playback speed (default 1.0)")
+    parser.add_argument(
+        "--speed",
+        type=within(*SPEED_RANGE),
+        default=1.0,
+        help=f"playback speed, {SPEED_RANGE[0]:g} to {SPEED_RANGE[1]:g} (default 1.0)",
+    )
     parser.add_argument(
         "--config", metavar="FILE", help="a TOML configuration whose [doodle] table is used"
     )

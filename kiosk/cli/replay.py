@@ -33,13 +33,19 @@ _PAUSE = 0.5
 _MARGIN = 5.0
 
 
+#: The replay speeds accepted: slower than a hundredth would stretch a short visit over
+#: hours (``--speed 1e-300`` never ended), faster than a hundred times leaves no frames.
+SPEEDS = (0.01, 100.0)
+
+
 def _speed(text: str) -> float:
     try:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
-    if not 0 < value < float("inf"):
-        raise argparse.ArgumentTypeError(f"must be a positive number: {text!r}")
+    low, high = SPEEDS
+    if not low <= value <= high:
+        raise argparse.ArgumentTypeError(f"must be a number from {low:g} to {high:g}: {text!r}")
     return value
 
 
