@@ -118,3 +118,16 @@ def test_contact_table_in_blocks_is_the_same_table(monkeypatch: pytest.MonkeyPat
     assert blocked is not whole
     for name in ("gap", "meeting", "position", "inside", "point_distance", "end_side"):
         np.testing.assert_array_equal(getattr(blocked, name), getattr(whole, name), name)
+
+
+def test_a_drawing_of_lines_all_crossing_is_refused_as_too_busy() -> None:
+    """Thirty long lines crossing one another: millions of leg chains, refused at once."""
+    rng = np.random.default_rng(14)
+    strokes = []
+    for _ in range(30):
+        start, end = rng.uniform(0, 1000, (2, 2))
+        strokes.append(Stroke.from_points(np.linspace(start, end, 20)))
+    with pytest.raises(NotInterpretable) as raised:
+        recognize(strokes)
+    assert raised.value.code == "too_busy"
+    assert describe_progress(strokes).hint_code == "too_busy"

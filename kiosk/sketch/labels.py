@@ -39,6 +39,8 @@ from kiosk.sketch.model import Facing, RecognitionSettings
 __all__ = [
     "ANNOTATION",
     "LINK_COUNT",
+    "MAX_LEG_CHAINS",
+    "TOO_BUSY",
     "Labelling",
     "explain_missing",
     "find_duplicates",
@@ -57,6 +59,12 @@ _LEG_SEGMENTS = ("upper", "lower", "heel", "toes")
 
 #: How many of the best chains of each kind are combined.
 _KEEP_LEGS = 8
+#: The most leg chains tried around one torso. A drawing whose strokes all touch one
+#: another (dozens of long lines crossing) has millions (seconds of search for every
+#: pen-up); the drawings of the tests need at most a few hundred. Past it the drawing
+#: is refused as too busy (``too_busy``) rather than read for seconds.
+MAX_LEG_CHAINS = 5000
+TOO_BUSY = "That drawing is too busy to read: undo a few strokes."
 _KEEP_HEADS = 8
 _KEEP_TAILS = 6
 
@@ -246,6 +254,8 @@ class _TorsoReading:
                 for heel in near[lower]:
                     if heel in (torso, upper):
                         continue
+                    if len(found) + len(near[heel]) > MAX_LEG_CHAINS:
+                        raise NotInterpretable(TOO_BUSY, "too_busy")
                     for toes in near[heel]:
                         if toes in (torso, upper, lower):
                             continue

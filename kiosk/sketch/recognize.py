@@ -196,6 +196,8 @@ def recognize(
     try:
         labelling = label_links(links, contacts, candidates, settings)
     except NotInterpretable as failure:
+        if failure.code == "too_busy":
+            raise  # turned, the drawing would be as busy
         if duplicates:
             raise duplicate_message(links, duplicates[0]) from None
         if _reads_turned(strokes, candidates, settings):
