@@ -59,10 +59,11 @@ _LEG_SEGMENTS = ("upper", "lower", "heel", "toes")
 
 #: How many of the best chains of each kind are combined.
 _KEEP_LEGS = 8
-#: The most leg chains tried around one torso. A drawing whose strokes all touch one
-#: another (dozens of long lines crossing) has millions (seconds of search for every
-#: pen-up); the drawings of the tests need at most a few hundred. Past it the drawing
-#: is refused as too busy (``too_busy``) rather than read for seconds.
+#: The most leg chains tried in one labelling (around every torso hypothesis). A
+#: drawing whose strokes all touch one another (dozens of long lines crossing) has
+#: millions (seconds of search for every pen-up); the drawings of the tests need at
+#: most 383. Past it the drawing is refused as too busy (``too_busy``) rather than
+#: read for seconds.
 MAX_LEG_CHAINS = 5000
 TOO_BUSY = "That drawing is too busy to read: undo a few strokes."
 _KEEP_HEADS = 8
@@ -153,6 +154,8 @@ class _Drawing:
         self.round = [link.roundness >= settings.round_ratio for link in links]
         self.lengths = np.array(self.length)
         self.area_like = np.array([link.area_like for link in links])
+        #: Leg chains tried so far, around every torso (bounded by MAX_LEG_CHAINS).
+        self.leg_chains = 0
 
     def end_cost(self, link: int, other: int) -> float:
         """0 when ``link`` meets ``other`` at one end of its axis, up to 1 in its middle."""
@@ -254,7 +257,7 @@ class _TorsoReading:
                 for heel in near[lower]:
                     if heel in (torso, upper):
                         continue
-                    if len(found) + len(near[heel]) > MAX_LEG_CHAINS:
+                    if d.leg_chains + len(found) + len(near[heel]) > MAX_LEG_CHAINS:
                         raise NotInterpretable(TOO_BUSY, "too_busy")
                     for toes in near[heel]:
                         if toes in (torso, upper, lower):
@@ -276,6 +279,7 @@ class _TorsoReading:
                         cost += 3.0 if d.length[toes] > rest else 0.0
                         cost += sum(self.inside_penalty(i) for i in chain)
                         found.append((cost, chain))
+        d.leg_chains += len(found)
         return self._keep(found, _KEEP_LEGS)
 
     def _going_down(self, chain: Chain) -> float:
