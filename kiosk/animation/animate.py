@@ -17,9 +17,15 @@ frame, then, over all frames at once where it can:
 5. places each segment into the drawing: an animal moving toward -x faces
    -x. When the way it goes reverses (or the first segment goes against the
    drawing's facing) it turns round over :data:`TURN_TIME` seconds or more about
-   its body centre: seen from the side, the body foreshortens (x scaled by
-   the cosine of the turn angle, :attr:`Pose.yaw`) and swings round, the
-   planted feet pivoting in place.
+   its body centre, the nose coming toward the viewer: the head leads and the
+   neck, shoulders, back, hips and tail follow it a moment later each
+   (:data:`_TURN_LAG`), so the body bends round; seen from the side each node
+   is foreshortened by the cosine of its own turn angle, and the near and far
+   legs, :data:`HALF_WIDTH` of the torso's depth either side of the midline,
+   swing apart and stand side by side half-way, stepping on with the gait.
+   :attr:`Pose.turn` keeps the side view the pose was projected from, so the
+   drawing keeps the torso's and head's width end-on
+   (:mod:`kiosk.animation.skinning`). Planted feet pivot in place.
 
 Joint angles are held inside the limits throughout, and bone lengths are
 those of the drawing because every pose comes from forward kinematics.
@@ -39,7 +45,7 @@ from kiosk.animation import controllers as _controllers  # noqa: F401  (register
 from kiosk.animation.body import DEFAULT_BODY, BodyPlan
 from kiosk.animation.controllers.sit import plan_held
 from kiosk.animation.ik import solve_ccd
-from kiosk.animation.model import Animation, Pose
+from kiosk.animation.model import Animation, Pose, TurnView
 from kiosk.animation.plan import (
     CONTROLLERS,
     DEFAULT_STANDING_HEIGHT_M,
@@ -47,7 +53,7 @@ from kiosk.animation.plan import (
     SegmentContext,
     posed_angles,
 )
-from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX, Skeleton, wrap_angle
+from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX, NODE_NAMES, Skeleton, wrap_angle
 from kiosk.doodle.model import Segment
 from kiosk.errors import UnusableInput
 from kiosk.sketch.model import JOINT_NAMES, LEG_NAMES, Character
@@ -62,6 +68,31 @@ _JOINTS = len(JOINT_NAMES)
 #: Shortest turn round, seconds (the issue asks for at least 0.25 s); a long animal takes
 #: longer, up to 1 s, so that its head does not swing more than 0.3 H a frame at 60 fps.
 TURN_TIME = 0.4
+#: How long each node's turn lags the head's, as a fraction of the turn time (nodes in
+#: :data:`NODE_NAMES` order): the neck, then the shoulders and forelegs, the back, the hips
+#: and hind legs, the tail last.
+_TURN_LAG = np.array(
+    [
+        0.15
+        if n == "root" or n.startswith("rear_")
+        else 0.12
+        if n == "spine_1"
+        else 0.09
+        if n == "spine_2"
+        else 0.06
+        if n == "spine_3" or n.startswith("fore_")
+        else 0.03
+        if n == "neck"
+        else 0.0
+        if n.startswith("head")
+        else 0.15 + 0.04 * (1 + ["tail_1", "tail_2", "tail_3", "tail_4", "tail_end"].index(n))
+        for n in NODE_NAMES
+    ]
+)
+#: The node whose turn is the pose's :attr:`Pose.yaw` (the middle of the back).
+_BODY_YAW = NODE_INDEX["spine_2"]
+#: Half the body's width, as a fraction of the drawn torso's depth.
+HALF_WIDTH = 0.3
 #: Seconds a sitting animal takes to get up at the start of the next segment.
 GET_UP_TIME = 0.4
 #: Seconds each tail joint lags the one before it.
@@ -182,16 +213,27 @@ def animate(
             1.0,
         )
     )
-    yaw = _yaw(times, directions, np.array(frame_counts), character.direction, turn_time)
-    # The body centre travels the way the segment goes; the animal is seen turned by yaw
-    # about it: foreshortened by cos(yaw), mirrored once it has turned past side-on.
-    centre_x = plan.body[:, 0][:, None]
-    world = nodes.copy()
-    world[..., 0] = (
-        origin[:, None]
-        + directions[:, None] * centre_x
-        + np.cos(yaw)[:, None] * (nodes[..., 0] - centre_x)
+    head_yaw = _yaw(times, directions, np.array(frame_counts), character.direction, turn_time)
+    # The head leads the turn and the body follows it, the hips and the tail last: each node
+    # turns as the head did a moment before (only the past is looked at).
+    node_yaw = np.stack(
+        [np.interp(times - lag * turn_time, times, head_yaw) for lag in _TURN_LAG], axis=1
     )
+    yaw = node_yaw[:, _BODY_YAW]
+    depth = _depth(character)
+    # The body centre travels the way the segment goes; the animal is seen turned about it:
+    # foreshortened by cos(yaw), mirrored once it has turned past side-on, the near legs
+    # swinging round one side of it and the far legs the other (the nose comes toward us).
+    pivot = origin + directions * plan.body[:, 0]
+    side = nodes.copy()
+    side[..., 0] = pivot[:, None] + nodes[..., 0] - plan.body[:, 0][:, None]
+    world = side.copy()
+    world[..., 0] = (
+        pivot[:, None]
+        + np.cos(node_yaw) * (side[..., 0] - pivot[:, None])
+        - np.sin(node_yaw) * depth
+    )
+    turning: np.ndarray = np.asarray(((node_yaw > 1e-6) & (node_yaw < math.pi - 1e-6)).any(axis=1))
     facing_now = np.where(np.abs(np.cos(yaw)) > 1e-9, np.sign(np.cos(yaw)), directions)
 
     poses = [
@@ -204,6 +246,7 @@ def animate(
             angles=plan.angles[f],
             direction=float(facing_now[f]),
             yaw=float(yaw[f]),
+            turn=(TurnView(float(pivot[f]), side[f], node_yaw[f], depth) if turning[f] else None),
         )
         for f in range(len(times))
     ]
@@ -241,6 +284,14 @@ def _yaw(
         progress = (times[first:last] - turn_start) / turn_time
         yaw[first:last] = turn_from + (turn_to - turn_from) * _ease01(progress)
     return yaw
+
+
+def _depth(character: Character) -> np.ndarray:
+    """``(32,)`` each node's distance toward the near side from the body's midline: the near
+    legs :data:`HALF_WIDTH` of the torso's depth out, the far legs as far the other way."""
+    torso = np.asarray(character.strokes[character.parts["torso"]].points, dtype=np.float64)
+    half = HALF_WIDTH * float(np.ptp(torso[:, 1])) if len(torso) else 0.0
+    return np.array([half if "_near_" in n else -half if "_far_" in n else 0.0 for n in NODE_NAMES])
 
 
 def _ease01(s: np.ndarray | float) -> np.ndarray:

@@ -12,7 +12,38 @@ import numpy as np
 
 from kiosk.sketch.model import JOINT_NAMES, LEG_NAMES
 
-__all__ = ["Animation", "Pose"]
+__all__ = ["Animation", "Pose", "TurnView"]
+
+
+@dataclass(frozen=True, eq=False)
+class TurnView:
+    """How a pose that is turning round is seen: the side view it is projected from.
+
+    ``side`` ``(32, 2) float`` are the skeleton's nodes (joints, then ends) seen
+    side-on facing +x, x measured in drawing pixels with the turn's pivot at
+    ``pivot_x``; ``yaw`` ``(32,)`` each node's turn about the vertical axis
+    (radians, 0 faces +x, pi faces -x: the head leads, the rest follows);
+    ``depth`` ``(32,)`` each node's distance from the body's midline toward the
+    near side (near legs positive, far legs negative). A point at side-view
+    ``x`` with ``yaw`` and ``depth`` is drawn at :meth:`project`.
+    """
+
+    pivot_x: float
+    side: np.ndarray
+    yaw: np.ndarray
+    depth: np.ndarray
+
+    def project(
+        self, x: np.ndarray, yaw: np.ndarray | float, depth: np.ndarray | float = 0.0
+    ) -> np.ndarray:
+        """Drawing x of side-view ``x`` turned by ``yaw``, ``depth`` toward the near side.
+
+        The nose comes toward the viewer as the animal turns round, so the near
+        side swings to the -x side of the pivot half-way through.
+        """
+        return np.asarray(
+            self.pivot_x + np.cos(yaw) * (np.asarray(x) - self.pivot_x) - np.sin(yaw) * depth
+        )
 
 
 @dataclass(frozen=True, eq=False)
@@ -29,7 +60,9 @@ class Pose:
     angle in radians the animal is turned about the vertical axis, 0 facing
     +x and pi facing -x (``None``: not known); between the two it is turning
     round, seen foreshortened by ``cos(yaw)`` (``direction`` is then the way
-    it is nearer facing).
+    it is nearer facing). While it turns, ``turn`` holds the side view the
+    pose is projected from (:class:`TurnView`; ``None`` otherwise), so that
+    the drawing can keep the body's width.
     """
 
     t: float
@@ -40,6 +73,7 @@ class Pose:
     angles: np.ndarray | None = None
     direction: float = 0.0
     yaw: float | None = None
+    turn: TurnView | None = None
 
     def to_json(self) -> dict[str, Any]:
         return {

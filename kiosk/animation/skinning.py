@@ -13,26 +13,34 @@ bound a second time to the far legs' bones, to be drawn behind the body.
 :meth:`Skin.deform` then places every stroke on a :class:`Pose` with a few
 matrix products: each bone's motion from the rest pose to the pose is a
 rotation and a translation (a reflection too when the animal has turned to
-face the other way; a bone seen shorter, as in a turn round, shortens its
-stroke along it), and each point is the weighted sum of its two bones'
-motions. Strokes are thinned to points at least ``spacing`` pixels apart when
-bound, so a long tablet stroke costs no more than it needs to.
+face the other way), and each point is the weighted sum of its two bones'
+motions. A pose that is turning round (:attr:`Pose.turn`) is deformed on its
+side view, then each stroke is turned with the node it hangs from; the torso
+and head strokes follow their (bending) chain but keep :data:`END_ON` of their
+depth as width, so that seen end-on the body is a body, not a line. Strokes
+are thinned to points at least ``spacing`` pixels apart when bound, so a long
+tablet stroke costs no more than it needs to.
 
 Pure: numpy only.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from itertools import pairwise
 
 import numpy as np
 
-from kiosk.animation.model import Pose
+from kiosk.animation.model import Pose, TurnView
 from kiosk.animation.skeleton import NODE_INDEX
 from kiosk.sketch.model import JOINT_INDEX, Character
 
-__all__ = ["PART_CHAINS", "Skin", "StrokeLayer", "bind", "deform"]
+__all__ = ["END_ON", "PART_CHAINS", "Skin", "StrokeLayer", "bind", "deform"]
+
+#: Seen end-on while turning round, the torso and the head keep this much of their drawn
+#: depth as their width.
+END_ON = 0.8
 
 #: The chain of nodes each part's stroke lies along (its bones join consecutive nodes).
 PART_CHAINS: dict[str, tuple[str, ...]] = {
@@ -184,6 +192,14 @@ class Skin:
             ],
             axis=-1,
         )  # (P, 2, 2): point, which bone, (along, across)
+        # Seen end-on, the torso and the head are about as wide as they are deep.
+        self._end_on: dict[str, float] = {}
+        for part in ("torso", "head"):
+            if part in character.parts:
+                drawn = np.asarray(character.strokes[character.parts[part]].points)
+                extent = np.ptp(drawn, axis=0) if len(drawn) else np.ones(2)
+                ratio = float(extent[1] / max(float(extent[0]), 1e-9))
+                self._end_on[part] = float(np.clip(END_ON * ratio, 0.15, 1.0))
 
     def _frames(
         self, nodes: np.ndarray, handedness: float
@@ -199,6 +215,56 @@ class Skin:
 
     def deform(self, pose: Pose) -> list[np.ndarray]:
         """``(N, 2) float`` points of every stroke on ``pose``, in :attr:`layers` order."""
+        if pose.turn is not None:
+            return self._deform_turning(pose, pose.turn)
+        return self._deform(pose)
+
+    def _deform_turning(self, pose: Pose, turn: TurnView) -> list[np.ndarray]:
+        """The strokes of a pose turning round: placed on its side view, then each turned with
+        the node its stroke hangs from. The torso and the head keep some width (a body seen
+        end-on is about as wide as it is deep): their strokes are foreshortened about their
+        own middle, never below :data:`END_ON` of their drawn length-to-depth ratio."""
+        side = Pose(
+            t=pose.t,
+            segment=pose.segment,
+            joints=turn.side[: len(pose.joints)],
+            ends=turn.side[len(pose.joints) :],
+            contacts=pose.contacts,
+            direction=1.0,
+        )
+        strokes = self._deform(side)
+        out = []
+        for layer, points in zip(self.layers, strokes, strict=True):
+            names = PART_CHAINS[layer.part]
+            if layer.layer == "far":
+                names = tuple(_far(n) for n in names)
+            first = NODE_INDEX[names[0]]
+            yaw = float(turn.yaw[first])
+            placed = points.copy()
+            if layer.part in self._end_on:
+                # Along the (maybe bent) chain as turned, plus the width it keeps end-on.
+                chain = np.array([NODE_INDEX[n] for n in names])
+                xs = turn.side[chain, 0]
+                order = np.argsort(xs)
+                turned = turn.project(xs, turn.yaw[chain])
+                xs, turned, yaws = xs[order], turned[order], turn.yaw[chain][order]
+                along = np.interp(points[:, 0], xs, turned)
+                # (beyond the end joints, on along the end bones)
+                before, after = points[:, 0] < xs[0], points[:, 0] > xs[-1]
+                along[before] = turned[0] + math.cos(yaws[0]) * (points[before, 0] - xs[0])
+                along[after] = turned[-1] + math.cos(yaws[-1]) * (points[after, 0] - xs[-1])
+                middle = float((xs.min() + xs.max()) / 2.0)
+                yaw = float(turn.yaw[chain].mean())
+                cos = math.cos(yaw)
+                floor = self._end_on[layer.part]
+                scale = math.copysign(max(abs(cos), floor), cos if cos != 0.0 else 1.0)
+                placed[:, 0] = along + (scale - cos) * (points[:, 0] - middle)
+            else:
+                placed[:, 0] = turn.project(points[:, 0], yaw, float(turn.depth[first]))
+            out.append(placed)
+        return out
+
+    def _deform(self, pose: Pose) -> list[np.ndarray]:
         nodes = np.vstack([pose.joints, pose.ends])
         origin, axis, normal = self._frames(nodes, self._handedness(pose))
         # A bone seen foreshortened (turning round) carries its stroke shortened with it.

@@ -80,22 +80,28 @@ def test_physically_sane_in_every_frame(motion: str, scale: float, facing: str) 
     cat = make_cat(scale=scale, facing=facing)
     animation = _played(motion, scale, facing)
     nodes = _nodes(animation)
-    # Bone lengths: those of the drawing (in 3-D: a turn round foreshortens x by cos(yaw)).
-    yaw = np.array([p.yaw for p in animation.frames])
-    seen = np.abs(np.cos(yaw))
-    visible = seen > 0.2
+    # Bone lengths: those of the drawing, seen side-on (a pose turning round is projected
+    # from its side view, Pose.turn, which has them).
+    turning = np.array([p.turn is not None for p in animation.frames])
+    side = np.array(
+        [
+            p.turn.side if p.turn is not None else np.vstack([p.joints, p.ends])
+            for p in animation.frames
+        ]
+    )
     for parent, child in BONES:
         drawn = np.linalg.norm(cat.joint(child) - cat.joint(parent))
+        vector = side[:, JOINT_INDEX[child]] - side[:, JOINT_INDEX[parent]]
+        assert np.allclose(np.hypot(vector[:, 0], vector[:, 1]), drawn, atol=1e-6), (parent, child)
         vector = nodes[:, JOINT_INDEX[child]] - nodes[:, JOINT_INDEX[parent]]
-        moved = np.hypot(vector[visible, 0] / seen[visible], vector[visible, 1])
-        assert np.allclose(moved, drawn, atol=1e-6), (parent, child)
-        assert np.all(np.hypot(vector[:, 0], vector[:, 1]) <= drawn + 1e-6)
+        seen = np.hypot(vector[~turning, 0], vector[~turning, 1])
+        assert np.allclose(seen, drawn, atol=1e-6), (parent, child)
     # Nothing below the ground line.
     assert nodes[..., 1].max() <= cat.ground_y + 0.5
     # Planted feet do not slide (in a turn round they pivot in place).
     tolerance = 0.5
     contacts = _contacts(animation)
-    same_facing = yaw[1:] == yaw[:-1]
+    same_facing = ~turning[1:] & ~turning[:-1]
     for k, (_, _, toe, toes_end) in enumerate(LEG_CHAINS.values()):
         both = contacts[1:, k] & contacts[:-1, k] & same_facing
         for node in (toe, toes_end):

@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 from kiosk.animation.skeleton import NODE_INDEX, Skeleton
-from kiosk.sketch.model import LEG_NAMES
+from kiosk.animation.skinning import Skin
+from kiosk.sketch.model import JOINT_INDEX, LEG_NAMES
 from tests.animation.quality import (
     body,
     flight_gravity,
@@ -115,3 +116,34 @@ def test_no_bone_turns_more_than_30_degrees_a_frame_in_a_jump(name: str) -> None
     turn, step = smoothness(animation, body(name))
     assert turn <= 30.0
     assert step <= 0.35
+
+
+@pytest.mark.parametrize("name", ["cat", "dachshund", "horse", "cat_left"])
+def test_a_turn_round_keeps_the_body_wide_and_the_head_leads(name: str) -> None:
+    # Seen end-on half-way through the turn the torso is a body, not a card seen edge-on:
+    # its stroke stays at least half as wide as it is deep; the near and far legs stand
+    # apart; the head has turned further than the hips; no stroke jumps.
+    animation, _ = played("turn", name)
+    character = body(name)
+    skin = Skin(character)
+    torso = next(i for i, layer in enumerate(skin.layers) if layer.part == "torso")
+    yaw = np.array([p.yaw for p in animation.frames])
+    middle = int(np.argmin(np.abs(yaw - np.pi / 2)))
+    pose = animation.frames[middle]
+    assert pose.turn is not None
+    outline = skin.deform(pose)[torso]
+    width, depth = np.ptp(outline, axis=0)
+    assert width >= 0.5 * depth
+    toes = {k: pose.joints[JOINT_INDEX[f"{k}_toe"], 0] for k in LEG_NAMES}
+    assert abs(toes["fore_near"] - toes["fore_far"]) > 0.1 * character.standing_height
+    head, hips = (pose.turn.yaw[NODE_INDEX[n]] for n in ("head", "root"))
+    assert abs(head - np.pi * (yaw[-1] > 1.0)) < abs(hips - np.pi * (yaw[-1] > 1.0))
+    turning = np.flatnonzero([p.turn is not None for p in animation.frames])
+    previous = None
+    for p in animation.frames[max(turning[0] - 1, 0) : turning[-1] + 2]:
+        strokes = [s - p.joints[JOINT_INDEX["root"]] for s in skin.deform(p)]
+        if previous is not None:
+            for a, b in zip(previous, strokes, strict=True):
+                gap = np.sqrt(((a[:, None] - b[None]) ** 2).sum(-1))
+                assert max(gap.min(0).max(), gap.min(1).max()) <= 0.35 * character.standing_height
+        previous = strokes

@@ -35,10 +35,10 @@ def test_interpreted_doodles_animate_sanely(seed: int) -> None:
     assert animation.duration == pytest.approx(sum(s.duration for s in segments))
     nodes = np.array([np.vstack([p.joints, p.ends]) for p in animation.frames])
     contacts = np.array([[p.contacts[leg] for leg in LEG_NAMES] for p in animation.frames])
-    facing = np.array([p.yaw for p in animation.frames])
+    turning = np.array([p.turn is not None for p in animation.frames])
     assert nodes[..., 1].max() <= cat.ground_y + 0.5
     for k, (_, _, toe, _) in enumerate(LEG_CHAINS.values()):
-        held = contacts[1:, k] & contacts[:-1, k] & (facing[1:] == facing[:-1])
+        held = contacts[1:, k] & contacts[:-1, k] & ~turning[1:] & ~turning[:-1]
         steps = np.linalg.norm(np.diff(nodes[:, NODE_INDEX[toe]], axis=0), axis=1)
         assert steps[held].max(initial=0.0) <= 0.5
     skeleton = Skeleton.from_character(cat)
