@@ -92,7 +92,7 @@ _TURN_LAG = np.array(
 #: The node whose turn is the pose's :attr:`Pose.yaw` (the middle of the back).
 _BODY_YAW = NODE_INDEX["spine_2"]
 #: Half the body's width, as a fraction of the drawn torso's depth.
-HALF_WIDTH = 0.3
+HALF_WIDTH = 0.2
 #: Seconds a sitting animal takes to get up at the start of the next segment.
 GET_UP_TIME = 0.4
 #: Seconds each tail joint lags the one before it.

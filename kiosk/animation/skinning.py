@@ -257,7 +257,10 @@ class Skin:
                 yaw = float(turn.yaw[chain].mean())
                 cos = math.cos(yaw)
                 floor = self._end_on[layer.part]
-                scale = math.copysign(max(abs(cos), floor), cos if cos != 0.0 else 1.0)
+                # (an ellipsoid as long as the stroke and ``floor`` of that wide, seen turned)
+                scale = math.copysign(
+                    math.sqrt(cos**2 + (floor * math.sin(yaw)) ** 2), cos if cos != 0.0 else 1.0
+                )
                 placed[:, 0] = along + (scale - cos) * (points[:, 0] - middle)
             else:
                 placed[:, 0] = turn.project(points[:, 0], yaw, float(turn.depth[first]))

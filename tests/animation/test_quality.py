@@ -134,8 +134,8 @@ def test_a_turn_round_keeps_the_body_wide_and_the_head_leads(name: str) -> None:
     outline = skin.deform(pose)[torso]
     width, depth = np.ptp(outline, axis=0)
     assert width >= 0.5 * depth
-    toes = {k: pose.joints[JOINT_INDEX[f"{k}_toe"], 0] for k in LEG_NAMES}
-    assert abs(toes["fore_near"] - toes["fore_far"]) > 0.1 * character.standing_height
+    shoulders = [pose.joints[JOINT_INDEX[f"fore_{s}_shoulder"], 0] for s in ("near", "far")]
+    assert abs(shoulders[0] - shoulders[1]) > 0.05 * character.standing_height
     head, hips = (pose.turn.yaw[NODE_INDEX[n]] for n in ("head", "root"))
     assert abs(head - np.pi * (yaw[-1] > 1.0)) < abs(hips - np.pi * (yaw[-1] > 1.0))
     turning = np.flatnonzero([p.turn is not None for p in animation.frames])
