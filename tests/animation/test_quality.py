@@ -147,3 +147,28 @@ def test_a_turn_round_keeps_the_body_wide_and_the_head_leads(name: str) -> None:
                 gap = np.sqrt(((a[:, None] - b[None]) ** 2).sum(-1))
                 assert max(gap.min(0).max(), gap.min(1).max()) <= 0.35 * character.standing_height
         previous = strokes
+
+
+def test_a_long_body_on_short_legs_sits_as_steep_as_its_straight_forelegs_allow() -> None:
+    # The dachshund drawing's torso (root to withers) is 2.1 H long on forelegs of 0.49 H:
+    # with the forefeet planted, the forelegs straight and the hips down, the withers can be
+    # at most a leg length (plus the shoulder's depth) above the ground and the root at least
+    # its height above the hips, so even with the hips on the ground the torso cannot pitch
+    # more than 13.5 degrees (30 are asked); it sits nearly that steep and keeps every other
+    # rule of the sit.
+    name = "dachshund"
+    animation, segments = played("sit", name)
+    character = body(name)
+    sit = sit_measures(animation, character, segments)
+    assert sit.pelvis <= 0.35
+    assert sit.hocks <= 0.15
+    assert sit.forefeet_planted
+    assert sit.seated_to_end
+    skeleton = Skeleton.from_character(character)
+    chord = float(np.hypot(*(skeleton.node("spine_3") - skeleton.node("root"))))
+    withers = skeleton.leg_length("fore_near") + float(
+        skeleton.node("fore_near_shoulder")[1] - skeleton.node("spine_3")[1]
+    )
+    root = float(skeleton.node("rear_near_hip")[1] - skeleton.node("root")[1])
+    steepest = np.degrees(np.arcsin((withers - root) / chord))
+    assert 0.8 * steepest <= sit.torso <= steepest + 1.0
