@@ -10,7 +10,8 @@ by the real interpreter and played at 60 fps at the animal's scale:
 - sit: pelvis over its standing height (<= 0.35), hocks above the ground in
   H (<= 0.15), torso pitch in degrees (30-70), forefeet planted, seated to the end;
 - jump: gravity of each flight of the root, m/s^2 (5-20);
-- turn round: seconds it takes (>= 0.25).
+- turn round: seconds it takes (>= 0.25), and the torso's drawn width over its depth when it
+  faces the viewer half-way (a card seen edge-on: 0).
 
 Run: ``PYTHONPATH=$PWD .venv/bin/python benchmarks/animation_quality.py``.
 """
@@ -27,6 +28,7 @@ from tests.animation.quality import (
     BODIES,
     MOTIONS,
     body,
+    end_on_width,
     flight_gravity,
     metres_per_pixel,
     played,
@@ -70,7 +72,9 @@ def main() -> None:
             if motion in ("turn", "sequence"):
                 seconds, yaw_step = turn_measures(animation)
                 bad |= seconds < 0.25
-                details.append(f"turn {seconds:.2f}s ({yaw_step:.0f} deg/frame)")
+                width = end_on_width(animation, character)
+                wide = "" if width is None else f", end-on width {width:.2f} of depth"
+                details.append(f"turn {seconds:.2f}s ({yaw_step:.0f} deg/frame{wide})")
             failures += bad
             types = " ".join(s.type for s in segments)
             print(

@@ -20,7 +20,9 @@ Measures (H: standing height; 60 fps):
   move of any joint relative to the root, in H;
 - :func:`sit_measures`: the seated pose at the end of the sit;
 - :func:`flight_gravity`: the gravity the root's flight implies, in m/s^2;
-- :func:`turn_measures`: how long a turn round takes.
+- :func:`turn_measures`: how long a turn round takes;
+- :func:`end_on_width`: how wide the drawn torso is, over its depth, when the animal faces the
+  viewer half-way through a turn round (a card seen edge-on would be 0).
 """
 
 from __future__ import annotations
@@ -47,6 +49,7 @@ __all__ = [
     "Body",
     "body",
     "doodle_segments",
+    "end_on_width",
     "flight_gravity",
     "played",
     "sit_measures",
@@ -323,3 +326,18 @@ def turn_measures(animation: Animation) -> tuple[float, float]:
     if len(flips):
         longest = 0.0 if longest == 0.0 else longest
     return longest, step
+
+
+def end_on_width(animation: Animation, character: Character) -> float | None:
+    """Width over depth of the drawn torso in the frame nearest to facing the viewer during a
+    turn round (``None``: no turn)."""
+    from kiosk.animation.skinning import Skin
+
+    yaw = _yaw(animation)
+    if not ((yaw > 0.1) & (yaw < np.pi - 0.1)).any():
+        return None
+    skin = Skin(character)
+    torso = next(i for i, layer in enumerate(skin.layers) if layer.part == "torso")
+    pose = animation.frames[int(np.argmin(np.abs(yaw - np.pi / 2)))]
+    width, depth = np.ptp(skin.deform(pose)[torso], axis=0)
+    return float(width / max(depth, 1e-9))
