@@ -127,6 +127,28 @@ def _joined(strokes: list[Stroke]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return np.concatenate(points), all_times - origin, np.array(spans) - origin
 
 
+def _grid(duration: float, rate: float) -> np.ndarray:
+    """``(M,)`` even sample times from 0: every ``1 / rate`` seconds up to ``duration``.
+
+    The grid does not depend on the duration (only where it stops), so a doodle
+    read again with more drawn has the same samples, at the same times, where
+    it had them before: the pieces, and the segments made from them, of what
+    was drawn earlier do not move as the pen goes on (the live playback relies
+    on it). The last sample is at ``duration`` itself (or a hundredth of a step
+    before it), less than ``1 / rate`` after the one before it when the
+    duration is not a whole number of steps.
+    Bounded by count, not by time: a faster rate or a longer doodle gets
+    coarser (then evenly spread up to ``duration``), not bigger.
+    """
+    steps = int(np.floor(duration * rate + 1e-6))
+    if steps < 1 or steps + 2 > MAX_PATH_SAMPLES:
+        return np.linspace(0.0, duration, min(max(steps + 1, 2), MAX_PATH_SAMPLES))
+    times = np.arange(steps + 1, dtype=np.float64) / rate
+    if duration - times[-1] > 0.01 / rate:  # (a hundredth of a step short of it is at it)
+        times = np.append(times, duration)
+    return times
+
+
 def prepare_path(
     doodle: Sequence[Stroke],
     context: DoodleContext,
@@ -171,12 +193,10 @@ def prepare_path(
         raise UnusableInput(
             f"the motion doodle lasts {duration:.3g} s; at most {MAX_DURATION:g} s is read"
         )
-    # Bounded by count, not by time: a faster rate or a longer doodle gets coarser, not bigger.
-    count = min(MAX_PATH_SAMPLES, max(2, round(duration * settings.sample_rate) + 1))
-    times = np.linspace(0.0, duration, count)
+    times = _grid(duration, settings.sample_rate)
     x = np.interp(times, raw_times, raw_points[:, 0])
     y = np.interp(times, raw_times, raw_points[:, 1])
-    sigma = settings.smoothing * (count - 1) / duration
+    sigma = settings.smoothing / float(times[1] - times[0])
     if sigma > 0.3:
         x = gaussian_filter1d(x, sigma, mode="nearest")
         y = gaussian_filter1d(y, sigma, mode="nearest")

@@ -116,3 +116,23 @@ def test_movements_are_runs_of_eight_directions() -> None:
     assert runs[0].start == 0 and runs[-1].end == len(path) - 1
     assert runs[0].start_point == pytest.approx((100, 700))
     assert runs[2].end_point == pytest.approx((400, 400), abs=12)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.floats(0.3, 2.5), st.floats(0.0, 100.0))
+def test_drawing_more_does_not_move_the_samples_already_there(cut: float, t0: float) -> None:
+    """The grid is fixed steps from the first sample: a doodle read again with more drawn
+    has the same sample times, and the same points wherever the smoothing cannot reach the
+    end; so what was read of the earlier part stays exactly as it was (live playback)."""
+    rng = np.random.default_rng(1)
+    times = t0 + np.cumsum(rng.uniform(0.003, 0.006, 700))
+    x = 100 + 300 * (times - t0)
+    y = 700 - 60 * np.abs(np.sin(4 * (times - t0))) + rng.normal(0, 1, len(times))
+    whole = prepare_path([Stroke.from_points(np.c_[x, y], times)], CONTEXT)
+    keep = times <= t0 + cut
+    part = prepare_path([Stroke.from_points(np.c_[x, y][keep], times[keep])], CONTEXT)
+    even = len(part) - 1  # the last sample is at the end itself, maybe off the grid
+    assert np.array_equal(part.times[:even], whole.times[:even])
+    sigma = DoodleSettings().smoothing * DoodleSettings().sample_rate
+    reach = even - int(np.ceil(5 * sigma)) - 3
+    assert np.array_equal(part.points[:reach], whole.points[:reach])
