@@ -21,14 +21,16 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from kiosk.animation.animate import animate
+from kiosk.animation.body import BodyPlan
 from kiosk.animation.model import Animation, Pose
 from kiosk.doodle.model import Segment
 from kiosk.sketch.model import Character
 
-__all__ = ["StreamingAnimator"]
+__all__ = ["StreamingAnimator", "playable", "signature"]
 
 
-def _signature(segment: Segment) -> tuple[object, ...]:
+def signature(segment: Segment) -> tuple[object, ...]:
+    """What of ``segment`` its frames depend on, rounded far below a pixel or a frame."""
     return (
         segment.type,
         round(float(segment.t_start), 6),
@@ -42,18 +44,38 @@ def _signature(segment: Segment) -> tuple[object, ...]:
     )
 
 
-class StreamingAnimator:
-    """The animation of a growing list of segments (see the module docstring)."""
+def playable(segments: Sequence[Segment], last_settled: bool) -> int:
+    """How many of ``segments`` may play: all but the last, or all when the last is settled
+    (``last_settled``) and not a sit (a sit stays down only while it is last)."""
+    if last_settled and segments and segments[-1].type != "sit":
+        return len(segments)
+    return max(len(segments) - 1, 0)
 
-    def __init__(self, character: Character, fps: float = 60.0, speed: float = 1.0) -> None:
+
+class StreamingAnimator:
+    """The animation of a growing list of segments (see the module docstring).
+
+    ``body`` is the body plan it moves as (``None``: :func:`animate`'s
+    default); the kiosk passes the one the play screen will use, so that the
+    live frames are the play screen's.
+    """
+
+    def __init__(
+        self,
+        character: Character,
+        fps: float = 60.0,
+        speed: float = 1.0,
+        body: BodyPlan | None = None,
+    ) -> None:
         self.character = character
         self.fps = fps
         self.speed = speed
+        self.body = body
         self.finished = False
         self.last_settled = False
         self._signatures: list[tuple[object, ...]] = []
         self._segments: list[Segment] = []
-        self.animation: Animation = animate(character, [], fps, speed)
+        self.animation: Animation = animate(character, [], fps, speed, body=body)
         self.settled_frames = 0
         #: Playback time from which the last update changed frames (inf: nothing changed).
         self.changed_from = float("inf")
@@ -67,7 +89,7 @@ class StreamingAnimator:
         as more is drawn (the pen has moved on from it), so its frames are
         settled too, unless it is a sit (which stays down only while last).
         """
-        signatures = [_signature(s) for s in segments]
+        signatures = [signature(s) for s in segments]
         if (
             signatures == self._signatures
             and finished == self.finished
@@ -93,17 +115,20 @@ class StreamingAnimator:
         self.last_settled = last_settled
         self.changed_from = float("inf")
         if reanimate:
-            self.animation = animate(self.character, self._segments, self.fps, self.speed)
+            self.animation = animate(
+                self.character, self._segments, self.fps, self.speed, body=self.body
+            )
             self.changed_from = sum(s.duration for s in self._segments[:first_change]) / self.speed
         if finished or not self._segments:
             self.settled_frames = len(self.animation.frames) if finished else 0
         else:
-            playable = self._segments
-            if not (last_settled and self._segments[-1].type != "sit"):
-                playable = self._segments[:-1]
-            last_start = sum(s.duration for s in playable) / self.speed
-            self.settled_frames = sum(1 for p in self.animation.frames if p.t < last_start - 1e-9)
+            self.settled_frames = self.frames_before(playable(self._segments, last_settled))
         return True
+
+    def frames_before(self, count: int) -> int:
+        """How many frames come before the end of the first ``count`` segments."""
+        end = sum(s.duration for s in self._segments[:count]) / self.speed
+        return sum(1 for p in self.animation.frames if p.t < end - 1e-9)
 
     @property
     def settled_duration(self) -> float:

@@ -23,7 +23,12 @@ does the same for the final animation when the pen has lifted for good, so
 the play screen continues from the live playback time with no jump
 (:meth:`LivePlayer.pose_in` blends the play screen's frames the same way).
 With no re-plan, every pose shown is a frame of the final animation, in
-order: replaying the doodle after the fact gives the same frames, later.
+order: replaying the doodle after the fact gives the same frames, later. That
+holds bit for bit because the reading of what was drawn earlier does not move
+as more is drawn (``kiosk.doodle.path`` samples on a fixed grid), the stroke
+being drawn is submitted as the segmenter holds it, the body plan is the play
+screen's, and (``agree``) a segment plays only once consecutive readings
+agree on it.
 
 Times come in as arguments; no clock is read here.
 """
@@ -37,8 +42,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from kiosk.animation.body import BodyPlan
 from kiosk.animation.model import Animation, Pose
-from kiosk.animation.streaming import StreamingAnimator
+from kiosk.animation.streaming import StreamingAnimator, playable, signature
 from kiosk.doodle.model import Segment
 from kiosk.sketch.model import Character
 from kiosk.strokes import Stroke
@@ -70,6 +76,12 @@ class _Result:
     settled_frames: int
 
 
+def _common_prefix(a: Sequence[object], b: Sequence[object]) -> int:
+    return next(
+        (i for i, (x, y) in enumerate(zip(a, b, strict=False)) if x != y), min(len(a), len(b))
+    )
+
+
 def _ease(x: float) -> float:
     """1 at 0, 0 at 1, flat at both ends (smoothstep's complement)."""
     x = min(max(x, 0.0), 1.0)
@@ -77,7 +89,19 @@ def _ease(x: float) -> float:
 
 
 class LivePlayer:
-    """The doodle's animation played while it is drawn (see the module docstring)."""
+    """The doodle's animation played while it is drawn (see the module docstring).
+
+    ``body`` is the body plan the animal moves as; the visit passes the one
+    its play screen will use (the species guessed from the drawing, or the
+    visitor's choice), so the takeover has nothing to ease away.
+
+    ``agree``: a segment plays once that many readings in a row (each of
+    more of the doodle) read it the same and say it may play. The kiosk asks
+    for two: the stretch just drawn is sometimes read as a new segment for
+    one reading and joined back to the one before at the next (the last arc
+    of a trot is a "walk" until it reaches the ground), and that segment's
+    frames would then change after they were shown.
+    """
 
     def __init__(
         self,
@@ -86,11 +110,19 @@ class LivePlayer:
         fps: float = 60.0,
         speed: float = 1.0,
         threaded: bool = False,
+        body: BodyPlan | None = None,
+        agree: int = 1,
     ) -> None:
+        if agree < 1:
+            raise ValueError("agree must be at least 1")
         self.character = character
+        self.agree = agree
+        #: The playable segments' signatures of the last ``agree - 1`` readings (worker's).
+        self._agreed: list[list[tuple[object, ...]]] = []
         self.fps = fps
+        self.body = body
         self._read = read
-        self._stream = StreamingAnimator(character, fps, speed)
+        self._stream = StreamingAnimator(character, fps, speed, body=body)
         self.animation: Animation = self._stream.animation
         self.settled_frames = 0
         self.reading = Reading()
@@ -126,12 +158,22 @@ class LivePlayer:
     def _work(self, strokes: list[Stroke]) -> _Result | None:
         try:
             reading = self._read(strokes)
-            self._stream.update(reading.segments, last_settled=not reading.last_may_grow)
+            last_settled = not reading.last_may_grow
+            self._stream.update(reading.segments, last_settled=last_settled)
         except Exception:  # the loop must go on; the play screen still gets the final reading
             log.exception("reading the doodle while it is drawn failed")
             return None
         stream = self._stream
-        return _Result(reading, stream.animation, stream.settled_frames)
+        settled = stream.settled_frames
+        if self.agree > 1:
+            segments = reading.segments
+            mine = [signature(s) for s in segments[: playable(segments, last_settled)]]
+            agreed = len(mine) if len(self._agreed) >= self.agree - 1 else 0
+            for earlier in self._agreed:
+                agreed = min(agreed, _common_prefix(mine, earlier))
+            self._agreed = [*self._agreed, mine][-(self.agree - 1) :]
+            settled = min(settled, stream.frames_before(agreed))
+        return _Result(reading, stream.animation, settled)
 
     def _store(self, result: _Result | None) -> None:
         if result is not None:

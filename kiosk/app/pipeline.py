@@ -43,6 +43,10 @@ class StrokeFeeder(Protocol):
 
     def flush(self) -> Stroke | None: ...
 
+    def current_stroke(self) -> Stroke | None:
+        """The stroke in progress (or awaiting its settled pen-up), or ``None``."""
+        ...
+
 
 class SessionRecorder(Protocol):
     """Writes a visit's samples and phase marks (:class:`kiosk.files.session.SessionWriter`)."""

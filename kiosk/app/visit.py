@@ -82,6 +82,8 @@ TOO_SLOW = "That drawing is too busy to read: undo a few strokes."
 STROKE_SETTLE = 0.15
 #: Seconds between re-reading an unfinished doodle to colour it.
 PARTIAL_INTERVAL = 0.1
+#: Readings in a row (every PARTIAL_INTERVAL) that must agree on a segment before it plays live.
+LIVE_AGREE = 2
 #: Seconds a device notice stays on screen.
 NOTICE_SECONDS = 4.0
 #: Seconds over which the play screen's view eases in from the motion screen's.
@@ -774,12 +776,16 @@ class KioskApp:
         self._drop_live_player()
         if self.character is not None:
             animation = self.config.animation
+            # Moving as the play screen will (its first choice, the guess unless the visitor
+            # chose), so the live frames are the play screen's and the takeover is seamless.
             self.live_player = LivePlayer(
                 self.character,
                 self._read_live,
                 fps=animation.fps,
                 speed=animation.speed,
                 threaded=self.live_in_thread,
+                body=self._body_plan(),
+                agree=LIVE_AGREE,
             )
         self._set_phase(Phase.MOTION)
 
@@ -794,7 +800,9 @@ class KioskApp:
             return
         if self.segments:
             self.hint = None
-            self.play_at = self.now + self.config.animation.play_delay
+            # A stroke the segmenter ends once the next has begun (a short lift) does not
+            # start the countdown to play: the visitor is drawing.
+            self.play_at = None if self._pen_down else self.now + self.config.animation.play_delay
         else:
             self.hint = self.texts.get("motion.nothing")
         if self.live_player is not None:
@@ -802,10 +810,14 @@ class KioskApp:
 
     def _interpret_live(self) -> None:
         """Hand the doodle so far, the stroke being drawn included, to the live player."""
-        if self.character is None or len(self.live) < 3 or self.live_player is None:
+        if self.character is None or self.live_player is None:
             return
-        live = np.array(self.live)
-        stroke = Stroke.from_points(live[:, :2], live[:, 3], live[:, 2])
+        # The segmenter's stroke in progress, not the raw samples: exactly the samples the
+        # finished stroke will hold (pressure thresholds, duplicates, clock), so what is
+        # read live is what the play screen reads.
+        stroke = self._segmenter.current_stroke()
+        if stroke is None or len(stroke) < 3:
+            return
         self.live_player.submit([*self.doodle, stroke])
 
     def _read_live(self, strokes: list[Stroke]) -> Reading:
@@ -834,14 +846,19 @@ class KioskApp:
 
     # --- playing ------------------------------------------------------------------------
 
+    def _body_plan(self) -> BodyPlan:
+        """The body plan of the visitor's species choice (the drawing's guess by default)."""
+        assert self.character is not None
+        if self.species_guess is None or self._guess_of is not self.character:
+            self.species_guess = self.pipeline.species(self.character)
+            self._guess_of = self.character
+        return self.pipeline.body_plan(self.species_choice, self.species_guess)
+
     def _start_play(self) -> None:
         assert self.character is not None
         animation = self.config.animation
         self.play_at = None
-        if self.species_guess is None or self._guess_of is not self.character:
-            self.species_guess = self.pipeline.species(self.character)
-            self._guess_of = self.character
-        self.body = self.pipeline.body_plan(self.species_choice, self.species_guess)
+        self.body = self._body_plan()
         self.animation = self.pipeline.animate(
             self.character, self.segments, animation.fps, animation.speed, body=self.body
         )
@@ -962,8 +979,8 @@ class KioskApp:
                 self._interpret_live()
             self._advance_live(now)
             if self.play_at is not None and not self._pen_down and now >= self.play_at:
-                self._flush_stroke()
-                if self.play_at is not None and self.segments:
+                self._flush_stroke()  # a stroke still pending restarts the countdown
+                if self.play_at is not None and now >= self.play_at and self.segments:
                     self._start_play()
         elif self.phase is Phase.PLAY:
             self._play_tick()

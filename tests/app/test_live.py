@@ -165,3 +165,34 @@ def test_a_failing_reader_keeps_the_last_good_reading() -> None:
     player = LivePlayer(cat, broken, fps=30.0)
     play(player, range(1, 3), 0.5)
     assert player.reading.segments == (WALK,) and player.t > 0.4
+
+
+def test_a_segment_plays_once_two_readings_in_a_row_agree_on_it() -> None:
+    """The stretch just drawn is read as a segment of its own once, then joined back:
+    with ``agree=2`` nothing of the short reading is shown, so nothing is re-planned."""
+    cat = make_cat()
+    short = Segment("trot", 0.0, 0.8, 650.0, 900.0, footholds=(750.0, 850.0))
+    split = Segment("walk", 0.8, 1.2, 900.0, 1000.0)
+    whole = Segment("trot", 0.0, 1.5, 650.0, 1100.0, footholds=(750.0, 850.0, 1000.0))
+    stand = Segment("stand", 1.5, 2.0, 1100.0, 1100.0)
+    readings = [
+        Reading((short, split), last_may_grow=True),  # the trot looks settled, once
+        Reading((whole,), last_may_grow=True),  # and is not: the walk was its last stride
+        Reading((whole, stand), last_may_grow=True),
+        Reading((whole, stand), last_may_grow=True),  # a second reading agrees
+    ]
+    final = animate(cat, [whole, stand], fps=60.0)
+    player = LivePlayer(cat, scripted(readings), fps=60.0, agree=2)
+    shown = play(player, range(1, 4), 0.3)
+    assert player.t == 0.0  # no reading has been agreed on yet
+    shown += play(player, range(4, 5), 1.0)
+    assert player.t > 0.9 and player.replans == 0
+    indices = [frame_of(pose, final) for pose in shown]
+    assert None not in indices and indices == sorted(indices)  # type: ignore[type-var]
+    # Taking the first reading at its word would have shown the short trot, then re-planned.
+    eager = LivePlayer(cat, scripted(readings), fps=60.0)
+    for count in range(1, 5):
+        eager.submit([STROKE] * count)
+        for _ in range(round(0.3 / TICK)):
+            eager.advance(TICK)
+    assert eager.replans >= 1

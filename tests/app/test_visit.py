@@ -111,6 +111,29 @@ def test_pen_down_again_delays_play(visitor: Visitor) -> None:
     assert app.phase is Phase.PLAY
 
 
+def test_a_stroke_ended_by_the_next_one_does_not_start_the_countdown(visitor: Visitor) -> None:
+    """A short lift (no hover samples): the segmenter ends the first stroke only when the
+    second has begun. Play waits for the pen to rest after the second, however long it took."""
+    app = visitor.app
+    visitor.draw_cat()
+    visitor.press("make_it_move")
+    points = visitor.walk_points()
+    for x, y in points[:75]:
+        visitor.sample(x, y, True)
+        visitor.tick()
+    visitor.sample(*points[74], False)
+    visitor.wait(0.05)  # longer than the chatter time, shorter than the stroke settle
+    for x, y in points[75:]:
+        visitor.sample(x, y, True)
+        visitor.wait(2 / 120)  # the rest slowly: longer than the play delay
+    assert len(app.doodle) == 1 and app.segments and app.play_at is None
+    visitor.sample(*points[-1], False)
+    visitor.wait(0.3)
+    assert app.phase is Phase.MOTION and len(app.doodle) == 2
+    visitor.wait(app.config.animation.play_delay)
+    assert app.phase is Phase.PLAY
+
+
 def test_undo_and_start_over(visitor: Visitor) -> None:
     app = visitor.app
     visitor.draw_cat()
