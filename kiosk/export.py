@@ -15,6 +15,18 @@ file in a format from :data:`FORMATS`:
 ``webp``, ``apng``
     Looping animated WebP (lossy, alpha kept) and APNG (lossless), both
     with Pillow; millisecond frame times, rounded the same way.
+
+Every frame stays a frame of its own in the file, so a reader counts as
+many frames as were drawn, each with its own time, even where the animal
+holds still. Pillow (GIF, APNG) and libwebp fold a frame that is the same
+as the one before (for lossy WebP: within its tolerance) into a longer one,
+and no option turns that off, so such a frame is kept apart invisibly: in a
+GIF one pixel takes a twin palette entry of the same colour; in an APNG the
+frame's blend operation (opaque frames, where "over" and "source" are the
+same) or disposal (transparent ones, where both ways give the same picture)
+differs from the frame before's; in a WebP one pixel's alpha changes by
+1/255 (transparent frames) or its red by just over the encoder's tolerance
+(opaque ones, a few levels in one pixel of a lossy picture).
 ``mp4``
     H.264 (``yuv420p``, so width and height must be even) in an MP4
     container, with PyAV, whose wheels carry FFmpeg and libx264: nothing to
@@ -66,6 +78,10 @@ FORMATS: tuple[str, ...] = (*ANIMATED, "png", "frames")
 GIF_MAX_FPS = 50.0
 #: Colours in a GIF's palette (one more is kept for transparency).
 GIF_COLOURS = 255
+#: The GIF palette entry that repeats a colour of the animation (keeps a still frame apart).
+GIF_TWIN = GIF_COLOURS - 1
+#: Lossy WebP quality.
+WEBP_QUALITY = 90
 
 Progress = Callable[[int, int], None]
 
@@ -213,16 +229,32 @@ def _write_gif(path: Path, source: FrameSource, progress: Progress | None) -> No
     first = source.frame(0)
     transparent = first.mode == "RGBA"
     samples = [first if i == 0 else source.frame(i) for i in _samples(source)]
-    palette = shared_palette([_flatten(image) for image in samples])
+    # One entry fewer than GIF allows: the last but one repeats the commonest colour
+    # drawn (the paper, or with transparency the commonest ink), to keep a still frame
+    # apart from the one before it without a visible change.
+    palette = shared_palette([_flatten(image) for image in samples], GIF_COLOURS - 1)
+    counts = np.zeros(256, np.int64)
+    for image in samples:
+        indices = np.asarray(_flatten(image).quantize(palette=palette, dither=Image.Dither.NONE))
+        if transparent:
+            indices = indices[np.asarray(image.getchannel("A")) >= 128]
+        counts += np.bincount(indices.ravel(), minlength=256)[:256]
+    common = int(np.argmax(counts[:GIF_TWIN]))
+    colours = (palette.getpalette() or [])[: 3 * GIF_TWIN]
+    colours += [0] * (3 * GIF_TWIN - len(colours))
+    colours += [*colours[3 * common : 3 * common + 3], 0, 0, 0]
+    previous: list[np.ndarray] = []
 
     def paletted(image: Image.Image) -> Image.Image:
-        indexed = _flatten(image).quantize(palette=palette, dither=Image.Dither.NONE)
+        pixels = np.asarray(_flatten(image).quantize(palette=palette, dither=Image.Dither.NONE))
+        pixels = pixels.copy()
         if transparent:
-            clear = np.asarray(image.getchannel("A")) < 128
-            pixels = np.asarray(indexed).copy()
-            pixels[clear] = GIF_COLOURS
-            indexed = Image.fromarray(pixels, mode="P")
-            indexed.putpalette(palette.getpalette() or [])
+            pixels[np.asarray(image.getchannel("A")) < 128] = GIF_COLOURS
+        if previous and np.array_equal(pixels, previous[0]):
+            _keep_gif_frame_apart(pixels, common, colours)
+        previous[:] = [pixels]
+        indexed = Image.fromarray(pixels, mode="P")
+        indexed.putpalette(colours)
         return indexed
 
     frames = (paletted(image) for image in _frames(source, progress))
@@ -240,6 +272,66 @@ def _write_gif(path: Path, source: FrameSource, progress: Progress | None) -> No
         optimize=False,
         **options,
     )
+
+
+def _keep_gif_frame_apart(pixels: np.ndarray, common: int, colours: list[int]) -> None:
+    """Change ``(H, W) uint8`` palette indices, the same as the frame before's, so they are not,
+    invisibly: one pixel of the common colour takes its twin entry (same colour).
+
+    With no pixel of that colour, the first pixel takes the nearest other colour instead
+    (a change of one pixel by the least the palette allows).
+    """
+    flat = pixels.reshape(-1)
+    found = np.flatnonzero(flat == common)
+    if len(found):
+        flat[found[0]] = GIF_TWIN
+        return
+    table = np.array(colours, dtype=np.int64).reshape(-1, 3)[:GIF_COLOURS]
+    index = int(flat[0])
+    if index >= len(table):  # a transparent pixel: any opaque change is visible; the least
+        flat[0] = common
+        return
+    distance = np.abs(table - table[index]).sum(axis=1)
+    distance[index] = np.iinfo(np.int64).max
+    flat[0] = int(np.argmin(distance))
+
+
+def _webp_tolerance(quality: int) -> int:
+    """The channel difference up to which libwebp's animation encoder, when lossy, takes
+    two pixels of the same alpha as the same (``QualityToMaxDiff`` in ``anim_encode.c``)."""
+    root = (quality / 100.0) ** 0.5
+    return int(31.0 * (1.0 - root) + root + 0.5)
+
+
+def _webp_apart(images: Iterator[Image.Image], tolerance: int) -> Iterator[Image.Image]:
+    """``images``, each one that libwebp would fold into the one before changed just enough
+    not to be (one pixel, see the module docstring)."""
+    previous: np.ndarray | None = None
+    for image in images:
+        pixels = np.asarray(image)
+        if previous is not None and _webp_same(pixels, previous, tolerance):
+            pixels = pixels.copy()
+            if image.mode == "RGBA":
+                alpha = int(pixels[0, 0, 3])
+                pixels[0, 0, 3] = alpha + 1 if alpha < 255 else alpha - 1
+            else:
+                red, step = int(pixels[0, 0, 0]), 2 * tolerance + 2
+                pixels[0, 0, 0] = red + step if red < 128 else red - step
+            image = Image.fromarray(pixels, mode=image.mode)
+        previous = pixels
+        yield image
+
+
+def _webp_same(a: np.ndarray, b: np.ndarray, tolerance: int) -> bool:
+    """Whether libwebp takes ``(H, W, 3|4) uint8`` pictures ``a`` and ``b`` as the same
+    (every alpha equal, every colour within ``tolerance``, weighted by alpha)."""
+    if a.ndim == 3 and a.shape[2] == 4:
+        if not np.array_equal(a[..., 3], b[..., 3]):
+            return False
+        weight = a[..., 3:].astype(np.int32)
+        change = np.abs(a[..., :3].astype(np.int32) - b[..., :3]) * weight
+        return bool((change <= tolerance * 255).all())
+    return bool((np.abs(a.astype(np.int16) - b) <= tolerance).all())
 
 
 class _Again:
@@ -265,7 +357,7 @@ class _Again:
 
 
 def _write_webp(path: Path, source: FrameSource, progress: Progress | None) -> None:
-    frames = _frames(source, progress)
+    frames = _webp_apart(_frames(source, progress), _webp_tolerance(WEBP_QUALITY))
     next(frames).save(
         path,
         format="WEBP",
@@ -273,7 +365,7 @@ def _write_webp(path: Path, source: FrameSource, progress: Progress | None) -> N
         append_images=frames,
         duration=frame_durations_ms(source.count, source.fps),
         loop=0,
-        quality=90,
+        quality=WEBP_QUALITY,
         method=4,
         background=(0, 0, 0, 0),
     )
@@ -281,6 +373,12 @@ def _write_webp(path: Path, source: FrameSource, progress: Progress | None) -> N
 
 def _write_apng(path: Path, source: FrameSource, progress: Progress | None) -> None:
     head = source.frame(0)
+    # Consecutive frames never share both blend and disposal, so Pillow folds none of
+    # them: opaque frames alternate the blend ("over" is "source" for them), transparent
+    # ones the disposal (blending "source", both ways give each frame as drawn).
+    alternate = [index % 2 for index in range(source.count)]
+    constant = [0] * source.count
+    transparent = head.mode == "RGBA"
     head.save(
         path,
         format="PNG",
@@ -288,7 +386,8 @@ def _write_apng(path: Path, source: FrameSource, progress: Progress | None) -> N
         append_images=_Again(source, progress),
         duration=frame_durations_ms(source.count, source.fps),
         loop=0,
-        disposal=1 if head.mode == "RGBA" else 0,
+        disposal=alternate if transparent else constant,
+        blend=constant if transparent else alternate,
         default_image=False,
     )
 

@@ -147,15 +147,38 @@ def test_a_failed_write_leaves_the_old_file_and_no_half_written_one(
     assert [p.name for p in tmp_path.iterdir()] == [path.name]
 
 
-@pytest.mark.parametrize("fmt", ["gif", "webp", "apng"])
-def test_a_still_moment_keeps_its_length(tmp_path: Path, fmt: str) -> None:
-    """Identical frames (the animal standing still) may be folded, never shortened."""
-    moving = moving_square(10, 10.0)
-    held = FrameSource(20, SIZE, 10.0, lambda index: moving.frame(min(index, 9)))
+@pytest.mark.parametrize(
+    ("fmt", "transparent"),
+    [(f, t) for f in ("gif", "webp", "apng") for t in (False, True)] + [("mp4", False)],
+)
+def test_a_still_moment_keeps_every_frame_and_its_length(
+    tmp_path: Path, fmt: str, transparent: bool
+) -> None:
+    """Identical frames (the animal standing still) stay frames of their own, each shown
+    for its time and looking as drawn: readers count every frame drawn."""
+    moving = moving_square(30, 10.0, transparent)
+
+    def frame(index: int) -> Image.Image:  # moves, holds still from 8 to 21, moves on
+        return moving.frame(index if index < 8 else max(8, index - 14))
+
     path = tmp_path / f"held.{fmt}"
-    write_animation(path, held)
+    assert write_animation(path, FrameSource(30, SIZE, 10.0, frame)) == 30
+    if fmt == "mp4":
+        with av.open(str(path)) as container:
+            stream = container.streams.video[0]
+            assert sum(1 for _ in container.decode(stream)) == 30
+            assert stream.duration is not None
+            assert float(stream.duration * stream.time_base) == pytest.approx(3.0)
+        return
     _, count, total, frames = pillow_frames(path)
-    assert total == 2000 and count >= 10
-    last = np.asarray(frames[-1]).astype(int)
-    drawn = np.asarray(moving.frame(9).convert("RGBA")).astype(int)
-    assert np.abs(last - drawn).mean() < 2.0  # WebP is lossy; GIF and APNG are exact here
+    assert (count, total) == (30, 3000)
+    for index in range(30):
+        shown = np.asarray(frames[index]).astype(int)
+        drawn = np.asarray(frame(index).convert("RGBA")).astype(int)
+        if transparent:  # where it is see-through, its colour does not show
+            shown[shown[..., 3] == 0] = 0
+            drawn[drawn[..., 3] == 0] = 0
+        error = np.abs(shown - drawn)
+        # GIF and APNG: exact but for one pixel (by the least step); WebP is lossy.
+        assert error.mean() < (2.0 if fmt == "webp" else 0.01), index
+        assert error.max() <= (80 if fmt == "webp" else 12), index

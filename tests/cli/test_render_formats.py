@@ -21,6 +21,7 @@ from tests.conftest import REPO
 CAT = REPO / "examples" / "cat.inkml"
 WALK = REPO / "examples" / "walk.inkml"
 TROT = REPO / "examples" / "trot.inkml"
+SEQUENCE = REPO / "examples" / "doodle_sequence.inkml"
 FPS = 10.0
 
 
@@ -67,9 +68,8 @@ def test_render_writes_a_file_standard_readers_play(
                 durations.append(image.info["duration"])
                 images.append(np.asarray(image.convert("RGBA")))
         assert sum(durations) == pytest.approx(seconds * 1000.0)
-        # Pillow folds a frame identical to the one before into a longer one: counted
-        # by their times, the frames are the animation's frames.
-        assert sum(round(d * FPS / 1000.0) for d in durations) == walk_frames
+        assert len(durations) == walk_frames
+        assert all(d == pytest.approx(1000.0 / FPS) for d in durations)
         first, last = images[0], images[-1]
         if suffix == ".gif":
             assert first[0, 0, 3] == 0 and (first[:, :, 3] == 255).mean() > 0.01
@@ -77,6 +77,46 @@ def test_render_writes_a_file_standard_readers_play(
             assert first[0, 0, 3] == 255
     # The cat walks: the ink is somewhere else at the end.
     assert not np.array_equal(first, last)
+
+
+@pytest.mark.parametrize(
+    ("suffix", "background"),
+    [(".mp4", "paper"), (".webp", "transparent"), (".apng", "white"), (".gif", "transparent")],
+)
+def test_a_render_with_still_stretches_keeps_every_frame(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], suffix: str, background: str
+) -> None:
+    """doodle_sequence stands, then later sits: stretches of identical frames. Each is in
+    the file, so readers count the animation's frames and its length."""
+    args = argparse.Namespace(cat=str(CAT), doodle=str(SEQUENCE), fps=FPS, speed=1.0, config=None)
+    animation = load(args)[1]
+    count = len(animation.frames)
+    held = sum(
+        np.array_equal(a.joints, b.joints)
+        for a, b in zip(animation.frames, animation.frames[1:], strict=False)
+    )
+    assert held >= 5  # the still stretches this test is about
+    path = tmp_path / f"sequence{suffix}"
+    code, _, err = render(
+        capsys, str(SEQUENCE), "-o", str(path), "--size", "192x108", "--fps", "10",
+        "--background", background,
+    )  # fmt: skip
+    assert (code, err) == (0, "")
+    if suffix == ".mp4":
+        with av.open(str(path)) as container:
+            stream = container.streams.video[0]
+            assert sum(1 for _ in container.decode(stream)) == count
+            assert stream.duration is not None
+            assert float(stream.duration * stream.time_base) == pytest.approx(count / FPS)
+        return
+    with Image.open(path) as image:
+        assert image.n_frames == count
+        total = 0
+        for index in range(image.n_frames):
+            image.seek(index)
+            image.load()
+            total += image.info["duration"]
+    assert total == pytest.approx(count / FPS * 1000.0)
 
 
 def test_the_pen_pressure_shapes_the_lines() -> None:
