@@ -20,13 +20,12 @@ Every frame stays a frame of its own in the file, so a reader counts as
 many frames as were drawn, each with its own time, even where the animal
 holds still. Pillow (GIF, APNG) and libwebp fold a frame that is the same
 as the one before (for lossy WebP: within its tolerance) into a longer one,
-and no option turns that off, so such a frame is kept apart invisibly: in a
-GIF one pixel takes a twin palette entry of the same colour; in an APNG the
-frame's blend operation (opaque frames, where "over" and "source" are the
-same) or disposal (transparent ones, where both ways give the same picture)
-differs from the frame before's; in a WebP one pixel's alpha changes by
-1/255 (transparent frames) or its red by just over the encoder's tolerance
-(opaque ones, a few levels in one pixel of a lossy picture).
+and no option turns that off, so such a frame is kept apart by one pixel:
+in a GIF it takes a twin palette entry of the same colour (invisible); in
+an APNG and a WebP its alpha changes by 1/255 (transparent frames) or its
+red by the least that counts (opaque ones: one level in an APNG, just over
+the encoder's tolerance, a few levels, in a lossy WebP). The kept-apart
+frame costs a few bytes: its change is one pixel.
 ``mp4``
     H.264 (``yuv420p``, so width and height must be even) in an MP4
     container, with PyAV, whose wheels carry FFmpeg and libx264: nothing to
@@ -46,7 +45,7 @@ from __future__ import annotations
 import contextlib
 import os
 import tempfile
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
@@ -303,23 +302,30 @@ def _webp_tolerance(quality: int) -> int:
     return int(31.0 * (1.0 - root) + root + 0.5)
 
 
-def _webp_apart(images: Iterator[Image.Image], tolerance: int) -> Iterator[Image.Image]:
-    """``images``, each one that libwebp would fold into the one before changed just enough
-    not to be (one pixel, see the module docstring)."""
-    previous: np.ndarray | None = None
+def _apart(
+    images: Iterable[Image.Image],
+    same: Callable[[np.ndarray, np.ndarray], bool],
+    step: int,
+    previous: np.ndarray | None = None,
+) -> Iterator[Image.Image]:
+    """``images``, each that the encoder would take as ``same`` as the one before it changed
+    in one pixel just enough not to be: the first pixel's alpha by 1/255 (transparent
+    frames), else its red by ``step`` levels. ``previous``: the frame before the first."""
     for image in images:
         pixels = np.asarray(image)
-        if previous is not None and _webp_same(pixels, previous, tolerance):
+        if previous is not None and same(pixels, previous):
             pixels = pixels.copy()
-            if image.mode == "RGBA":
-                alpha = int(pixels[0, 0, 3])
-                pixels[0, 0, 3] = alpha + 1 if alpha < 255 else alpha - 1
-            else:
-                red, step = int(pixels[0, 0, 0]), 2 * tolerance + 2
-                pixels[0, 0, 0] = red + step if red < 128 else red - step
+            channel = 3 if image.mode == "RGBA" else 0
+            change = 1 if channel == 3 else step
+            value = int(pixels[0, 0, channel])
+            pixels[0, 0, channel] = value + change if value + change <= 255 else value - change
             image = Image.fromarray(pixels, mode=image.mode)
         previous = pixels
         yield image
+
+
+def _identical(a: np.ndarray, b: np.ndarray) -> bool:
+    return bool(np.array_equal(a, b))
 
 
 def _webp_same(a: np.ndarray, b: np.ndarray, tolerance: int) -> bool:
@@ -339,25 +345,36 @@ class _Again:
 
     Pillow's APNG writer walks its frames twice (modes and sizes first), so
     it is given frames it can walk again: they are drawn again rather than
-    all kept in memory. Progress is told on the second walk.
+    all kept in memory. Progress is told on the second walk. A frame the
+    same as the one before (``head`` before the first) is kept apart
+    (:func:`_apart`), the same way on every walk.
     """
 
-    def __init__(self, source: FrameSource, progress: Progress | None) -> None:
+    def __init__(self, source: FrameSource, progress: Progress | None, head: Image.Image) -> None:
         self.source = source
         self.progress = progress
+        self.head = np.asarray(head)
         self.walks = 0
 
     def __iter__(self) -> Iterator[Image.Image]:
         self.walks += 1
+        return _apart(self._drawn(self.walks), _identical, 1, self.head)
+
+    def _drawn(self, walk: int) -> Iterator[Image.Image]:
         for index in range(1, self.source.count):
             image = self.source.frame(index)
-            if self.progress is not None and self.walks > 1:
+            if self.progress is not None and walk > 1:
                 self.progress(index + 1, self.source.count)
             yield image
 
 
 def _write_webp(path: Path, source: FrameSource, progress: Progress | None) -> None:
-    frames = _webp_apart(_frames(source, progress), _webp_tolerance(WEBP_QUALITY))
+    tolerance = _webp_tolerance(WEBP_QUALITY)
+    frames = _apart(
+        _frames(source, progress),
+        lambda a, b: _webp_same(a, b, tolerance),
+        2 * tolerance + 2,  # past the tolerance, whatever else changed in the pixel
+    )
     next(frames).save(
         path,
         format="WEBP",
@@ -373,21 +390,14 @@ def _write_webp(path: Path, source: FrameSource, progress: Progress | None) -> N
 
 def _write_apng(path: Path, source: FrameSource, progress: Progress | None) -> None:
     head = source.frame(0)
-    # Consecutive frames never share both blend and disposal, so Pillow folds none of
-    # them: opaque frames alternate the blend ("over" is "source" for them), transparent
-    # ones the disposal (blending "source", both ways give each frame as drawn).
-    alternate = [index % 2 for index in range(source.count)]
-    constant = [0] * source.count
-    transparent = head.mode == "RGBA"
     head.save(
         path,
         format="PNG",
         save_all=True,
-        append_images=_Again(source, progress),
+        append_images=_Again(source, progress, head),
         duration=frame_durations_ms(source.count, source.fps),
         loop=0,
-        disposal=alternate if transparent else constant,
-        blend=constant if transparent else alternate,
+        disposal=1 if head.mode == "RGBA" else 0,
         default_image=False,
     )
 

@@ -30,6 +30,7 @@ def make_application(
     use_gallery: bool = True,
     live_in_thread: bool = True,
     background_reading: bool = False,
+    background_previews: bool = False,
     species: str = "guess",
 ) -> KioskApp:
     """The kiosk for ``config`` on a ``surface_size`` surface, at simulated ``now``.
@@ -42,7 +43,8 @@ def make_application(
     thread (a replay on a simulated clock: the same input, the same frames).
     ``species`` the play screen's first choice of how the animal moves;
     ``background_reading`` reads the drawing off the loop thread (the live
-    kiosk on the real clock; a simulated clock reads in line, deterministically).
+    kiosk on the real clock; a simulated clock reads in line, deterministically);
+    ``background_previews`` likewise decodes attract mode's gallery previews.
     """
     return KioskApp(
         config,
@@ -56,5 +58,6 @@ def make_application(
         use_gallery=use_gallery,
         live_in_thread=live_in_thread,
         background_reading=background_reading,
+        background_previews=background_previews,
         species=species,
     )

@@ -105,6 +105,7 @@ def run_application(
             start_time,
             notifier=notifier,
             background_reading=not options.simulated,
+            background_previews=not options.simulated,
         )
     if wrap is not None:
         app = wrap(app)

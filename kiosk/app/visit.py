@@ -48,6 +48,7 @@ from kiosk.app.keypad import Keypad
 from kiosk.app.layout import Layout
 from kiosk.app.live import LivePlayer, Reading
 from kiosk.app.pipeline import Pipeline, SessionRecorder, Stages, StrokeFeeder
+from kiosk.app.previews import PreviewLoader
 from kiosk.app.reader import SketchReader
 from kiosk.app.render import stage_view
 from kiosk.app.screens.common import Painter
@@ -129,6 +130,9 @@ class KioskApp:
     re-animates on a worker thread, off the loop's; replays on a simulated
     clock do it in line so their frames do not depend on the machine), and
     the play screen takes over from where that playback is, without a jump.
+    ``background_previews`` decodes the gallery's animations for attract mode
+    on a worker thread, ahead of their turn (the live kiosk; in line otherwise,
+    so a simulated clock gives the same frames; :mod:`kiosk.app.previews`).
     A finished animation goes to the gallery as what it is made of
     (:class:`~kiosk.gallery.GalleryAnimation`), rendered there from the
     skeleton, not captured off the screen.
@@ -156,6 +160,7 @@ class KioskApp:
         use_gallery: bool = True,
         live_in_thread: bool = True,
         background_reading: bool = False,
+        background_previews: bool = False,
         species: str = "guess",
     ) -> None:
         self.config = config
@@ -176,6 +181,8 @@ class KioskApp:
         self.default_species = species
         self.gesture = CornerGesture.from_settings(config.lockdown)
         self.painter = Painter(self.layout)
+        if gallery is not None:
+            self.painter.previews = PreviewLoader(gallery, threaded=background_previews)
         self.keypad = Keypad(config.lockdown, self.texts)
         self.cursor = Cursor(config.lockdown.hide_cursor, self.kiosk_mode)
 

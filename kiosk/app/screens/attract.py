@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 from functools import lru_cache
-from pathlib import Path
 
 import numpy as np
 import pygame
@@ -25,7 +24,6 @@ from kiosk.app.screens.common import (
     motion_colour,
 )
 from kiosk.app.state import VisitView
-from kiosk.gallery import Gallery
 from kiosk.sketch.model import PART_NAMES
 
 #: Seconds per part in the demonstration, and the pause after the twelfth.
@@ -186,49 +184,32 @@ def demo_duration() -> float:
     return PART_SECONDS * len(DEMO_ORDER) + DOODLE_SECONDS + HOLD_SECONDS
 
 
-def _gallery_frames(
-    painter: Painter, gallery: Gallery, entry: Path
-) -> tuple[list[pygame.Surface], float]:
-    """A gallery animation as pygame surfaces and its frame rate; a few are cached."""
-    cache = painter.gallery_frames
-    if entry not in cache:
-        loaded = gallery.load(entry)
-        surfaces = []
-        fps = 25.0
-        if loaded is not None:
-            surfaces = [pygame.image.frombytes(f, loaded.size, "RGB") for f in loaded.frames]
-            fps = loaded.fps
-        while len(cache) >= 3:
-            cache.pop(next(iter(cache)))
-        cache[entry] = (surfaces, fps)
-    return cache[entry]
-
-
 def _draw_gallery(
     surface: pygame.Surface, view: VisitView, painter: Painter, box: pygame.Rect, t: float
 ) -> bool:
-    gallery = view.gallery
-    if gallery is None or not view.show_gallery:
+    """The gallery's animations, one after the other, in ``box``; False: none to show.
+
+    Decoded ahead on the previews' worker (the one shown and the next): a
+    loop iteration never waits for a file. Until the first is decoded the
+    box stays empty (the layout does not jump when it arrives); an entry
+    not decoded yet when its turn comes leaves the one before on show.
+    """
+    previews = painter.previews
+    if view.gallery is None or previews is None or not view.show_gallery:
         return False
-    cached = painter.gallery_entries
-    if cached is None or cached[0] != gallery.version:
-        cached = (gallery.version, gallery.entries()[:12])
-        painter.gallery_entries = cached
-    entries = cached[1]
+    entries = previews.entries()
     if not entries:
         return False
     seconds = view.config.gallery.attract_seconds
-    entry = entries[int(t / seconds) % len(entries)]
-    frames, fps = _gallery_frames(painter, gallery, entry)
-    if not frames:
-        return False
-    frame = frames[int(t * fps) % len(frames)]
-    scale = min(box.width / frame.get_width(), box.height / frame.get_height())
-    size = (max(1, int(frame.get_width() * scale)), max(1, int(frame.get_height() * scale)))
-    shown = pygame.transform.scale(frame, size)
-    rect = shown.get_rect(center=box.center)
-    surface.blit(shown, rect)
-    pygame.draw.rect(surface, BAR, rect.inflate(6, 6), 3)
+    turn = int(t / seconds)
+    entry = entries[turn % len(entries)]
+    previews.want([entry, entries[(turn + 1) % len(entries)]])
+    preview = previews.preview(entry)
+    if preview is not None:
+        painter.gallery_shown = preview
+    preview = painter.gallery_shown
+    if preview is not None and not preview.frames:
+        return False  # unreadable: the demonstration alone
     painter.texts.blit_centered(
         surface,
         view.texts.get("attract.gallery"),
@@ -236,6 +217,16 @@ def _draw_gallery(
         INK,
         (box.centerx, box.top - painter.px(10)),
     )
+    if preview is None:
+        return True  # the first one is being decoded: its place is kept
+    frames, fps = preview.frames, preview.fps
+    frame = frames[int(t * fps) % len(frames)]
+    scale = min(box.width / frame.get_width(), box.height / frame.get_height())
+    size = (max(1, int(frame.get_width() * scale)), max(1, int(frame.get_height() * scale)))
+    shown = pygame.transform.scale(frame, size)
+    rect = shown.get_rect(center=box.center)
+    surface.blit(shown, rect)
+    pygame.draw.rect(surface, BAR, rect.inflate(6, 6), 3)
     return True
 
 

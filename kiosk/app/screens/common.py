@@ -8,13 +8,13 @@ made with its layout); the screens draw through it from a
 from __future__ import annotations
 
 from collections.abc import Sequence
-from pathlib import Path
 
 import numpy as np
 import pygame
 
 from kiosk.app.draw import draw_stroke
 from kiosk.app.layout import Layout
+from kiosk.app.previews import Preview, PreviewLoader
 from kiosk.app.render import render_frame
 from kiosk.app.state import VisitView
 from kiosk.app.widgets import TextCache, draw_button
@@ -56,10 +56,10 @@ class Painter:
         self._ink_area: pygame.Rect | None = None
         #: Attract mode's demonstration cat, part by part, by (box, parts shown).
         self.demo_layers: dict[tuple[tuple[int, ...], int], pygame.Surface] = {}
-        #: Attract mode's gallery: (gallery version, its newest entries).
-        self.gallery_entries: tuple[int, list[Path]] | None = None
-        #: Attract mode's gallery animations as surfaces, a few at a time.
-        self.gallery_frames: dict[Path, tuple[list[pygame.Surface], float]] = {}
+        #: Attract mode's gallery animations, decoded ahead (set by the app when it has a
+        #: gallery), and the one on show.
+        self.previews: PreviewLoader | None = None
+        self.gallery_shown: Preview | None = None
 
     def px(self, value: float) -> int:
         return self.layout.px(value)
