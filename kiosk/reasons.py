@@ -34,6 +34,7 @@ ENGLISH: Mapping[str, str] = MappingProxyType(
         "no_lines": "Draw each part as one line: press, draw, lift.",
         "too_few_parts": "{count} {count:part|parts} so far, {missing:one|#} more.",
         "too_many_parts": "There are too many strokes ({count}; at most {most}): undo a few.",
+        "too_busy": "That drawing is too busy to read: undo a few strokes.",
         "same_leg": "These two strokes look like the same leg.",
         "duplicate_stroke": "These two strokes are drawn over each other; undo one of them.",
         "not_standing": "Draw the legs standing on the ground.",

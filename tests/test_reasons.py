@@ -33,6 +33,7 @@ BEFORE = {
     Reason.of("disconnected"): "Make each part touch the one it joins.",
     Reason.of("no_motion"): "Draw bumps along the ground to trot, a tall arc to jump, a loop to "
     "sit.",
+    Reason.of("too_busy"): "That drawing is too busy to read: undo a few strokes.",
     Reason.of("start"): "Draw the animal from the side in twelve strokes: body, head, neck, "
     "tail and two legs of four strokes each.",
     Reason.of("no_lines"): "Draw each part as one line: press, draw, lift.",

@@ -76,8 +76,8 @@ log = logging.getLogger(__name__)
 #: The most strokes kept per visit for the animal, and for the doodle (twelve links and
 #: plenty of ears, whiskers and stripes); a stroke past it is not kept.
 MAX_VISIT_STROKES = 40
-#: What the visitor is told then, and when the drawing is too busy to read in time, and
-#: for input that cannot be read at all (``reasons.<code>`` in ``config/locale``).
+#: What the visitor is told then, and when the drawing is too busy to read (in time, or at
+#: all: the recogniser's reason), and for input that cannot be read at all.
 TOO_MANY_STROKES = Reason.of("plenty_of_strokes")
 TOO_SLOW = Reason.of("too_busy")
 GENERIC = Reason.of("generic")
