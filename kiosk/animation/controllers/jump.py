@@ -54,10 +54,28 @@ GATHER_REACH = 0.35
 DEEPEST = 0.3
 #: Seconds of the crouch, the landing absorption and the follow-through: (shortest, longest).
 CROUCH = (0.15, 0.45)
-ABSORB = (0.083, 0.1)
+ABSORB = (0.05, 0.1)
 FOLLOW = (0.25, 0.45)
+#: How far the forelegs give when they take the landing, in leg lengths (of the shortest leg;
+#: from 0.92 of their length at touch-down to 0.67, just above the fold limit the gait's
+#: lowering keeps: the elbows fold, the chest goes down).
+GIVE = 0.25
+#: How far ahead of its rest spot under the shoulder a forefoot lands, in foreleg lengths.
+FORE_AHEAD = 0.2
 #: Height the body centre rises above standing as the legs extend at take-off, in H.
 EXTENSION = 0.08
+#: How far the hind legs reach (fraction of their length) when their feet leave the ground:
+#: the push has straightened them, and they go on extending back in the air.
+TAKEOFF_REACH = 0.85
+#: The nose-up pitch at take-off lifts the shoulders by at most this many foreleg lengths
+#: (a long body on short legs pitches less).
+SHOULDER_LIFT = 0.5
+#: Fastest a body pitch change may move any node relative to the root, in H per second
+#: (0.2 H a frame at 60 fps, under the 0.35 H rule with room for the legs' own motion).
+PITCH_SWEEP = 12.0
+#: Fastest pitch change at take-off, radians per second (3 degrees a frame at 60 fps: the
+#: legs' own swing adds to every bone's turn).
+PITCH_RATE = 3.0
 
 
 class JumpTiming:
@@ -91,10 +109,13 @@ def timing(
     context: SegmentContext,
     crouch: float,
     rise_fall: Callable[[float], tuple[float, float]],
+    give: float = 0.0,
 ) -> JumpTiming:
     """The phases of the jump (see the module docstring); ``crouch`` is its depth in pixels,
     ``rise_fall(apex)`` how far the root rises from take-off to the top and falls from the top
-    to the landing for an apex that high (pixels)."""
+    to the landing for an apex that high (pixels), ``give`` how far the forelegs fold to take
+    the landing (pixels): the absorption lasts as long as stopping the fall in that distance at
+    a constant deceleration takes (3-6 frames at 60 fps)."""
     skeleton = context.skeleton
     height = skeleton.standing_height
     duration = max(context.duration, 1e-6)
@@ -125,7 +146,8 @@ def timing(
     push = float(np.clip(2.0 * (crouch + extension) / max(up_speed, 1e-6), 0.05, 0.25))
     spare = max(duration - flight - push, 0.0)
     crouch_time = float(np.clip(0.4 * spare, CROUCH[0], CROUCH[1]))
-    absorb = float(np.clip(0.1 * spare, ABSORB[0], ABSORB[1]))
+    down_speed = math.sqrt(2.0 * gravity * fall)
+    absorb = float(np.clip(2.0 * give / max(down_speed, 1e-6), ABSORB[0], ABSORB[1]))
     follow = float(np.clip(0.5 * spare, FOLLOW[0], FOLLOW[1]))
     total = crouch_time + push + flight + absorb + follow
     if total > duration:
@@ -191,12 +213,15 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
     landing_x = max(distance, 0.1 * body_length)
     final_x = landing_x + gather
     extension = EXTENSION * height
-    takeoff_y = rest_y - extension
+    extended_y = rest_y - extension
     chord_vector = skeleton.node("spine_3") - skeleton.node("root")
     half_chord = 0.5 * float(np.hypot(*chord_vector))
     rest_angle = math.atan2(chord_vector[1], chord_vector[0])
 
     hind_reach = min(skeleton.leg_length(leg) for leg in LEG_NAMES[2:])
+    fore_reach = min(skeleton.leg_length(leg) for leg in LEG_NAMES[:2])
+    # The farthest node from the root: a pitch of dp radians moves it r dp relative to it.
+    lever = float(np.hypot(*(skeleton.rest - skeleton.node("root")).T).max())
 
     def root_below_centre(pitch: float) -> float:
         return -half_chord * math.sin(rest_angle + pitch)
@@ -207,19 +232,28 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
         fall_slope = math.atan2(2.0 * apex, landing_x / 2.0)
         # Landing nose down lifts the hips: no more than the hind legs can still reach down.
         steepest = math.asin(min(1.0, 0.25 * hind_reach / max(half_chord, 1e-6)))
+        # Nose up lifts the shoulders: no more than the forelegs can push them.
+        highest = math.asin(min(1.0, SHOULDER_LIFT * fore_reach / max(half_chord, 1e-6)))
         return (
-            -float(np.clip(0.35 * rise_slope, 0.0, 0.4)),
+            -float(np.clip(0.35 * rise_slope, 0.0, min(0.4, highest))),
             float(np.clip(0.3 * fall_slope, 0.0, min(0.3, steepest))),
         )
 
+    # The forefeet land ahead of the shoulders, reaching: the body then comes forward over
+    # them as it goes down, instead of the upper arms swinging back under a falling body.
+    ahead = FORE_AHEAD * fore_reach
+
     def landing_height(pitch: float) -> float:
         """Body centre y when the forefeet touch down, the legs reaching but not locked
-        straight (0.87 of their length), so that they can start to fold at once."""
+        straight (0.92 of their length), so that they can start to fold at once."""
         y = rest_y
         cos_l, sin_l = math.cos(pitch), math.sin(pitch)
-        for leg, spot in (("fore_near", landing_x), ("fore_far", landing_x - 0.04 * body_length)):
+        for leg, spot in (
+            ("fore_near", landing_x + ahead),
+            ("fore_far", landing_x + ahead - 0.04 * body_length),
+        ):
             base = context.base_offset(leg)
-            length = 0.87 * skeleton.leg_length(leg)
+            length = 0.92 * skeleton.leg_length(leg)
             across = (
                 spot + context.foot_offset(leg) - (landing_x + cos_l * base[0] - sin_l * base[1])
             )
@@ -227,14 +261,31 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
             y = max(y, context.toe_y(leg) - down - (sin_l * base[0] + cos_l * base[1]))
         return y
 
+    def takeoff_centre(pitch: float) -> float:
+        """Body centre y at take-off: at least ``EXTENSION`` above standing, and as high as
+        the hind legs put it when they leave the ground reaching ``TAKEOFF_REACH`` (the nose-up
+        pitch lowers the hips about the body centre; the legs straighten under them)."""
+        y = extended_y
+        cos_p, sin_p = math.cos(pitch), math.sin(pitch)
+        ahead = 0.1 * landing_x  # about where the body centre is when the feet lift
+        for leg in LEG_NAMES[2:]:
+            base = context.base_offset(leg)
+            across = ahead + cos_p * base[0] - sin_p * base[1] - context.foot_offset(leg)
+            length = TAKEOFF_REACH * skeleton.leg_length(leg)
+            down = math.sqrt(max(length**2 - across**2, 0.0))
+            y = min(y, context.toe_y(leg) - down - (sin_p * base[0] + cos_p * base[1]))
+        return y
+
     def rise_fall(apex: float) -> tuple[float, float]:
         up, down = pitches(apex)
         top = rest_y + root_below_centre(0.0) - apex
-        start = takeoff_y + root_below_centre(up)
+        start = takeoff_centre(up) + root_below_centre(up)
         end = landing_height(down) + root_below_centre(down)
         return max(start - top, 0.0), max(end - top, 0.0)
 
-    phases = timing(context, crouch, rise_fall)
+    # (the hind legs, coming forward under the dipping body to land, must have room too)
+    give = GIVE * min(skeleton.leg_length(leg) for leg in LEG_NAMES)
+    phases = timing(context, crouch, rise_fall, give)
     apex_height = phases.apex_height
     t_crouch, t_push, t_off = phases.crouch_start, phases.push_start, phases.takeoff
     t_land, t_absorbed, t_settled = phases.landing, phases.absorbed, phases.settled
@@ -245,23 +296,27 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
     takeoff_x = 0.5 * push * speed
     takeoff_pitch, landing_pitch = pitches(apex_height)
     landing_y = landing_height(landing_pitch)
+    takeoff_y = takeoff_centre(takeoff_pitch)
     pitch = np.zeros(len(times))
     pushing = (times > t_push) & (times <= t_off)
-    pitch = np.where(pushing, takeoff_pitch * smoothstep((times - t_push) / push), pitch)
+    # The front rises over the push, or longer (from late in the crouch) so that no node
+    # sweeps faster than PITCH_SWEEP relative to the root.
+    pitch_time = max(
+        push,
+        1.5 * abs(takeoff_pitch) * lever / (PITCH_SWEEP * height),
+        1.5 * abs(takeoff_pitch) / PITCH_RATE,
+    )
+    pitch_start = max(t_off - pitch_time, t_crouch)
+    rising = (times > pitch_start) & (times <= t_off)
+    pitch = np.where(
+        rising,
+        takeoff_pitch * smoothstep((times - pitch_start) / max(t_off - pitch_start, 1e-6)),
+        pitch,
+    )
     flying = (times > t_off) & (times < t_land)
     in_flight = (times - t_off) / flight
     pitch = np.where(
         flying, takeoff_pitch + (landing_pitch - takeoff_pitch) * smoothstep(in_flight), pitch
-    )
-    after = times >= t_land
-    # Level again by the time the hind feet come down.
-    level_at = t_land + 0.5 * (phases.absorbed - t_land) + 0.25 * (t_settled - phases.absorbed)
-    # (not before the forelegs have taken the landing: the front goes on down with them)
-    relax = t_land + 0.5 * (phases.absorbed - t_land)
-    pitch = np.where(
-        after,
-        landing_pitch * (1.0 - smoothstep((times - relax) / max(level_at - relax, 1e-6))),
-        pitch,
     )
     plan.pitch[:] = pitch
     bend = np.where(
@@ -276,9 +331,9 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
     down_speed = math.sqrt(2.0 * gravity * phases.fall)
     crouch_y = rest_y + crouch
     absorb_time = max(t_absorbed - t_land, 1e-6)
-    # The forelegs give, but keep 0.72 of their length (they fold no further in their limits).
-    give = 0.15 * min(skeleton.leg_length(leg) for leg in LEG_NAMES[:2])
-    lowest_y = min(landing_y + 0.5 * down_speed * absorb_time, rest_y + deepest, landing_y + give)
+    # The forelegs give: the fall stops at a constant deceleration over the absorption.
+    # (at a constant deceleration over 3-6 frames, or as far as the forelegs give)
+    lowest_y = landing_y + min(0.5 * down_speed * absorb_time, give)
     y = np.full(len(times), rest_y)
     x = np.zeros(len(times))
     crouching = (times > t_crouch) & (times <= t_push)
@@ -287,6 +342,20 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
     )
     y = np.where(pushing, _hermite(times, t_push, t_off, crouch_y, takeoff_y, 0.0, -up_speed), y)
     x = np.where(pushing, _hermite(times, t_push, t_off, 0.0, takeoff_x, 0.0, speed), x)
+    # Before the feet leave the ground the front rises about the hips, not the body centre:
+    # the centre goes up with the pitch so that the hips only ever rise over the push.
+    hip = np.mean([context.base_offset(leg) for leg in LEG_NAMES[2:]], axis=0)
+
+    def hip_sink(p: np.ndarray | float) -> np.ndarray:
+        return np.asarray(np.sin(p) * hip[0] + (np.cos(p) - 1.0) * hip[1])
+
+    grounded = times <= t_off
+    progress = np.clip((y - crouch_y) / min(takeoff_y - crouch_y, -1e-9), 0.0, 1.0)
+    y = np.where(
+        grounded & (times > pitch_start),
+        y - hip_sink(pitch) + hip_sink(takeoff_pitch) * np.where(pushing, progress, 0.0),
+        y,
+    )
     x = np.where(flying, takeoff_x + speed * (times - t_off), x)
     absorbing = (times >= t_land) & (times < t_absorbed)
     y = np.where(
@@ -301,11 +370,23 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
         + (rest_y - lowest_y) * smoothstep((times - t_absorbed) / (t_settled - t_absorbed)),
         y,
     )
+    # The front goes on down with the forelegs, nose down, while they take the landing; then
+    # the body levels out (no faster than PITCH_SWEEP) by the time the hind feet come down.
+    pitch = np.where(absorbing, landing_pitch, pitch)
+    level_at = t_absorbed + 0.25 * (t_settled - t_absorbed)
+    level_at = max(level_at, t_absorbed + 1.5 * landing_pitch * lever / (PITCH_SWEEP * height))
+    pitch = np.where(
+        settling,
+        landing_pitch * (1.0 - smoothstep((times - t_absorbed) / max(level_at - t_absorbed, 1e-6))),
+        pitch,
+    )
+    plan.pitch[:] = pitch
     # After landing the body slows from its flight speed to a stop at the gathered stance:
     # x = landing + d (1 - (1 - s)^k) starts at that speed and never overshoots.
     follow_time = max(t_settled - t_land, 1e-6)
     power = max(speed * follow_time / max(final_x - landing_x, 1e-6), 2.0)
     s_after = np.clip((times - t_land) / follow_time, 0.0, 1.0)
+    after = times >= t_land
     x = np.where(after, landing_x + (final_x - landing_x) * (1.0 - (1.0 - s_after) ** power), x)
     plan.body[:, 0] = x
     plan.body[:, 1] = y
@@ -321,15 +402,17 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
 
     # Feet: where each lands, and a tuck-and-reach in the body's frame while it flies.
     fore_land = {
-        "fore_near": landing_x + context.foot_offset("fore_near"),
-        "fore_far": landing_x + context.foot_offset("fore_far") - 0.04 * body_length,
+        "fore_near": landing_x + ahead + context.foot_offset("fore_near"),
+        "fore_far": landing_x + ahead + context.foot_offset("fore_far") - 0.04 * body_length,
     }
     rear_land = {leg: final_x + context.foot_offset(leg) for leg in ("rear_near", "rear_far")}
     lead = 0.2 * push
     t_rear_land = t_land + 0.5 * (t_absorbed - t_land) + 0.25 * (t_settled - t_absorbed)
+    # The forefeet push the front up and leave the ground half-way through its rise.
+    fore_lift = min(t_push, pitch_start + 0.5 * (t_off - pitch_start))
     schedules = {
-        "fore_near": (t_push, t_land, fore_land["fore_near"]),
-        "fore_far": (t_push - lead, t_land + 0.3 * absorb_time, fore_land["fore_far"]),
+        "fore_near": (fore_lift, t_land, fore_land["fore_near"]),
+        "fore_far": (fore_lift - lead, t_land, fore_land["fore_far"]),
         "rear_near": (t_off, t_rear_land, rear_land["rear_near"]),
         "rear_far": (t_off - 0.3 * lead, t_rear_land + 0.3 * absorb_time, rear_land["rear_far"]),
     }
@@ -407,11 +490,24 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
         plan.contacts[stepping, k] = False
         plan.toes_flex[stepping, k] = 0.4 * np.sin(np.pi * s[stepping])
 
-    grounded = ~flying
     lowered = plan.body[:, 1].copy()
-    _lower_to_reach(context, plan, only=plan.contacts)
+    # Once the forefeet are down, the hind feet coming forward to land count too: the body
+    # does not dip lower than they can fold under it (else it would spring up when they land).
+    counted = plan.contacts | (times >= t_land)[:, None]
+    _lower_to_reach(context, plan, only=counted)
     plan.body[flying, 1] = lowered[flying]
-    del grounded
+    # A lifted foot's goal is in the body's frame: it moves with the body (a foot left where
+    # it was while the body is raised over folded hind legs would stretch its leg straight).
+    moved = plan.body[:, 1] - lowered
+    for k, leg in enumerate(LEG_NAMES):
+        lifted = ~plan.contacts[:, k]
+        plan.goals[lifted, k, 1] = np.minimum(
+            plan.goals[lifted, k, 1] + moved[lifted], context.toe_y(leg)
+        )
+        # Toes fold only as far as the foot is off the ground (a foot skimming it keeps them
+        # flat rather than have them flipped up out of the ground in one frame).
+        clearance = (context.toe_y(leg) - plan.goals[:, k, 1]) / (0.15 * skeleton.leg_length(leg))
+        plan.toes_flex[:, k] *= np.clip(clearance, 0.0, 1.0)
 
     # The head stays on the target; the tail swings against the pitch.
     fade = np.clip(plan.pitch, -1.0, 1.0)
