@@ -41,6 +41,7 @@ __all__ = [
     "LINK_COUNT",
     "MAX_LEG_CHAINS",
     "TOO_BUSY",
+    "ChainBudget",
     "Labelling",
     "explain_missing",
     "find_duplicates",
@@ -59,13 +60,24 @@ _LEG_SEGMENTS = ("upper", "lower", "heel", "toes")
 
 #: How many of the best chains of each kind are combined.
 _KEEP_LEGS = 8
-#: The most leg chains tried in one labelling (around every torso hypothesis). A
-#: drawing whose strokes all touch one another (dozens of long lines crossing) has
-#: millions (seconds of search for every pen-up); the drawings of the tests need at
-#: most 383. Past it the drawing is refused as too busy (``too_busy``) rather than
-#: read for seconds.
+#: The most leg chains tried in one labelling (around every torso hypothesis), or in
+#: the labellings that share a :class:`ChainBudget` (a recognition and its drawing
+#: turned three ways). A drawing whose strokes all touch one another (dozens of long
+#: lines crossing) has millions (seconds of search for every pen-up); the drawings of
+#: the tests need at most 383 a labelling. Past it the drawing is refused as too busy
+#: (``too_busy``) rather than read for seconds.
 MAX_LEG_CHAINS = 5000
 TOO_BUSY = "That drawing is too busy to read: undo a few strokes."
+
+
+class ChainBudget:
+    """Leg chains the labellings sharing it may still try (:data:`MAX_LEG_CHAINS` in all)."""
+
+    def __init__(self, limit: int = MAX_LEG_CHAINS) -> None:
+        self.limit = limit
+        self.used = 0
+
+
 _KEEP_HEADS = 8
 _KEEP_TAILS = 6
 
@@ -141,7 +153,11 @@ class _Drawing:
     """Per-drawing tables the search reads many times, as plain Python lists for speed."""
 
     def __init__(
-        self, links: Sequence[LinkGeometry], contacts: Contacts, settings: RecognitionSettings
+        self,
+        links: Sequence[LinkGeometry],
+        contacts: Contacts,
+        settings: RecognitionSettings,
+        budget: ChainBudget | None = None,
     ) -> None:
         self.links = links
         self.contacts = contacts
@@ -154,8 +170,8 @@ class _Drawing:
         self.round = [link.roundness >= settings.round_ratio for link in links]
         self.lengths = np.array(self.length)
         self.area_like = np.array([link.area_like for link in links])
-        #: Leg chains tried so far, around every torso (bounded by MAX_LEG_CHAINS).
-        self.leg_chains = 0
+        #: Leg chains tried so far, around every torso (and by whoever shares the budget).
+        self.budget = budget if budget is not None else ChainBudget()
 
     def end_cost(self, link: int, other: int) -> float:
         """0 when ``link`` meets ``other`` at one end of its axis, up to 1 in its middle."""
@@ -257,7 +273,7 @@ class _TorsoReading:
                 for heel in near[lower]:
                     if heel in (torso, upper):
                         continue
-                    if d.leg_chains + len(found) + len(near[heel]) > MAX_LEG_CHAINS:
+                    if d.budget.used + len(found) + len(near[heel]) > d.budget.limit:
                         raise NotInterpretable(TOO_BUSY, "too_busy")
                     for toes in near[heel]:
                         if toes in (torso, upper, lower):
@@ -279,7 +295,7 @@ class _TorsoReading:
                         cost += 3.0 if d.length[toes] > rest else 0.0
                         cost += sum(self.inside_penalty(i) for i in chain)
                         found.append((cost, chain))
-        d.leg_chains += len(found)
+        d.budget.used += len(found)
         return self._keep(found, _KEEP_LEGS)
 
     def _going_down(self, chain: Chain) -> float:
@@ -466,15 +482,18 @@ def label_links(
     contacts: Contacts,
     candidates: Sequence[int],
     settings: RecognitionSettings,
+    budget: ChainBudget | None = None,
 ) -> Labelling:
     """The cheapest consistent labelling of ``links`` using only ``candidates`` as links.
 
-    Raises :class:`~kiosk.errors.NotInterpretable` when there is none.
+    Raises :class:`~kiosk.errors.NotInterpretable` when there is none, with the
+    code ``too_busy`` when the search would try more leg chains than ``budget``
+    allows (a fresh :class:`ChainBudget` when None).
     """
     candidate_list = sorted(int(i) for i in candidates)
     if len(candidate_list) < LINK_COUNT:
         raise NotInterpretable(parts_so_far(len(candidate_list)), "too_few_parts")
-    drawing = _Drawing(links, contacts, settings)
+    drawing = _Drawing(links, contacts, settings, budget)
     best: Labelling | None = None
     best_progress = _Progress()
     for torso in _torso_hypotheses(drawing, candidate_list):

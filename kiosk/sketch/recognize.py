@@ -22,6 +22,7 @@ from kiosk.errors import NotInterpretable, UnusableInput
 from kiosk.sketch.geometry import Contacts, LinkGeometry, contact_table, link_geometries
 from kiosk.sketch.labels import (
     LINK_COUNT,
+    ChainBudget,
     Labelling,
     explain_missing,
     find_duplicates,
@@ -154,14 +155,21 @@ _TURNS = (
 
 
 def _reads_turned(
-    strokes: Sequence[Stroke], candidates: Sequence[int], settings: RecognitionSettings
+    strokes: Sequence[Stroke],
+    candidates: Sequence[int],
+    settings: RecognitionSettings,
+    budget: ChainBudget,
 ) -> bool:
-    """True when the drawing has a consistent reading once turned upright."""
+    """True when the drawing has a consistent reading once turned upright.
+
+    The turned tries share the recognition's ``budget``: once it is spent
+    they fail, and the drawing is explained as it is, not as turned.
+    """
     for turn in _TURNS:
         turned = [Stroke(s.points @ turn.T, s.times, s.pressure) for s in strokes]
         links = link_geometries(turned)
         try:
-            label_links(links, contact_table(links), candidates, settings)
+            label_links(links, contact_table(links), candidates, settings, budget)
         except NotInterpretable:
             continue
         return True
@@ -193,14 +201,15 @@ def recognize(
         if duplicates and len(candidates) + len(duplicates) >= LINK_COUNT:
             raise duplicate_message(links, duplicates[0])
         raise NotInterpretable(parts_so_far(len(candidates)), "too_few_parts")
+    budget = ChainBudget()
     try:
-        labelling = label_links(links, contacts, candidates, settings)
+        labelling = label_links(links, contacts, candidates, settings, budget)
     except NotInterpretable as failure:
         if failure.code == "too_busy":
             raise  # turned, the drawing would be as busy
         if duplicates:
             raise duplicate_message(links, duplicates[0]) from None
-        if _reads_turned(strokes, candidates, settings):
+        if _reads_turned(strokes, candidates, settings, budget):
             raise NotInterpretable(
                 "Draw the legs standing on the ground.", "not_standing"
             ) from None
