@@ -51,7 +51,7 @@ from kiosk.app.pipeline import Pipeline, SessionRecorder, Stages, StrokeFeeder
 from kiosk.app.reader import SketchReader
 from kiosk.app.render import stage_view
 from kiosk.app.screens.common import Painter
-from kiosk.app.state import PenTarget, Phase, StageView, VisitView
+from kiosk.app.state import PenTarget, Phase, StageView, VisitView, same_frame
 from kiosk.app.texts import Texts, load_texts
 from kiosk.app.widgets import Button, button_at
 from kiosk.bodyplans import KIOSK_CHOICES
@@ -60,6 +60,7 @@ from kiosk.doodle.model import Segment
 from kiosk.errors import MotionDoodlesError, NotInterpretable
 from kiosk.gallery import Gallery, GalleryAnimation
 from kiosk.lockdown import CornerGesture, event_requests_quit
+from kiosk.reasons import Reason
 from kiosk.service import Notifier
 from kiosk.sketch.model import PART_NAMES, Character
 from kiosk.sketch.progress import SketchProgress
@@ -75,8 +76,11 @@ log = logging.getLogger(__name__)
 #: The most strokes kept per visit for the animal, and for the doodle (twelve links and
 #: plenty of ears, whiskers and stripes); a stroke past it is not kept.
 MAX_VISIT_STROKES = 40
-TOO_MANY_STROKES = "That is plenty of strokes: undo a few, or start over."
-TOO_SLOW = "That drawing is too busy to read: undo a few strokes."
+#: What the visitor is told then, and when the drawing is too busy to read in time, and
+#: for input that cannot be read at all (``reasons.<code>`` in ``config/locale``).
+TOO_MANY_STROKES = Reason.of("plenty_of_strokes")
+TOO_SLOW = Reason.of("too_busy")
+GENERIC = Reason.of("generic")
 
 #: Seconds the pen may be up before a stroke the segmenter still holds is taken as done.
 STROKE_SETTLE = 0.15
@@ -137,6 +141,10 @@ class KioskApp:
     line's job.
     """
 
+    #: Leave the surface as it is when the view draws what it already shows
+    #: (:func:`~kiosk.app.state.same_frame`); False draws every frame afresh.
+    repeat_unchanged_frames: bool = True
+
     def __init__(
         self,
         config: KioskConfig,
@@ -191,6 +199,9 @@ class KioskApp:
         self.message_until = 0.0
         self.rendered_frames = 0
         self.ink_version = 0  # bumped whenever the strokes on screen change
+        #: True when the last :meth:`render` left the surface as it was.
+        self.last_frame_repeated = False
+        self._shown: tuple[pygame.Surface, tuple[int, int], VisitView] | None = None
         self.attract_gallery_ok = True
 
         # Pen routing.
@@ -405,9 +416,30 @@ class KioskApp:
         self._guard("update", self._update, now)
 
     def render(self, surface: pygame.Surface) -> None:
+        """Draw the frame, or leave ``surface`` as it is when it already shows this view.
+
+        A screen waiting for the pen looks the same frame after frame; drawing
+        it again (a full-screen fill, the ink layer, the texts) is most of a
+        headless replay's time. :attr:`last_frame_repeated` says which it was.
+        """
+        self.last_frame_repeated = False
         try:
-            screens.render(surface, self.view(), self.painter)
+            view = self.view()
+            shown = self._shown
+            if (
+                self.repeat_unchanged_frames
+                and shown is not None
+                and shown[0] is surface
+                and shown[1] == surface.get_size()
+                and same_frame(shown[2], view)
+            ):
+                self.last_frame_repeated = True
+            else:
+                self._shown = None
+                screens.render(surface, view, self.painter)
+                self._shown = (surface, surface.get_size(), view)
         except Exception as error:
+            self._shown = None
             self._fail("render", error)
             try:
                 screens.render_fallback(surface, self.texts.get("error.sorry"), self.painter)
@@ -587,10 +619,22 @@ class KioskApp:
             return
         if self.phase is Phase.ATTRACT:
             self._start_visit()
+        if self._full():
+            # Past the cap the pen leaves no ink: the sentence says why at once, and the
+            # screen stays as it is (a visit of hundreds of strokes costs no more to show).
+            self.hint = self.texts.reason(TOO_MANY_STROKES)
+            self._target = PenTarget.SWALLOW
+            return
         if self.phase is Phase.MOTION:
             self.play_at = None  # the visitor goes on drawing: play waits
         self._target = PenTarget.CANVAS
         self.live = []
+
+    def _full(self) -> bool:
+        """True when the drawing (or the doodle) holds :data:`MAX_VISIT_STROKES` strokes."""
+        if self.phase in (Phase.DRAW, Phase.DECORATE):
+            return len(self.strokes) >= MAX_VISIT_STROKES
+        return self.phase is Phase.MOTION and len(self.doodle) >= MAX_VISIT_STROKES
 
     def _on_pen_up(self, x: float, y: float) -> None:
         target = self._target
@@ -622,13 +666,11 @@ class KioskApp:
 
     def _on_stroke(self, stroke: Stroke) -> None:
         self.live = []
-        kept = self.strokes if self.phase in (Phase.DRAW, Phase.DECORATE) else self.doodle
-        if self.phase in (Phase.DRAW, Phase.DECORATE, Phase.MOTION) and (
-            len(kept) >= MAX_VISIT_STROKES
-        ):
+        if self._full():
             # Reading grows with the strokes: past the cap a stroke is not kept, and the
-            # visitor is told why rather than the kiosk slowing down.
-            self.hint = self.texts.reason("too_many_parts", TOO_MANY_STROKES)
+            # visitor is told why rather than the kiosk slowing down (a stroke whose
+            # pen-down came before the cap; later ones leave no ink, see _on_pen_down).
+            self.hint = self.texts.reason(TOO_MANY_STROKES)
             self.ink_version += 1
             return
         if self.phase in (Phase.DRAW, Phase.DECORATE):
@@ -711,7 +753,7 @@ class KioskApp:
                 raise failure
             if failure is not None and not isinstance(failure, MotionDoodlesError):
                 raise failure  # a bug in a stage: the visit's guard recovers
-            self.hint = self.texts.reason("too_many_parts", TOO_SLOW)
+            self.hint = self.texts.reason(TOO_SLOW)
             return
         self._show_progress(reading.progress)
         self._read_failure = reading.failure
@@ -720,10 +762,7 @@ class KioskApp:
 
     def _show_progress(self, progress: SketchProgress) -> None:
         self.progress = progress
-        # The progress reader's hints are English sentences; other languages show the checklist.
-        self.hint = None
-        if self.progress.hint and (self.progress.hint_code or self.texts.language == "en"):
-            self.hint = self.texts.reason(self.progress.hint_code, self.progress.hint)
+        self.hint = None if progress.hint is None else self.texts.reason(progress.hint)
 
     def _recognize(self, force: bool) -> None:
         if len(self.strokes) < len(PART_NAMES) and not force:
@@ -744,8 +783,9 @@ class KioskApp:
                     self.strokes, self.config.sketch, self.config.doodle.jump_line_factor
                 )
         except MotionDoodlesError as reason:
-            code = reason.code if isinstance(reason, NotInterpretable) else None
-            self.hint = self.texts.reason(code, reason.message)
+            # Unusable input (no strokes, NaN) has no reason of its own for a visitor.
+            why = reason.reason if isinstance(reason, NotInterpretable) else GENERIC
+            self.hint = self.texts.reason(why)
             if self.phase is Phase.DECORATE and self.character is not None:
                 return  # keep the animal recognised before this stroke
             self.character = None
@@ -790,7 +830,7 @@ class KioskApp:
             self.segments = self.pipeline.interpret(self.doodle, self.character, self.config.doodle)
         except NotInterpretable as reason:
             self.segments = []
-            self.hint = self.texts.reason(reason.code, reason.message)
+            self.hint = self.texts.reason(reason.reason)
             return
         if self.segments:
             self.hint = None
