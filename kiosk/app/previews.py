@@ -8,7 +8,9 @@ loop iteration. :class:`PreviewLoader` does both on a worker thread
 it shows next (:meth:`PreviewLoader.want`), gets whatever is decoded by now
 (:meth:`PreviewLoader.preview`, never waiting), and the worker decodes the
 wanted ones in order, so the next entry is ready before its turn comes. A
-few previews are kept (the wanted ones first), the rest dropped.
+few previews are kept (the wanted ones first), the rest dropped. The first
+listing, and asking for the first two previews, happen when the loader is
+made (before the loop runs).
 
 In line (``threaded=False``: tests and replays on a simulated clock) the
 same calls decode on the caller's thread, so the same input gives the same
@@ -67,11 +69,18 @@ class PreviewLoader:
         self._busy = False
         self._closed = False
         self._worker: threading.Thread | None = None
+        if threaded:
+            # Made before the loop runs: list now, and start decoding the first two, so
+            # attract mode has its gallery (and its layout) from the first frame on.
+            self._entries = gallery.entries()[:NEWEST]
+            self._listed_version = gallery.version
+            self.want(self._entries[:2])
 
     # --- what the attract screen calls (never waits in threaded mode) ----------------------
 
     def entries(self) -> list[Path] | None:
-        """The newest entries, or ``None`` while the first listing is not there yet."""
+        """The newest entries (those listed last; a new listing is asked for, not waited for,
+        when the gallery has changed), ``None`` before the first listing."""
         version = self.gallery.version
         if not self._threaded:
             if self._listed_version != version:

@@ -47,11 +47,8 @@ def test_previews_are_decoded_on_the_worker_ahead_of_their_turn(
     threads = loads_on(kept, monkeypatch)
     loader = PreviewLoader(kept, threaded=True, keep=3)
     try:
-        assert loader.entries() is None  # listing: asked, not waited for
-        loader.wait()
-        entries = loader.entries()
+        entries = loader.entries()  # listed when made; the first two asked for
         assert entries is not None and entries == kept.entries()
-        loader.want(entries[:2])
         loader.wait()
         first = loader.preview(entries[0])
         assert first is not None and len(first.frames) > 10 and first.fps == pytest.approx(25.0)
@@ -65,6 +62,11 @@ def test_previews_are_decoded_on_the_worker_ahead_of_their_turn(
         decoded = [e for e in entries if loader.preview(e) is not None]
         assert len(decoded) <= 3 and entries[1] in decoded
         assert threading.main_thread().name not in threads
+        # A new entry: listed again on the worker, the old list shown meanwhile.
+        assert kept.save(WALK, None) is not None
+        assert loader.entries() == entries
+        loader.wait()
+        assert loader.entries() == kept.entries() != entries
     finally:
         loader.close()
 
@@ -89,9 +91,7 @@ def test_attract_never_decodes_on_the_loop_thread_and_shows_the_gallery(
     assert app.phase is Phase.ATTRACT and app.painter.previews is not None
     try:
         app.update(0.5, 1 / 120)
-        app.render(surface)  # asks for the listing, waits for nothing
-        app.painter.previews.wait()
-        app.render(surface)  # asks for the previews
+        app.render(surface)  # shows what is decoded, waits for nothing
         app.painter.previews.wait()
         app.render(surface)
         assert threads and set(threads) == {"previews"}
