@@ -22,7 +22,9 @@ and gallop segment the animation's own feet are measured:
   standing heights).
 
 Then the same cat drawing and doodles played as ``--species cat``, ``horse``
-and a 50/50 mix: strides per second of each, and the horse over the cat.
+and a 50/50 mix: strides per second of each, and the horse over the cat, over
+the whole animation (a jump's take-off and a sit's shuffle count as strides, and
+are the same for every species) and over the walk, trot and gallop segments only.
 
 Targets (issue 10): species right >= 90 %; frequency within a factor 1.6
 of the prediction for >= 90 % of segments; horse <= 0.7 x cat with the mix in
@@ -222,11 +224,23 @@ def gallop_type(lands: list[tuple[float, int]]) -> str:
     return "transverse" if sides[hind[0]] == sides[fore[0]] else "rotary"
 
 
-def strides_per_second(animation: Animation) -> float:
-    contacts = np.array([[f.contacts[leg] for leg in LEG_NAMES] for f in animation.frames])
-    times = np.array([f.t for f in animation.frames])
-    lifts = sum(len(x) for x in liftoffs(contacts, times)) / 4.0
-    return lifts / max(animation.duration, 1e-6)
+def strides_per_second(animation: Animation, segments: list[Segment] | None = None) -> float:
+    """Lift-offs per foot per second over the whole animation, or (``segments``) over its
+    walk, trot and gallop segments only (a jump's take-off or a sit's shuffle is no stride)."""
+    frames = animation.frames
+    duration = animation.duration
+    if segments is not None:
+        gaits = {i for i, s in enumerate(segments) if s.type in GAITS}
+        frames = [f for f in frames if f.segment in gaits]
+        duration = sum(float(segments[i].duration) for i in gaits)
+    if len(frames) < 2:
+        return 0.0
+    contacts = np.array([[f.contacts[leg] for leg in LEG_NAMES] for f in frames])
+    segment = np.array([f.segment for f in frames])
+    lifted = contacts[:-1] & ~contacts[1:]
+    if segments is not None:  # frames of different segments are no step
+        lifted &= (segment[:-1] == segment[1:])[:, None]
+    return float(lifted.sum()) / 4.0 / max(duration, 1e-6)
 
 
 def main() -> None:
@@ -329,6 +343,7 @@ def main() -> None:
         "mix": bodyplans.choose(mix="cat:0.5,horse:0.5"),
     }
     rates: dict[str, list[float]] = defaultdict(list)
+    gait_rates: dict[str, list[float]] = defaultdict(list)
     kinds: dict[str, dict[str, int]] = defaultdict(lambda: defaultdict(int))
     for seed in range(args.count * 2):
         try:
@@ -340,25 +355,30 @@ def main() -> None:
         for name, body in plans.items():
             animation = animate(cat_drawing, segments, fps=60.0, body=body)
             rates[name].append(strides_per_second(animation))
+            gait_rates[name].append(strides_per_second(animation, segments))
             for index, segment in enumerate(segments):
                 if segment.type == "gallop":
                     figures = measure(animation, segment, index, cat_drawing, body)
                     if figures is not None:
                         kinds[name][str(figures["gallop_type"])] += 1
-    ratio = [h / c for h, c in zip(rates["horse"], rates["cat"], strict=True) if c > 0]
-    between = sum(
-        min(c, h) - 1e-9 <= m <= max(c, h) + 1e-9
-        for c, h, m in zip(rates["cat"], rates["horse"], rates["mix"], strict=True)
-    )
     print()
-    print(f"same drawing and doodle ({len(ratio)} doodles), strides per second:")
+    print(f"same drawing and doodle ({len(rates['cat'])} doodles), strides per second:")
     for name in plans:
         gallops = ", ".join(f"{k} {v}" for k, v in sorted(kinds[name].items()))
-        print(f"  {name:<6} median {statistics.median(rates[name]):.2f}  gallops: {gallops}")
-    print(
-        f"  horse / cat: median {statistics.median(ratio):.2f}, worst {max(ratio):.2f} "
-        f"(target <= 0.7); mix in between: {between}/{len(ratio)}"
-    )
+        print(
+            f"  {name:<6} median {statistics.median(rates[name]):.2f} (gait segments "
+            f"{statistics.median(gait_rates[name]):.2f})  gallops: {gallops}"
+        )
+    for label, table in (("whole animation", rates), ("gait segments", gait_rates)):
+        ratio = [h / c for h, c in zip(table["horse"], table["cat"], strict=True) if c > 0]
+        between = sum(
+            min(c, h) - 1e-9 <= m <= max(c, h) + 1e-9
+            for c, h, m in zip(table["cat"], table["horse"], table["mix"], strict=True)
+        )
+        print(
+            f"  horse / cat over the {label}: median {statistics.median(ratio):.2f}, worst "
+            f"{max(ratio):.2f} (target <= 0.7); mix in between: {between}/{len(ratio)}"
+        )
 
 
 if __name__ == "__main__":
