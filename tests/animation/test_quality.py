@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 from kiosk.animation.skeleton import NODE_INDEX, Skeleton
-from kiosk.sketch.model import LEG_NAMES
+from kiosk.animation.skinning import Skin
+from kiosk.sketch.model import JOINT_INDEX, LEG_NAMES
 from tests.animation.quality import (
     BODIES,
     body,
@@ -127,3 +128,59 @@ def test_no_bone_turns_more_than_30_degrees_a_frame_in_a_jump(name: str) -> None
     turn, step = smoothness(animation, body(name))
     assert turn <= 30.0
     assert step <= 0.35
+
+
+@pytest.mark.parametrize("name", ["cat", "dachshund", "horse", "cat_left"])
+def test_a_turn_round_keeps_the_body_wide_and_the_head_leads(name: str) -> None:
+    # Seen end-on half-way through the turn the torso is a body, not a card seen edge-on:
+    # its stroke stays at least half as wide as it is deep; the near and far legs stand
+    # apart; the head has turned further than the hips; no stroke jumps.
+    animation, _ = played("turn", name)
+    character = body(name)
+    skin = Skin(character)
+    torso = next(i for i, layer in enumerate(skin.layers) if layer.part == "torso")
+    yaw = np.array([p.yaw for p in animation.frames])
+    middle = int(np.argmin(np.abs(yaw - np.pi / 2)))
+    pose = animation.frames[middle]
+    assert pose.turn is not None
+    outline = skin.deform(pose)[torso]
+    width, depth = np.ptp(outline, axis=0)
+    assert width >= 0.5 * depth
+    shoulders = [pose.joints[JOINT_INDEX[f"fore_{s}_shoulder"], 0] for s in ("near", "far")]
+    assert abs(shoulders[0] - shoulders[1]) > 0.05 * character.standing_height
+    head, hips = (pose.turn.yaw[NODE_INDEX[n]] for n in ("head", "root"))
+    assert abs(head - np.pi * (yaw[-1] > 1.0)) < abs(hips - np.pi * (yaw[-1] > 1.0))
+    turning = np.flatnonzero([p.turn is not None for p in animation.frames])
+    previous = None
+    for p in animation.frames[max(turning[0] - 1, 0) : turning[-1] + 2]:
+        strokes = [s - p.joints[JOINT_INDEX["root"]] for s in skin.deform(p)]
+        if previous is not None:
+            for a, b in zip(previous, strokes, strict=True):
+                gap = np.sqrt(((a[:, None] - b[None]) ** 2).sum(-1))
+                assert max(gap.min(0).max(), gap.min(1).max()) <= 0.35 * character.standing_height
+        previous = strokes
+
+
+def test_a_long_body_on_short_legs_sits_as_steep_as_its_straight_forelegs_allow() -> None:
+    # The dachshund drawing's torso (root to withers) is 2.1 H long on forelegs of 0.49 H:
+    # with the forefeet planted, the forelegs straight and the hips down, the withers can be
+    # at most a leg length (plus the shoulder's depth) above the ground and the root at least
+    # its height above the hips, so even with the hips on the ground the torso cannot pitch
+    # more than 13.5 degrees (30 are asked); it sits nearly that steep and keeps every other
+    # rule of the sit.
+    name = "dachshund"
+    animation, segments = played("sit", name)
+    character = body(name)
+    sit = sit_measures(animation, character, segments)
+    assert sit.pelvis <= 0.35
+    assert sit.hocks <= 0.15
+    assert sit.forefeet_planted
+    assert sit.seated_to_end
+    skeleton = Skeleton.from_character(character)
+    chord = float(np.hypot(*(skeleton.node("spine_3") - skeleton.node("root"))))
+    withers = skeleton.leg_length("fore_near") + float(
+        skeleton.node("fore_near_shoulder")[1] - skeleton.node("spine_3")[1]
+    )
+    root = float(skeleton.node("rear_near_hip")[1] - skeleton.node("root")[1])
+    steepest = np.degrees(np.arcsin((withers - root) / chord))
+    assert 0.8 * steepest <= sit.torso <= steepest + 1.0
