@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import ast
 import pickle
+from pathlib import Path
 
 import pytest
 
@@ -81,3 +83,17 @@ def test_not_interpretable_carries_its_reason_across_processes() -> None:
     assert (double.message, double.code) == ("Draw a cat.", "not_standing")
     with pytest.raises(ValueError):
         NotInterpretable(Reason.of("no_tail"), "no_head")
+
+
+def test_the_core_raises_reasons_not_sentences() -> None:
+    """Every ``NotInterpretable(...)`` in kiosk/sketch and kiosk/doodle gets one Reason."""
+    kiosk = Path(__file__).resolve().parents[1] / "kiosk"
+    calls = []
+    for path in sorted([*(kiosk / "sketch").rglob("*.py"), *(kiosk / "doodle").rglob("*.py")]):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "NotInterpretable":
+                calls.append(node)
+                where = f"{path.relative_to(kiosk)}:{node.lineno}"
+                assert len(node.args) == 1 and not node.keywords, where
+                assert not isinstance(node.args[0], ast.Constant | ast.JoinedStr), where
+    assert len(calls) >= 10

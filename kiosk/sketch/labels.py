@@ -66,7 +66,7 @@ _KEEP_LEGS = 8
 #: most 383. Past it the drawing is refused as too busy (``too_busy``) rather than
 #: read for seconds.
 MAX_LEG_CHAINS = 5000
-TOO_BUSY = "That drawing is too busy to read: undo a few strokes."
+TOO_BUSY = Reason.of("too_busy")
 _KEEP_HEADS = 8
 _KEEP_TAILS = 6
 
@@ -256,7 +256,7 @@ class _TorsoReading:
                     if heel in (torso, upper):
                         continue
                     if d.leg_chains + len(found) + len(near[heel]) > MAX_LEG_CHAINS:
-                        raise NotInterpretable(TOO_BUSY, "too_busy")
+                        raise NotInterpretable(TOO_BUSY)
                     for toes in near[heel]:
                         if toes in (torso, upper, lower):
                             continue
