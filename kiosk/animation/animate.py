@@ -458,12 +458,10 @@ def _solve_legs(
     tilted with the leg as in the rest pose); CCD then works off whatever the
     joint limits left over, for all frames and legs in one batch.
     """
-    legs = list(LEG_CHAINS.values())
-    rest_nodes = skeleton.rest
-    rest_absolute = skeleton.absolute_angles(skeleton.rest_angles[None])[0]
+    legs = list(LEG_CHAINS.items())
     frames = len(angles)
     errors = np.zeros((frames, len(legs)))
-    for k, (base_name, chain, toe, _) in enumerate(legs):
+    for k, (leg_name, (base_name, chain, _, _)) in enumerate(legs):
         rows = np.flatnonzero(plan.solve[:, k])
         if len(rows) == 0:
             continue
@@ -474,18 +472,8 @@ def _solve_legs(
         base_angle = absolute[rows, base_i]
         goal = plan.goals[rows, k]
         # The cat's elbow points back and its knee forward, whatever the drawing's bend.
-        rest_base = rest_nodes[base_i]
         side = 1.0 if base_name.startswith("fore") else -1.0
-        rest_reach = rest_nodes[NODE_INDEX[toe]] - rest_base
-        tilt = np.arctan2(goal[:, 1] - base[:, 1], goal[:, 0] - base[:, 0]) - np.arctan2(
-            rest_reach[1], rest_reach[0]
-        )
-        fold = 0.8 if base_name.startswith("fore") else 0.0
-        heel = (
-            rest_absolute[chain_i[2]]
-            + np.clip(0.5 * wrap_angle(tilt), -0.5, 0.5)
-            + fold * plan.toes_flex[rows, k]
-        )
+        heel = skeleton.heel_seed(leg_name, base, goal, plan.toes_flex[rows, k])
         # Where the plan asks for a heel angle (a seated hock flat on the ground), blend to it.
         wanted, weight = (h[rows, k] for h in _heels(plan))
         named = np.isfinite(wanted) & (weight > 0.0)

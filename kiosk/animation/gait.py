@@ -822,14 +822,12 @@ def _smooth_legs(context: SegmentContext, plan: MotionPlan) -> None:
     angles, roots = posed_angles(skeleton, plan)
     nodes = skeleton.forward(roots, angles)
     absolute = skeleton.absolute_angles(angles)
-    rest_nodes = skeleton.rest
-    rest_absolute = skeleton.absolute_angles(skeleton.rest_angles[None])[0]
     heel_out = np.full((frames, len(LEG_NAMES)), np.nan) if plan.heel is None else plan.heel
     weight_out = (
         np.zeros((frames, len(LEG_NAMES))) if plan.heel_weight is None else plan.heel_weight
     )
     legs: list[tuple[int, np.ndarray, np.ndarray, np.ndarray]] = []
-    for k, (base_name, chain, toe, _) in enumerate(LEG_CHAINS.values()):
+    for k, (leg_name, (base_name, chain, _, _)) in enumerate(LEG_CHAINS.items()):
         if np.any(weight_out[:, k] > 0.0):
             continue  # the plan already names this leg's heel (a sit's flat hock)
         base_i = NODE_INDEX[base_name]
@@ -840,16 +838,7 @@ def _smooth_legs(context: SegmentContext, plan: MotionPlan) -> None:
         goal = _within_reach(plan.goals[:, k], base, ~plan.contacts[:, k], upper + lower + heel_len)
         plan.goals[:, k] = goal
         side = 1.0 if base_name.startswith("fore") else -1.0
-        rest_reach = rest_nodes[NODE_INDEX[toe]] - rest_nodes[base_i]
-        tilt = np.arctan2(goal[:, 1] - base[:, 1], goal[:, 0] - base[:, 0]) - math.atan2(
-            rest_reach[1], rest_reach[0]
-        )
-        fold = 0.8 if base_name.startswith("fore") else 0.0
-        seed = (
-            rest_absolute[chain_i[2]]
-            + np.clip(0.5 * wrap_angle(tilt), -0.5, 0.5)
-            + fold * plan.toes_flex[:, k]
-        )
+        seed = skeleton.heel_seed(leg_name, base, goal, plan.toes_flex[:, k])
         heel = seed[:, None] + HEEL_CHOICES[None, :]  # (F, C)
         if plan.locked is not None and plan.locked[:, k].any():
             locked = plan.locked[:, k]

@@ -199,6 +199,27 @@ class Skeleton:
         """``(F, 32) float`` absolute bone angles from ``(F, 32)`` pose angles."""
         return angles @ self.ancestors.T
 
+    def heel_seed(
+        self, leg: str, base: np.ndarray, goal: np.ndarray, toes_flex: np.ndarray
+    ) -> np.ndarray:
+        """``(N,)`` absolute angles of ``leg``'s heel link (cannon, metatarsus) to start from.
+
+        The rest pose's heel link, tilted by half the turn of the base-to-goal line from
+        its rest direction (at most 0.5 rad either way), and for a foreleg folded by 0.8
+        of the toes' flex (a lifted forefoot's cannon tucks). ``base`` and ``goal`` are
+        ``(N, 2)`` positions of the leg's base node and its foot's goal, ``toes_flex`` is
+        ``(N,)``. Inverse kinematics seeds from it, and the gaits' leg smoothing chooses
+        around it, so the two agree on the leg they start from.
+        """
+        base_name, chain, toe, _ = LEG_CHAINS[leg]
+        rest_reach = self.rest[NODE_INDEX[toe]] - self.rest[NODE_INDEX[base_name]]
+        tilt = np.arctan2(goal[:, 1] - base[:, 1], goal[:, 0] - base[:, 0]) - np.arctan2(
+            rest_reach[1], rest_reach[0]
+        )
+        fold = 0.8 if base_name.startswith("fore") else 0.0
+        rest_heel = self.absolute_angles(self.rest_angles[None])[0][NODE_INDEX[chain[2]]]
+        return rest_heel + np.clip(0.5 * wrap_angle(tilt), -0.5, 0.5) + fold * toes_flex
+
     def forward(self, root_positions: np.ndarray, angles: np.ndarray) -> np.ndarray:
         """``(F, 32, 2) float`` node positions from ``(F, 2)`` roots and ``(F, 32)`` angles."""
         absolute = self.absolute_angles(angles)
