@@ -962,9 +962,18 @@ def _cheapest_paths(cost: np.ndarray, links: np.ndarray) -> np.ndarray:
     before = np.arange(count)[:, None] + band[None, :]  # (C, B)
     outside = (before < 0) | (before >= count)
     before = np.clip(before, 0, count - 1)
-    # Every step's price at once: (L, F - 1, C, B).
-    turn = np.abs(links[:, 1:, :, None, :] - links[:, :-1][:, :, before])
-    steps = (turn**2 + 200.0 * np.maximum(turn - EASY_TURN, 0.0) ** 2).sum(axis=-1)
+    # Every step's price at once: (L, F - 1, C, B), in place (this is the hot part).
+    turn = np.take(links[:, :-1], before.ravel(), axis=2).reshape(
+        legs, frames - 1, count, before.shape[1], 3
+    )
+    np.subtract(links[:, 1:, :, None, :], turn, out=turn)
+    np.abs(turn, out=turn)
+    over = np.maximum(turn - EASY_TURN, 0.0)
+    over *= over
+    over *= 200.0
+    turn *= turn
+    turn += over
+    steps = turn[..., 0] + turn[..., 1] + turn[..., 2]
     steps[:, :, outside] = np.inf
     total = cost[:, 0].copy()
     back = np.zeros((legs, frames, count), dtype=np.int64)
@@ -973,7 +982,7 @@ def _cheapest_paths(cost: np.ndarray, links: np.ndarray) -> np.ndarray:
         options = total[:, before] + steps[:, f - 1]  # (L, C, B)
         best = np.argmin(options, axis=2)
         back[:, f] = before[columns, best]
-        total = np.take_along_axis(options, best[..., None], axis=2)[..., 0] + cost[:, f]
+        total = options.min(axis=2) + cost[:, f]
     chosen = np.empty((legs, frames), dtype=np.int64)
     chosen[:, -1] = np.argmin(total, axis=1)
     for f in range(frames - 1, 0, -1):
