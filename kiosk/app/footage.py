@@ -35,8 +35,11 @@ Colour = tuple[int, int, int]
 PAPER: Colour = (250, 248, 240)
 #: The pen's width in drawing pixels (the kiosk's ``display.stroke_width``).
 STROKE_WIDTH = 6.0
-#: Thinnest line on the image, pixels, however small the drawing is shown.
-MIN_LINE = 1.5
+#: Thinnest line on the image, pixels, however small the drawing is shown. Clear of
+#: :mod:`kiosk.app.draw`'s hairline radius (0.75): at exactly 1.5 the last bits of the
+#: scale chose between a 2-pixel stroke and a grey hairline, so the same drawing came
+#: out bold at one frame rate and faint at another.
+MIN_LINE = 2.0
 
 _NAMED: dict[str, Colour] = {"paper": PAPER, "white": (255, 255, 255), "black": (0, 0, 0)}
 
