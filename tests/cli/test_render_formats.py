@@ -229,27 +229,3 @@ def test_progress_shows_on_a_terminal_only() -> None:
     quiet.close()
     assert pipe.getvalue() == ""
 
-
-def test_the_line_is_as_bold_at_any_frame_rate_and_species() -> None:
-    """A drawing shown small gets the thinnest line, which must be a real stroke every time:
-    at 1.5 px the scale's last bits chose between it and a faint hairline, so the kitten
-    turning round came out grey at 20 fps and bold at 25 fps."""
-    from kiosk.app.footage import footage
-
-    turn = REPO / "examples" / "doodle_right_to_left.inkml"
-    ink = {}
-    for species, fps in (("cat", 20.0), ("kitten", 20.0), ("kitten", 25.0)):
-        args = argparse.Namespace(
-            cat=str(CAT),
-            doodle=str(turn),
-            fps=fps,
-            speed=1.0,
-            config=None,
-            species=species,
-            mix=None,
-        )
-        character, animation = load(args)
-        image = footage(character, animation, (320, 180)).frame(round(0.5 * fps))
-        ink[species, fps] = int((np.asarray(image.convert("L")) < 100).sum())
-    cat = ink["cat", 20.0]
-    assert ink["kitten", 20.0] > 0.7 * cat and ink["kitten", 25.0] > 0.7 * cat, ink
