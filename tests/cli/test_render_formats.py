@@ -228,4 +228,3 @@ def test_progress_shows_on_a_terminal_only() -> None:
     quiet(1, 2)
     quiet.close()
     assert pipe.getvalue() == ""
-
