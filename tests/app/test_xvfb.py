@@ -14,7 +14,6 @@ from __future__ import annotations
 import ctypes
 import ctypes.util
 import os
-import select
 import shutil
 import subprocess
 import sys
@@ -35,6 +34,16 @@ pytestmark = pytest.mark.skipif(
 )
 
 
+def free_display() -> int:
+    for number in range(90, 160):
+        if (
+            not Path(f"/tmp/.X11-unix/X{number}").exists()
+            and not Path(f"/tmp/.X{number}-lock").exists()
+        ):
+            return number
+    pytest.skip("no free X display number")
+
+
 SCREEN = (1024, 768)
 
 
@@ -46,29 +55,25 @@ def screen_size(request: pytest.FixtureRequest) -> tuple[int, int]:
 
 @pytest.fixture
 def xserver(screen_size: tuple[int, int]) -> Iterator[str]:
-    """A fresh Xvfb; yields its display once it accepts connections.
-
-    Xvfb picks a free display itself and writes its number to ``-displayfd`` only
-    when it is ready, so no test connects to a server still starting (the socket
-    file appears before that) and two servers never race for one number.
-    """
+    number = free_display()
+    display = f":{number}"
     geometry = f"{screen_size[0]}x{screen_size[1]}x24"
-    read_end, write_end = os.pipe()
     server = subprocess.Popen(
-        ["Xvfb", "-displayfd", str(write_end), "-screen", "0", geometry, "-nolisten", "tcp"],
+        ["Xvfb", display, "-screen", "0", geometry, "-nolisten", "tcp"],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
-        pass_fds=(write_end,),
     )
-    os.close(write_end)
     try:
-        ready, _, _ = select.select([read_end], [], [], 10.0)
-        number = os.read(read_end, 32).decode().strip() if ready else ""
-        if not number.isdigit():
+        for _ in range(100):
+            if Path(f"/tmp/.X11-unix/X{number}").exists():
+                break
+            if server.poll() is not None:
+                pytest.skip("Xvfb did not start")
+            time.sleep(0.05)
+        else:
             pytest.skip("Xvfb did not come up")
-        yield f":{number}"
+        yield display
     finally:
-        os.close(read_end)
         server.terminate()
         server.wait(timeout=10)
 
