@@ -58,8 +58,11 @@ def xserver(screen_size: tuple[int, int]) -> Iterator[str]:
     number = free_display()
     display = f":{number}"
     geometry = f"{screen_size[0]}x{screen_size[1]}x24"
+    # -noreset: by default the server resets whenever its last client disconnects, and a
+    # client that connects during the reset is refused. Each xdotool poll is such a client,
+    # and on a busy machine the kiosk opened its display in that window ("x11 not available").
     server = subprocess.Popen(
-        ["Xvfb", display, "-screen", "0", geometry, "-nolisten", "tcp"],
+        ["Xvfb", display, "-screen", "0", geometry, "-nolisten", "tcp", "-noreset"],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )

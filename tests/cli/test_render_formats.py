@@ -228,3 +228,24 @@ def test_progress_shows_on_a_terminal_only() -> None:
     quiet(1, 2)
     quiet.close()
     assert pipe.getvalue() == ""
+
+
+def test_the_line_is_as_bold_at_any_frame_rate_and_species(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A drawing shown small gets the thinnest line, which must be a real stroke every time:
+    at 1.5 px the scale's last bits chose between it and a faint hairline, so the kitten
+    turning round came out grey at 20 fps and bold at 25 fps."""
+    turn = REPO / "examples" / "doodle_right_to_left.inkml"
+    ink = {}
+    for species, fps in (("cat", "20"), ("kitten", "20"), ("kitten", "25")):
+        path = tmp_path / f"{species}-{fps}.png"
+        code, _, err = render(
+            capsys, str(turn), "-o", str(path), "--size", "320x180", "--fps", fps,
+            "--time", "0.5", "--species", species,
+        )  # fmt: skip
+        assert (code, err) == (0, "")
+        ink[species, fps] = int((np.asarray(Image.open(path).convert("L")) < 100).sum())
+    cat = ink["cat", "20"]
+    assert cat > 200, ink
+    assert ink["kitten", "20"] > 0.7 * cat and ink["kitten", "25"] > 0.7 * cat, ink
