@@ -153,29 +153,68 @@ def _squeeze_of(footfall: tuple[float, ...], duty: float) -> float:
     return 1.0
 
 
-def _unpadded_lifts(gait: Gait, cycles: int, squeeze: float) -> np.ndarray:
-    """``(4, cycles)`` lift-off phases (in periods) with the first and last cycle squeezed."""
+def _unpadded_lifts(gait: Gait, cycles: float, squeeze: float) -> np.ndarray:
+    """``(4, m)`` lift-off phases (in periods) of ``cycles`` cycles, ``inf`` past a foot's last.
+
+    The cycles' footfalls in order make ``4 * cycles`` steps (``cycles`` may be
+    fractional in steps of :func:`cycle_step`: a walk of 1.25 cycles is five
+    steps, the first foot stepping twice); each foot lifts on its steps. The
+    first four steps (one of each foot) are squeezed together toward the first
+    lift, and the last four toward the first of them, by ``squeeze``
+    (:data:`SQUEEZE`); with whole cycles that is the first and the last cycle.
+    """
     liftoff = _liftoffs(gait)
-    factor = np.ones(cycles)
-    factor[0] = factor[-1] = squeeze
-    return np.arange(cycles)[None, :] + liftoff[:, None] * factor
+    order = np.argsort(liftoff, kind="stable")
+    steps = max(len(LEG_NAMES), round(len(LEG_NAMES) * cycles))
+    legs = len(LEG_NAMES)
+    j = np.arange(steps)
+    phase = (j // legs) + liftoff[order][j % legs]
+    squeezed = phase.copy()
+    squeezed[:legs] = phase[:legs] * squeeze
+    last = steps - legs
+    squeezed[last:] = squeezed[last] + (phase[last:] - phase[last]) * squeeze
+    feet = order[j % legs]
+    counts = np.bincount(feet, minlength=legs)
+    out = np.full((legs, int(counts.max())), np.inf)
+    for k in range(legs):
+        out[k, : counts[k]] = squeezed[feet == k]
+    return out
 
 
-def _lift_span(gait: Gait) -> float:
-    """Cycles from the first foot's lift-off to the last foot's landing in the last cycle."""
-    return _squeeze(gait) * float(_liftoffs(gait).max()) + (1.0 - gait.duty)
+def cycle_step(gait: Gait) -> float:
+    """The smallest share of a cycle the planner adds or drops: ``1/4`` when every footfall
+    starts the same pattern (a walk: any number of steps), ``1/2`` when every other one does
+    (a trot's diagonal pairs), else ``1`` (a gallop's or canter's cycle is whole)."""
+    return _cycle_step_of(tuple(float(x) for x in _liftoffs(gait)))
 
 
-def period_of(duration: float, gait: Gait, cycles: int, pad: float = PAD) -> float:
+@functools.cache
+def _cycle_step_of(liftoff: tuple[float, ...]) -> float:
+    phases = np.sort(np.asarray(liftoff))
+    legs = len(phases)
+    for shift in (1, 2):
+        moved = np.sort(np.r_[phases[shift:], phases[:shift] + 1.0] - phases[shift])
+        if np.allclose(moved, phases - phases[0], atol=1e-6):
+            return shift / legs
+    return 1.0
+
+
+def _lift_span(gait: Gait, cycles: float = 1.0) -> float:
+    """Periods from the first foot's lift-off to the last foot's landing over ``cycles``."""
+    lifts = _unpadded_lifts(gait, cycles, _squeeze(gait))
+    return float(lifts[np.isfinite(lifts)].max()) + (1.0 - gait.duty)
+
+
+def period_of(duration: float, gait: Gait, cycles: float, pad: float = PAD) -> float:
     """The cycle period of ``cycles`` cycles of ``gait`` laid over ``duration`` seconds, with
     ``pad`` periods standing at each end."""
-    return duration / (max(1, cycles) - 1 + _lift_span(gait) + 2.0 * pad)
+    return duration / (_lift_span(gait, cycles) + 2.0 * pad)
 
 
-def pad_for(duration: float, gait: Gait, cycles: int, period: float) -> float:
+def pad_for(duration: float, gait: Gait, cycles: float, period: float) -> float:
     """The standing time at each end (in periods) that brings the period of ``cycles`` cycles
     nearest ``period``: at least :data:`PAD`, at most :data:`MOST_STANDING` of the segment."""
-    steps = max(1, cycles) - 1 + _lift_span(gait)
+    steps = _lift_span(gait, cycles)
     wanted = (duration / max(period, 1e-6) - steps) / 2.0
     pad = max(PAD, wanted)
     # The two ends together stand at most MOST_STANDING of the segment.
@@ -183,8 +222,8 @@ def pad_for(duration: float, gait: Gait, cycles: int, period: float) -> float:
     return float(min(pad, max(PAD, most)))
 
 
-def _lift_times(gait: Gait, cycles: int, period: float, pad: float = PAD) -> np.ndarray:
-    """``(4, cycles)`` lift-off times: the gait's phases, squeezed in the first and last cycle."""
+def _lift_times(gait: Gait, cycles: float, period: float, pad: float = PAD) -> np.ndarray:
+    """``(4, m)`` lift-off times (``inf`` past a foot's last, see :func:`_unpadded_lifts`)."""
     return pad * period + _unpadded_lifts(gait, cycles, _squeeze(gait)) * period
 
 
@@ -199,7 +238,7 @@ SWING_LAUNCH = 0.3
 MIN_SWING = 0.12
 
 
-def _swing_time(context: SegmentContext, gait: Gait, cycles: int, gallop: bool = False) -> float:
+def _swing_time(context: SegmentContext, gait: Gait, cycles: float, gallop: bool = False) -> float:
     """Seconds each foot swings with ``cycles`` cycles over the segment."""
     period = wanted_period(context, gait, gallop)
     pad = pad_for(context.duration, gait, cycles, period)
@@ -212,24 +251,30 @@ def wanted_period(context: SegmentContext, gait: Gait, gallop: bool = False) -> 
     return predicted_stride(context, gait, gallop) / max(speed, 1e-6)
 
 
-def timed_cycles(context: SegmentContext, gait: Gait, gallop: bool = False) -> int:
-    """How many cycles the body takes over the segment.
+def timed_cycles(context: SegmentContext, gait: Gait, gallop: bool = False) -> float:
+    """How many cycles the body takes over the segment (in steps of :func:`cycle_step`).
 
     Every foot steps once per cycle, so ``n`` cycles make strides of
     ``distance / n``; the first foot lifts at the start and the last lands at
-    the end, so they take ``n - 1`` periods plus one cycle's footfall span
-    (and a little standing at each end, :func:`pad_for`). The count is the
+    the end, so they take about ``n - 1`` periods plus one cycle's footfall span
+    (and a little standing at each end, :func:`pad_for`). A fractional count
+    (a walk's five steps, a trot's three diagonal pairs) lets a big body that
+    wants less than two cycles take fewer steps than a small one. The count is the
     one whose stride and period are together nearest (in ratio) to the
     stride the body takes at that speed (:func:`predicted_stride`) and the
     period that stride gives; never quicker than the gait's ``min_period``
     when a slower count exists.
     """
     if context.distance <= 1e-6 or context.duration <= 1e-6:
-        return 1
+        return 1.0
     stride = predicted_stride(context, gait, gallop)
     period = wanted_period(context, gait, gallop)
-    best, best_error = 1, math.inf
-    for cycles in range(1, max(2, math.ceil(3.0 * context.distance / stride) + 3)):
+    step = cycle_step(gait)
+    best, best_error = 1.0, math.inf
+    for n in range(
+        round(1.0 / step), round(max(2, math.ceil(3.0 * context.distance / stride) + 3) / step)
+    ):
+        cycles = n * step
         pad = pad_for(context.duration, gait, cycles, period)
         planned = period_of(context.duration, gait, cycles, pad)
         if (planned < gait.min_period or planned * (1.0 - gait.duty) < MIN_SWING) and cycles > 1:
@@ -255,7 +300,7 @@ def gait_for(context: SegmentContext, name: str) -> tuple[Gait, str]:
 
 
 def plan_gait(
-    context: SegmentContext, gait: Gait, cycles: int | None = None, *, gallop: bool = False
+    context: SegmentContext, gait: Gait, cycles: float | None = None, *, gallop: bool = False
 ) -> MotionPlan:
     """The plan of ``cycles`` cycles of ``gait`` over the segment (see the module docstring).
 
@@ -266,9 +311,10 @@ def plan_gait(
     falls below :data:`GALLOP_STRIDE` hip heights). When a foot would have to reach further
     than the gait's ``reach`` from where it stands in the drawing, the
     segment is replanned with more, shorter cycles (a short segment with a
-    long way to go gets quick steps).
+    long way to go gets quick steps), one :func:`cycle_step` at a time.
     """
     period = wanted_period(context, gait, gallop)
+    step = cycle_step(gait)
     if cycles is None:
         cycles = timed_cycles(context, gait, gallop)
         # Enough landings for the doodle's ground touches, unless that would stride much
@@ -278,8 +324,8 @@ def plan_gait(
             quicker = period_of(
                 context.duration,
                 gait,
-                cycles + 1,
-                pad_for(context.duration, gait, cycles + 1, period),
+                cycles + step,
+                pad_for(context.duration, gait, cycles + step, period),
             )
             if quicker < period / TOUCH_HURRY:
                 break
@@ -291,23 +337,23 @@ def plan_gait(
             )
             if (
                 gallop
-                and context.distance / (cycles + 1) < shortest <= context.distance / cycles
+                and context.distance / (cycles + step) < shortest <= context.distance / cycles
                 and now * predicted_frequency(context) <= 1.5
             ):
                 break
-            cycles += 1
-    cycles = max(1, int(cycles))
+            cycles += step
+    cycles = max(1.0, round(cycles / step) * step)
     most = max(cycles, math.ceil(context.duration / 0.15))
     limit = max(gait.reach, COMFORTABLE_REACH)
 
-    def planned(count: int) -> MotionPlan:
+    def planned(count: float) -> MotionPlan:
         pad = pad_for(context.duration, gait, count, period)
         return _plan_cycles(context, gait, count, gallop, pad)
 
     plan = planned(cycles)
     best, best_reach = plan, _worst_reach(context, plan)
     while best_reach > limit and cycles < most:
-        cycles += 1
+        cycles += step
         plan = planned(cycles)
         reach = _worst_reach(context, plan)
         if reach < best_reach:
@@ -330,28 +376,31 @@ def _worst_reach(context: SegmentContext, plan: MotionPlan) -> float:
 
 
 def _plan_cycles(
-    context: SegmentContext, gait: Gait, cycles: int, gallop: bool = False, pad: float = PAD
+    context: SegmentContext, gait: Gait, cycles: float, gallop: bool = False, pad: float = PAD
 ) -> MotionPlan:
     plan = MotionPlan.standing(context)
     skeleton = context.skeleton
     times = context.times
     duration = max(context.duration, 1e-6)
     distance = context.distance
-    cycles = max(1, int(cycles))
+    cycles = max(1.0, float(cycles))
     legs = len(LEG_NAMES)
 
     # Lift-off phases, shifted so that the first foot lifts at phase 0.
     swing = 1.0 - gait.duty
     period = period_of(duration, gait, cycles, pad)
     start_time = pad * period
-    starts = _lift_times(gait, cycles, period, pad)  # (4, n)
+    starts = _lift_times(gait, cycles, period, pad)  # (4, m), inf past a foot's last step
     ends = starts + swing * period
+    counts = np.isfinite(starts).sum(axis=1)  # (4,) steps of each foot
+    most_steps = starts.shape[1]
 
     grid = np.linspace(0.0, duration, 257)
     offsets = np.array([context.foot_offset(leg) for leg in LEG_NAMES])
-    stance_mid = np.empty((legs, cycles))
-    stance_mid[:, :-1] = (ends[:, :-1] + starts[:, 1:]) / 2.0
-    stance_mid[:, -1] = duration
+    stance_mid = np.full((legs, most_steps), duration)
+    stance_mid[:, :-1] = np.minimum((ends[:, :-1] + starts[:, 1:]) / 2.0, duration)
+    for k in range(legs):
+        stance_mid[k, counts[k] - 1 :] = duration
     anchored: dict[tuple[int, int], float] = {}
 
     # The body centre rides over the centroid of its feet: start from an eased
@@ -362,13 +411,14 @@ def _plan_cycles(
     if drawn is not None:
         # Half the pace of the pen: where the visitor slowed down, so does the animal.
         body_grid = 0.5 * body_grid + 0.5 * drawn
-    footholds = np.empty((legs, cycles + 1))
+    footholds = np.empty((legs, most_steps + 1))
     for round_ in range(4):
         if round_ == 1:
-            anchored = _anchors(context, gait, ends, footholds - offsets[:, None])
+            anchored = _anchors(context, gait, counts, footholds - offsets[:, None], cycles)
         footholds[:, 0] = offsets
         footholds[:, 1:] = np.interp(stance_mid, grid, body_grid) + offsets[:, None]
-        footholds[:, -1] = distance + offsets
+        for k in range(legs):
+            footholds[k, counts[k] :] = distance + offsets[k]
         for (k, j), x in anchored.items():
             footholds[k, j + 1] = x
         feet = np.stack(
@@ -562,7 +612,7 @@ def _steady_head(
 
 
 def _anchors(
-    context: SegmentContext, gait: Gait, ends: np.ndarray, planned: np.ndarray
+    context: SegmentContext, gait: Gait, counts: np.ndarray, planned: np.ndarray, cycles: float
 ) -> dict[tuple[int, int], float]:
     """Footholds the doodle names, as {(leg, swing): x}.
 
@@ -570,15 +620,16 @@ def _anchors(
     centre comes down: a landing of the lead foot (and of a partner landing
     with it, trot's diagonal) is moved so that the foot lands there plus its
     rest distance from the body centre. Each foothold takes the landing
-    planned nearest to it (``planned`` ``(4, n + 1)``: each landing's x minus
-    the foot's rest offset); the last landing of each foot, which brings the
+    planned nearest to it (``planned`` ``(4, m + 1)``: each landing's x minus
+    the foot's rest offset; ``counts`` ``(4,)`` the steps of each foot over the
+    segment's ``cycles``); the last landing of each foot, which brings the
     animal back to standing, takes none. A foothold further than the gait's
     ``anchor_shift`` (in strides) from every free landing is left to the
     body's own timing (a horse takes fewer strides than a cat drew touches).
     """
     if len(context.footholds) == 0:
         return {}
-    stride = context.distance / max(1, ends.shape[1])
+    stride = context.distance / max(1.0, cycles)
     leads = [gait.lead]
     if gait.touches_per_cycle == 2:
         leads.append("fore_far" if gait.lead == "fore_near" else "fore_near")
@@ -586,7 +637,7 @@ def _anchors(
         (
             (float(planned[LEG_NAMES.index(leg), j + 1]), LEG_NAMES.index(leg), j)
             for leg in leads
-            for j in range(ends.shape[1] - 1)
+            for j in range(int(counts[LEG_NAMES.index(leg)]) - 1)
         ),
     )
     offsets = np.array([context.foot_offset(leg) for leg in LEG_NAMES])
