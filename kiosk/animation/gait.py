@@ -2,10 +2,14 @@
 
 A :class:`Gait` names when each foot lands within a cycle (its footfall
 phase), how long it stays down (the duty factor) and how the body moves.
-:func:`plan_gait` lays ``cycles`` whole gait cycles over a segment: every foot
-lifts once per cycle, swings along an arc and lands where the body will be
-over it half-way through its next stance; the first stance starts from the
-standing pose and the last one ends in it, so segments chain. The body
+:func:`plan_gait` lays ``cycles`` gait cycles over a segment, a fractional
+count where the footfall pattern allows (a walk of five steps, a trot of
+three diagonal pairs: :func:`cycle_step`), so that a big body can take fewer
+steps than a small one however short the segment: each foot lifts once per
+cycle, swings along an arc and lands where the body will be over it half-way
+through its next stance, its strides centred near its shoulder or hip
+(:func:`stance_centres`); the first stance starts from the standing pose and
+the last one ends in it, so segments chain. The body
 centre speeds up and slows down over the first and last cycle. Footholds the
 doodle asks for (trot, gallop) bend the body's progress so that the named
 foot lands on them. The body is lowered wherever a stance or swing foot
@@ -319,7 +323,10 @@ def plan_gait(
         cycles = timed_cycles(context, gait, gallop)
         # Enough landings for the doodle's ground touches, unless that would stride much
         # faster than the body does.
-        needed = math.ceil(len(context.footholds) / max(1, gait.touches_per_cycle)) + 1
+        # (Fractional counts too: a trot of 2.5 cycles lands its fore feet five times, and
+        # the last landing of each, back to standing, takes no touch.)
+        wanted = len(context.footholds) / max(1, gait.touches_per_cycle) + 1.0
+        needed = step * math.ceil(wanted / step - 1e-9)
         while cycles < needed:
             quicker = period_of(
                 context.duration,
@@ -351,11 +358,11 @@ def plan_gait(
         return _plan_cycles(context, gait, count, gallop, pad)
 
     plan = planned(cycles)
-    best, best_reach = plan, _worst_reach(context, plan)
+    best, best_reach = plan, _worst_reach(context, plan, gallop)
     while best_reach > limit and cycles < most:
         cycles += step
         plan = planned(cycles)
-        reach = _worst_reach(context, plan)
+        reach = _worst_reach(context, plan, gallop)
         if reach < best_reach:
             best, best_reach = plan, reach
     best.notes.update(predicted_frequency=predicted_frequency(context), froude=context.froude)
@@ -363,14 +370,46 @@ def plan_gait(
     return best
 
 
-def _worst_reach(context: SegmentContext, plan: MotionPlan) -> float:
-    worst = 0.0
+#: Share of the drawn foot's distance fore or aft of its shoulder or hip that the middle of
+#: its stride keeps (:func:`stance_centres`).
+DRAWN_STANCE = 0.15
+
+
+def stance_centres(context: SegmentContext, gallop: bool = False) -> np.ndarray:
+    """``(4,)`` x of each foot's stride middle from the body centre, in the local frame.
+
+    A stepping foot sweeps back under its shoulder or hip, landing ahead of it
+    and lifting behind; a drawing may stand with its feet well fore or aft (a
+    walking pose, a dachshund's forefeet ahead of its chest), and a stride
+    centred there would reach far ahead or behind and crouch the body. So the
+    footholds between the first and last step are centred on the shoulder or
+    hip, moved :data:`DRAWN_STANCE` of the way toward where the foot is drawn;
+    the first and last stance stand where the drawing does. A gallop's or
+    canter's feet reach well fore and aft anyway: theirs stay where they are
+    drawn (``gallop``).
+    """
+    if gallop:
+        return np.array([context.foot_offset(leg) for leg in LEG_NAMES])
+    out = np.empty(len(LEG_NAMES))
     for k, leg in enumerate(LEG_NAMES):
-        # Measured from where the foot stands under its shoulder or hip in the drawing (a
-        # walking pose may stand with its feet well fore or aft).
+        base = float(context.base_offset(leg)[0])
+        out[k] = base + DRAWN_STANCE * (context.foot_offset(leg) - base)
+    return out
+
+
+def _worst_reach(context: SegmentContext, plan: MotionPlan, gallop: bool = False) -> float:
+    """Farthest a planted foot is fore or aft of where it stands, in leg lengths: from the
+    drawn foot in the first and last stance, from the stride's middle
+    (:func:`stance_centres`) in between."""
+    worst = 0.0
+    centres = stance_centres(context, gallop)
+    for k, leg in enumerate(LEG_NAMES):
         planted = plan.contacts[:, k]
-        base_x = plan.body[planted, 0] + context.foot_offset(leg)
-        reach = np.abs(plan.goals[planted, k, 0] - base_x) / context.skeleton.leg_length(leg)
+        swings = np.cumsum(~planted)
+        standing = (swings == 0) | (swings == swings[-1])
+        centre = np.where(standing, context.foot_offset(leg), centres[k])
+        base_x = plan.body[:, 0] + centre
+        reach = np.abs(plan.goals[:, k, 0] - base_x)[planted] / context.skeleton.leg_length(leg)
         worst = max(worst, float(reach.max(initial=0.0)))
     return worst
 
@@ -397,6 +436,7 @@ def _plan_cycles(
 
     grid = np.linspace(0.0, duration, 257)
     offsets = np.array([context.foot_offset(leg) for leg in LEG_NAMES])
+    centres = stance_centres(context, gallop)
     stance_mid = np.full((legs, most_steps), duration)
     stance_mid[:, :-1] = np.minimum((ends[:, :-1] + starts[:, 1:]) / 2.0, duration)
     for k in range(legs):
@@ -414,15 +454,17 @@ def _plan_cycles(
     footholds = np.empty((legs, most_steps + 1))
     for round_ in range(4):
         if round_ == 1:
-            anchored = _anchors(context, gait, counts, footholds - offsets[:, None], cycles)
+            anchored = _anchors(
+                context, gait, counts, footholds - centres[:, None], cycles, centres
+            )
         footholds[:, 0] = offsets
-        footholds[:, 1:] = np.interp(stance_mid, grid, body_grid) + offsets[:, None]
+        footholds[:, 1:] = np.interp(stance_mid, grid, body_grid) + centres[:, None]
         for k in range(legs):
             footholds[k, counts[k] :] = distance + offsets[k]
         for (k, j), x in anchored.items():
             footholds[k, j + 1] = x
         feet = np.stack(
-            [_foot_x(grid, starts[k], ends[k], footholds[k]) - offsets[k] for k in range(legs)]
+            [_foot_x(grid, starts[k], ends[k], footholds[k]) - centres[k] for k in range(legs)]
         )
         body_grid = _smooth(feet.mean(axis=0), grid, 0.75 * period)
         # Smoothing pulls the ends in: put them back where the feet stand at rest.
@@ -612,16 +654,22 @@ def _steady_head(
 
 
 def _anchors(
-    context: SegmentContext, gait: Gait, counts: np.ndarray, planned: np.ndarray, cycles: float
+    context: SegmentContext,
+    gait: Gait,
+    counts: np.ndarray,
+    planned: np.ndarray,
+    cycles: float,
+    centres: np.ndarray,
 ) -> dict[tuple[int, int], float]:
     """Footholds the doodle names, as {(leg, swing): x}.
 
     A foothold is where the doodle touched the ground, that is where the body
     centre comes down: a landing of the lead foot (and of a partner landing
     with it, trot's diagonal) is moved so that the foot lands there plus its
-    rest distance from the body centre. Each foothold takes the landing
-    planned nearest to it (``planned`` ``(4, m + 1)``: each landing's x minus
-    the foot's rest offset; ``counts`` ``(4,)`` the steps of each foot over the
+    stride middle's distance from the body centre (``centres`` ``(4,)``,
+    :func:`stance_centres`). Each foothold takes the landing planned nearest
+    to it (``planned`` ``(4, m + 1)``: each landing's x minus the foot's
+    stride middle; ``counts`` ``(4,)`` the steps of each foot over the
     segment's ``cycles``); the last landing of each foot, which brings the
     animal back to standing, takes none. A foothold further than the gait's
     ``anchor_shift`` (in strides) from every free landing is left to the
@@ -640,13 +688,12 @@ def _anchors(
             for j in range(int(counts[LEG_NAMES.index(leg)]) - 1)
         ),
     )
-    offsets = np.array([context.foot_offset(leg) for leg in LEG_NAMES])
     limit = gait.anchor_shift * stride
     out: dict[tuple[int, int], float] = {}
     for foothold, (_, lead, j) in _match_in_order(np.sort(context.footholds), candidates, limit):
         for k, leg in enumerate(LEG_NAMES):
             if abs(gait.footfall[leg] - gait.footfall[LEG_NAMES[lead]]) < 1e-9:
-                out[(k, j)] = float(foothold) + offsets[k]
+                out[(k, j)] = float(foothold) + centres[k]
     return out
 
 

@@ -184,3 +184,27 @@ def test_a_long_body_on_short_legs_sits_as_steep_as_its_straight_forelegs_allow(
     root = float(skeleton.node("rear_near_hip")[1] - skeleton.node("root")[1])
     steepest = np.degrees(np.arcsin((withers - root) / chord))
     assert 0.8 * steepest <= sit.torso <= steepest + 1.0
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_planted_legs_keep_085_of_their_length_in_every_bodys_walk_and_trot(name: str) -> None:
+    """Issue 11 item 5, for every generated body (a dachshund's forefeet drawn ahead of its
+    chest, a cat drawn mid-stride): planted legs at least 0.85 of their drawn shoulder- or
+    hip-to-toe length in at least 95 % of stance frames seen side-on."""
+    character = body(name)
+    ratios = []
+    for motion in ("walk", "trot"):
+        animation, _ = played(motion, name)
+        for k, leg in enumerate(LEG_NAMES):
+            base = NODE_INDEX[f"{leg}_shoulder" if k < 2 else f"{leg}_hip"]
+            toe = NODE_INDEX[f"{leg}_toe"]
+            drawn = np.linalg.norm(
+                character.joint(f"{leg}_toe")
+                - character.joint(f"{leg}_shoulder" if k < 2 else f"{leg}_hip")
+            )
+            for pose in animation.frames:
+                if pose.contacts[leg] and abs(np.cos(pose.yaw)) > 0.999:
+                    nodes = np.vstack([pose.joints, pose.ends])
+                    ratios.append(np.linalg.norm(nodes[toe] - nodes[base]) / drawn)
+    share = float(np.mean(np.array(ratios) >= 0.85))
+    assert share >= 0.95, f"{name}: {share:.3f}"

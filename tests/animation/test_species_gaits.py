@@ -133,6 +133,39 @@ def test_a_horse_strides_less_often_than_a_cat_and_a_mix_in_between() -> None:
         assert horse <= mix <= cat
 
 
+def _strides_per_second(animation: Animation) -> float:
+    """Lift-offs per foot over the animation's duration (a fractional count of strides)."""
+    return float(np.mean([len(t) for t in _lift_times(animation)])) / animation.duration
+
+
+@pytest.mark.parametrize("doodle", ["walk", "trot", "gallop"])
+def test_on_the_example_doodles_a_horse_strides_at_most_0_7_times_as_often_as_a_cat(
+    doodle: str,
+) -> None:
+    """The example drawing and doodle files, as --species cat / horse / --mix: the trot's
+    drawn ground touches and a short walk both used to give the horse as many strides as the
+    cat (whole cycles: 4 against 3 in the trot, 0.75)."""
+    import argparse
+
+    from kiosk.cli.animate import load
+    from tests.conftest import REPO
+
+    rates = {}
+    for species, mix in (("cat", None), ("horse", None), (None, "cat:0.5,horse:0.5")):
+        args = argparse.Namespace(
+            cat=str(REPO / "examples" / "cat.inkml"),
+            doodle=str(REPO / "examples" / f"{doodle}.inkml"),
+            fps=60.0,
+            speed=1.0,
+            config=None,
+            species=species,
+            mix=mix,
+        )
+        rates[species or "mix"] = _strides_per_second(load(args)[1])
+    assert rates["horse"] <= 0.7 * rates["cat"], rates
+    assert rates["horse"] < rates["mix"] < rates["cat"], rates
+
+
 def test_stride_frequency_follows_dynamic_similarity() -> None:
     from kiosk.animation.animate import _context
 
