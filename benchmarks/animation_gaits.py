@@ -375,9 +375,11 @@ def main() -> None:
             min(c, h) - 1e-9 <= m <= max(c, h) + 1e-9
             for c, h, m in zip(table["cat"], table["horse"], table["mix"], strict=True)
         )
+        under = sum(r <= 0.7 for r in ratio)
         print(
             f"  horse / cat over the {label}: median {statistics.median(ratio):.2f}, worst "
-            f"{max(ratio):.2f} (target <= 0.7); mix in between: {between}/{len(ratio)}"
+            f"{max(ratio):.2f}, <= 0.7 in {under}/{len(ratio)} (target <= 0.7); mix in "
+            f"between: {between}/{len(ratio)}"
         )
 
 
