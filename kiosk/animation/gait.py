@@ -125,19 +125,33 @@ def _liftoffs(gait: Gait) -> np.ndarray:
     return liftoff - liftoff.min()
 
 
-def _fewest_down(gait: Gait, squeeze: float) -> int:
-    """Fewest feet planted at once over three cycles whose first and last are squeezed."""
+#: Longest flight (all feet off the ground) a squeezed first or last cycle may have, over
+#: the steady cycles' flight.
+FLIGHT_SLACK = 2.0
+
+#: Phases (in cycles) at which :func:`_footing` samples three cycles.
+_PHASES = np.linspace(0.0, 3.0 + 1.0, 801)
+
+
+def _footing(gait: Gait, squeeze: float) -> tuple[int, float]:
+    """Over three cycles whose first and last are squeezed: the fewest feet planted at
+    once, and the longest stretch (in cycles) with no foot down."""
     starts = _unpadded_lifts(gait, 3, squeeze)
-    phases = np.linspace(0.0, 3.0 + 1.0, 800)
-    swinging = np.zeros_like(phases)
+    phases = _PHASES
+    swinging = np.zeros(len(phases))
     for k in range(len(LEG_NAMES)):
         for start in starts[k]:
             swinging += (phases >= start) & (phases < start + 1.0 - gait.duty)
-    return int(len(LEG_NAMES) - swinging.max())
+    off = swinging == len(LEG_NAMES)
+    edges = np.flatnonzero(np.diff(np.r_[0, off.astype(np.int8), 0]))
+    longest = int((edges[1::2] - edges[::2]).max(initial=0))
+    return int(len(LEG_NAMES) - swinging.max()), longest * float(_PHASES[1] - _PHASES[0])
 
 
 def _squeeze(gait: Gait) -> float:
-    """The strongest squeeze (down to :data:`SQUEEZE`) that keeps the gait's fewest feet down."""
+    """The strongest squeeze (down to :data:`SQUEEZE`) that keeps the gait's fewest feet down
+    and, for a gait with a flight, a flight at most :data:`FLIGHT_SLACK` times its steady
+    cycles' one."""
     return _squeeze_of(tuple(float(gait.footfall[leg]) for leg in LEG_NAMES), float(gait.duty))
 
 
@@ -150,9 +164,12 @@ def _squeeze_of(footfall: tuple[float, ...], duty: float) -> float:
         bob=0.0,
         bobs_per_cycle=1,
     )
-    steady = _fewest_down(gait, 1.0)
+    # Squeezing a gallop's lift-offs together would make its start and its stop one long
+    # leap (all four feet swinging at once): a horse's trot started with a 0.55 s flight.
+    steady, flight = _footing(gait, 1.0)
     for squeeze in np.linspace(SQUEEZE, 1.0, 11):
-        if _fewest_down(gait, float(squeeze)) >= steady:
+        down, longest = _footing(gait, float(squeeze))
+        if down >= steady and longest <= FLIGHT_SLACK * flight + 0.01:
             return float(squeeze)
     return 1.0
 
