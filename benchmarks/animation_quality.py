@@ -9,7 +9,10 @@ by the real interpreter and played at 60 fps at the animal's scale:
 - ``step``: the largest move of any joint relative to the root, in H (<= 0.35);
 - sit: pelvis over its standing height (<= 0.35), hocks above the ground in
   H (<= 0.15), torso pitch in degrees (30-70), forefeet planted, seated to the end;
-- jump: gravity of each flight of the root, m/s^2 (5-20);
+- jump: gravity of each flight of the root, m/s^2 (5-20); each landing: the frames the body
+  goes on down after the forefeet touch (3-6), the largest loss of its fall speed in one frame
+  over the touch-down speed (<= 0.6; 1 is a dead stop) and the largest bone turn about the
+  touch-down;
 - turn round: seconds it takes (>= 0.25), and the torso's drawn width over its depth when it
   faces the viewer half-way (a card seen edge-on: 0).
 
@@ -30,6 +33,7 @@ from tests.animation.quality import (
     body,
     end_on_width,
     flight_gravity,
+    landing_measures,
     metres_per_pixel,
     played,
     sit_measures,
@@ -69,6 +73,12 @@ def main() -> None:
                 jumps = sum(s.type == "jump" for s in segments)
                 bad |= len(gravity) < jumps or any(not 5.0 <= g <= 20.0 for g in gravity)
                 details.append("g " + " ".join(f"{g:.1f}" for g in gravity))
+                for landing in landing_measures(animation, character, segments):
+                    bad |= not 3 <= landing.falling <= 7 or landing.sharpest > 0.6
+                    details.append(
+                        f"land {landing.falling} fr, stop {landing.sharpest:.2f}, "
+                        f"turn {landing.turn:.0f}"
+                    )
             if motion in ("turn", "sequence"):
                 seconds, yaw_step = turn_measures(animation)
                 bad |= seconds < 0.25

@@ -20,6 +20,8 @@ Measures (H: standing height; 60 fps):
   move of any joint relative to the root, in H;
 - :func:`sit_measures`: the seated pose at the end of the sit;
 - :func:`flight_gravity`: the gravity the root's flight implies, in m/s^2;
+- :func:`landing_measures`: how the forefeet take each jump's landing (the bones' turn about
+  the touch-down, how many frames the body goes on down, how sharply its fall stops);
 - :func:`turn_measures`: how long a turn round takes;
 - :func:`end_on_width`: how wide the drawn torso is, over its depth, when the animal faces the
   viewer half-way through a turn round (a card seen edge-on would be 0).
@@ -51,6 +53,7 @@ __all__ = [
     "doodle_segments",
     "end_on_width",
     "flight_gravity",
+    "landing_measures",
     "played",
     "sit_measures",
     "smoothness",
@@ -306,6 +309,50 @@ def flight_gravity(animation: Animation, segments: tuple[Segment, ...], mpp: flo
             continue
         fit = np.polyfit(times[a:b], root_y[a:b], 2)
         out.append(float(2.0 * fit[0] * mpp))
+    return out
+
+
+@dataclass(frozen=True)
+class LandingMeasures:
+    turn: float  # largest bone turn (degrees) from 3 frames before the touch-down to 6 after
+    falling: int  # frames the body centre goes on down, from the last frame in the air
+    sharpest: float  # largest loss of the centre's fall per frame in one frame, over its first
+
+
+def landing_measures(
+    animation: Animation, character: Character, segments: tuple[Segment, ...]
+) -> list[LandingMeasures]:
+    """For each jump's landing (the first frame with a foot down after a flight of 5 frames or
+    more): the bones' turn about it and how the body centre's fall stops. The centre (mid
+    root to withers) still falling counts while it moves down more than a tenth of what it did
+    in the step into the touch-down frame; ``sharpest`` 1 is a fall stopped dead."""
+    contacts = np.array([[p.contacts[leg] for leg in LEG_NAMES] for p in animation.frames])
+    jumping = np.array([segments[p.segment].type == "jump" for p in animation.frames])
+    flying = ~contacts.any(axis=1) & jumping
+    joints = np.array([p.joints for p in animation.frames])
+    centre = (joints[:, JOINT_INDEX["root"], 1] + joints[:, JOINT_INDEX["spine_3"], 1]) / 2.0
+    directions = bone_directions(animation, character)
+    dots = np.clip(np.sum(directions[1:] * directions[:-1], axis=-1), -1.0, 1.0)
+    turns = np.degrees(np.arccos(dots)).max(axis=1)  # (F - 1,) into frame f + 1
+    out = []
+    padded = np.r_[False, flying, False].astype(int)
+    edges = np.flatnonzero(np.diff(padded))
+    for a, b in zip(edges[::2], edges[1::2], strict=True):
+        if b - a < 5 or b >= len(centre):
+            continue
+        steps = np.diff(centre[b - 1 : b + 12])
+        first = max(float(steps[0]), 1e-9)
+        falling = 0
+        while falling < len(steps) and steps[falling] > 0.1 * first:
+            falling += 1
+        losses = -np.diff(steps[: max(falling, 1) + 1])
+        out.append(
+            LandingMeasures(
+                turn=float(turns[max(b - 4, 0) : b + 6].max()),
+                falling=falling,
+                sharpest=float(max(losses.max(initial=0.0), 0.0) / first),
+            )
+        )
     return out
 
 

@@ -17,6 +17,7 @@ from tests.animation.quality import (
     BODIES,
     body,
     flight_gravity,
+    landing_measures,
     metres_per_pixel,
     played,
     sit_measures,
@@ -125,6 +126,35 @@ def test_every_gait_is_smooth_for_every_body(motion: str, name: str) -> None:
 @pytest.mark.parametrize("name", ALL)
 def test_no_bone_turns_more_than_30_degrees_a_frame_in_a_jump(name: str) -> None:
     animation, _ = played("jump", name)
+    turn, step = smoothness(animation, body(name))
+    assert turn <= 30.0
+    assert step <= 0.35
+
+
+@pytest.mark.parametrize("name", ALL)
+@pytest.mark.parametrize("motion", ["jump", "sequence"])
+def test_the_forefeet_take_a_landing_over_three_frames_without_a_snap(
+    motion: str, name: str
+) -> None:
+    # Issue 11, items 2 and 6, at the touch-down, alone and after a walk and a trot: no bone
+    # turns more than 30 degrees in the frames about it (the dachshund's forearm turned 36 in
+    # the sequence: the body was planned to touch down below where its feet met the ground,
+    # so the falling body drove the forelegs from 0.92 of their length to 0.65 in one frame),
+    # and the body goes on down for 3-6 frames, no frame taking more than 60% of the fall
+    # speed away (the kitten's and long_front's fall stopped in 1-2).
+    animation, segments = played(motion, name)
+    landings = landing_measures(animation, body(name), segments)
+    assert len(landings) == 1
+    landing = landings[0]
+    assert landing.turn <= 30.0
+    assert 3 <= landing.falling <= 7
+    assert landing.sharpest <= 0.6
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_no_bone_turns_more_than_30_degrees_a_frame_in_a_sequence(name: str) -> None:
+    # Walk, trot, jump, turn round and walk, sit: the seams and the landing included.
+    animation, _ = played("sequence", name)
     turn, step = smoothness(animation, body(name))
     assert turn <= 30.0
     assert step <= 0.35

@@ -6,10 +6,11 @@ above the standing body) and down to the landing height it takes
 ``sqrt(2 rise / g) + sqrt(2 fall / g)``. The rest of the drawn time goes to
 the crouch (0.15-0.45 s), the push-off (the hind legs extend, as long as it
 takes to reach the take-off speed from the crouch), the landing (the body
-goes on down for 5-6 frames' worth of time, 0.083-0.1 s, while the
-forelegs absorb it) and the follow-through (the hind feet land, the
-forelegs step forward, the body rises back; 0.25-0.45 s). The flight's top
-comes when the pen reached the top of the drawn arc where it can.
+goes on down for 3-6 frames, 0.05-0.1 s, at a constant deceleration while
+the forelegs fold and the body levels out about them) and the
+follow-through (the hind feet land, the forelegs step forward, the body
+rises back; 0.25-0.45 s). The flight's top comes when the pen reached the
+top of the drawn arc where it can.
 
 Drawn slower than that (more time than the jump needs), the jump is not
 stretched into a float: it keeps its physical length and the animal stands
@@ -29,6 +30,20 @@ first and tuck, then reach forward and down for the landing over the second
 half of the flight; the hind legs push, tuck under the body and land close
 behind the forefeet. The tail counterbalances the pitch.
 
+Landing. The forefeet touch down under the shoulders at ``TOUCH_REACH`` of
+the legs, the body nose down and, so, higher than standing: that is where
+the feet meet the ground, and the fall is taken from there (a body planned
+to touch down lower drove the forelegs from 0.92 of their length to 0.65 in
+the touch-down frame: a fall stopped dead and a forearm turning 36 degrees
+in one frame). The front stops first, at its own constant deceleration, as
+the forelegs fold toward ``LANDING_FOLD`` (a small animal's fast landing
+deeper, to ``DEEPEST_FOLD``, so that the fall still takes 3 frames); the
+body levels out about it while the hips go on down (no lower than
+``HIND_LANDING`` of the hind legs); the centre stops at a constant
+deceleration. The legs' last joint is chosen frame by frame so that no bone
+snaps (the gaits' leg smoothing), and the toes fold or flatten no faster
+than ``TOES_RATE``.
+
 Pure: numpy only.
 """
 
@@ -39,9 +54,10 @@ from collections.abc import Callable
 
 import numpy as np
 
-from kiosk.animation.gait import _lower_to_reach
+from kiosk.animation.gait import FOLD, _lower_to_reach, _smooth_legs
 from kiosk.animation.keyframes import KeyFrames
 from kiosk.animation.plan import MotionPlan, SegmentContext, controller, posed_angles, smoothstep
+from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX
 from kiosk.sketch.model import LEG_NAMES
 
 __all__ = ["JumpTiming", "plan_jump", "timing"]
@@ -56,12 +72,22 @@ DEEPEST = 0.3
 CROUCH = (0.15, 0.45)
 ABSORB = (0.05, 0.1)
 FOLLOW = (0.25, 0.45)
-#: How far the forelegs give when they take the landing, in leg lengths (of the shortest leg;
-#: from 0.92 of their length at touch-down to 0.67, just above the fold limit the gait's
-#: lowering keeps: the elbows fold, the chest goes down).
-GIVE = 0.25
+#: How far the forelegs reach (fraction of their length) when the forefeet touch down:
+#: not locked straight, so that they can start to fold at once.
+TOUCH_REACH = 0.92
+#: How far the forelegs fold when they take the landing: from ``TOUCH_REACH`` at
+#: touch-down to this (just above the fold limit the gait's lowering keeps).
+LANDING_FOLD = 0.62
+#: Lowest the hips go over the absorption, in hind-leg lengths above the ground (the hind
+#: feet come down under them after).
+HIND_LANDING = 0.65
+#: Deepest the forelegs fold when the gentler ``LANDING_FOLD`` would stop the fall in
+#: less than 3 frames (a small animal's fast landing), in leg lengths.
+DEEPEST_FOLD = 0.4
+#: Fastest the toes fold or flatten, radians per second (15 degrees a frame at 60 fps).
+TOES_RATE = 15.0
 #: How far ahead of its rest spot under the shoulder a forefoot lands, in foreleg lengths.
-FORE_AHEAD = 0.2
+FORE_AHEAD = 0.0
 #: Height the body centre rises above standing as the legs extend at take-off, in H.
 EXTENSION = 0.08
 #: How far the hind legs reach (fraction of their length) when their feet leave the ground:
@@ -113,9 +139,9 @@ def timing(
 ) -> JumpTiming:
     """The phases of the jump (see the module docstring); ``crouch`` is its depth in pixels,
     ``rise_fall(apex)`` how far the root rises from take-off to the top and falls from the top
-    to the landing for an apex that high (pixels), ``give`` how far the forelegs fold to take
-    the landing (pixels): the absorption lasts as long as stopping the fall in that distance at
-    a constant deceleration takes (3-6 frames at 60 fps)."""
+    to the landing for an apex that high (pixels), ``give`` how far the body centre can go on
+    down after the forefeet touch (pixels): the absorption lasts as long as stopping the fall in
+    that distance at a constant deceleration takes (3-6 frames at 60 fps)."""
     skeleton = context.skeleton
     height = skeleton.standing_height
     duration = max(context.duration, 1e-6)
@@ -245,15 +271,18 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
 
     def landing_height(pitch: float) -> float:
         """Body centre y when the forefeet touch down, the legs reaching but not locked
-        straight (0.92 of their length), so that they can start to fold at once."""
-        y = rest_y
+        straight (0.92 of their length), so that they can start to fold at once. Nose down,
+        that is higher than standing: the feet meet the ground there, and a body planned
+        to touch down lower would drive the legs from 0.92 to their standing reach and
+        beyond in the touch-down frame (a fall stopped dead, one forearm snapping)."""
+        y = -math.inf
         cos_l, sin_l = math.cos(pitch), math.sin(pitch)
         for leg, spot in (
             ("fore_near", landing_x + ahead),
             ("fore_far", landing_x + ahead - 0.04 * body_length),
         ):
             base = context.base_offset(leg)
-            length = 0.92 * skeleton.leg_length(leg)
+            length = TOUCH_REACH * skeleton.leg_length(leg)
             across = (
                 spot + context.foot_offset(leg) - (landing_x + cos_l * base[0] - sin_l * base[1])
             )
@@ -283,8 +312,49 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
         end = landing_height(down) + root_below_centre(down)
         return max(start - top, 0.0), max(end - top, 0.0)
 
+    def landing_gives(pitch: float) -> tuple[float, float, float]:
+        """How the body can go on down after the forefeet touch with the body ``pitch`` nose
+        down: (how far the front can go down as the forelegs fold from their touch-down reach
+        to ``LANDING_FOLD``, how far more the body centre can go as the body levels out
+        about the front, and the pitch it levels out to), in pixels and radians. The hips
+        go on down toward the hind feet, but no lower than ``HIND_LANDING`` of the hind legs
+        above the ground once the centre is all the way down."""
+        cos_l, sin_l = math.cos(pitch), math.sin(pitch)
+        folded = []
+        for leg, spot in (
+            ("fore_near", landing_x + ahead),
+            ("fore_far", landing_x + ahead - 0.04 * body_length),
+        ):
+            base = context.base_offset(leg)
+            length = skeleton.leg_length(leg)
+            across = (
+                spot + context.foot_offset(leg) - (landing_x + cos_l * base[0] - sin_l * base[1])
+            )
+            down = math.sqrt(max((TOUCH_REACH * length) ** 2 - across**2, 0.0))
+            folded.append(down - LANDING_FOLD * length)
+        front = max(min(folded), 0.0)
+        touch = landing_height(pitch)
+        level, end = 0.0, pitch
+        for end_pitch in np.linspace(pitch, 0.0, 25)[1:]:
+            more = half_chord * (math.sin(rest_angle + pitch) - math.sin(rest_angle + end_pitch))
+            centre = touch + front + more
+            cos_e, sin_e = math.cos(end_pitch), math.sin(end_pitch)
+            if any(
+                context.toe_y(leg)
+                - (
+                    centre
+                    + sin_e * context.base_offset(leg)[0]
+                    + cos_e * context.base_offset(leg)[1]
+                )
+                < HIND_LANDING * skeleton.leg_length(leg)
+                for leg in LEG_NAMES[2:]
+            ):
+                break
+            level, end = more, float(end_pitch)
+        return front, level, end
+
     # (the hind legs, coming forward under the dipping body to land, must have room too)
-    give = GIVE * min(skeleton.leg_length(leg) for leg in LEG_NAMES)
+    give = sum(landing_gives(pitches(wanted)[1])[:2])
     phases = timing(context, crouch, rise_fall, give)
     apex_height = phases.apex_height
     t_crouch, t_push, t_off = phases.crouch_start, phases.push_start, phases.takeoff
@@ -331,9 +401,22 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
     down_speed = math.sqrt(2.0 * gravity * phases.fall)
     crouch_y = rest_y + crouch
     absorb_time = max(t_absorbed - t_land, 1e-6)
-    # The forelegs give: the fall stops at a constant deceleration over the absorption.
-    # (at a constant deceleration over 3-6 frames, or as far as the forelegs give)
-    lowest_y = landing_y + min(0.5 * down_speed * absorb_time, give)
+    # The fall stops at a constant deceleration over the absorption (3-6 frames): the
+    # forelegs fold and brake the front (sooner, at their own constant deceleration), and
+    # the body levels out about it while the hips go on down.
+    lowest_y = landing_y + 0.5 * down_speed * absorb_time
+    front_give, level_give, level_pitch = landing_gives(landing_pitch)
+    centre_drop = lowest_y - landing_y
+    if centre_drop <= front_give + level_give:
+        front_drop = centre_drop * front_give / max(front_give + level_give, 1e-9)
+    else:  # not room enough for 3 frames: the forelegs fold deeper, down to DEEPEST_FOLD
+        deepest_front = front_give + (LANDING_FOLD - DEEPEST_FOLD) * fore_reach
+        front_drop = min(centre_drop - level_give, deepest_front)
+        centre_drop = front_drop + level_give
+        lowest_y = landing_y + centre_drop
+        t_absorbed = t_land + 2.0 * centre_drop / max(down_speed, 1e-6)
+        absorb_time = t_absorbed - t_land
+    front_time = 2.0 * front_drop / max(down_speed, 1e-6)
     y = np.full(len(times), rest_y)
     x = np.zeros(len(times))
     crouching = (times > t_crouch) & (times <= t_push)
@@ -370,14 +453,29 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
         + (rest_y - lowest_y) * smoothstep((times - t_absorbed) / (t_settled - t_absorbed)),
         y,
     )
-    # The front goes on down with the forelegs, nose down, while they take the landing; then
-    # the body levels out (no faster than PITCH_SWEEP) by the time the hind feet come down.
-    pitch = np.where(absorbing, landing_pitch, pitch)
+    # Over the absorption the pitch follows from where the front and the centre are (the
+    # front stops first); then the body levels out (no faster than PITCH_SWEEP).
+    since = np.clip(times - t_land, 0.0, None)
+    front_y = np.where(
+        since < front_time,
+        down_speed * since - 0.5 * down_speed * since**2 / max(front_time, 1e-9),
+        front_drop,
+    )
+    centre_y = y - landing_y
+    chord_sin = np.clip(
+        math.sin(rest_angle + landing_pitch) + (front_y - centre_y) / max(half_chord, 1e-9),
+        -1.0,
+        1.0,
+    )
+    pitch = np.where(absorbing, np.arcsin(chord_sin) - rest_angle, pitch)
+    end_pitch = (
+        float(np.arcsin(chord_sin[absorbing][-1]) - rest_angle) if absorbing.any() else level_pitch
+    )
     level_at = t_absorbed + 0.25 * (t_settled - t_absorbed)
-    level_at = max(level_at, t_absorbed + 1.5 * landing_pitch * lever / (PITCH_SWEEP * height))
+    level_at = max(level_at, t_absorbed + 1.5 * abs(end_pitch) * lever / (PITCH_SWEEP * height))
     pitch = np.where(
         settling,
-        landing_pitch * (1.0 - smoothstep((times - t_absorbed) / max(level_at - t_absorbed, 1e-6))),
+        end_pitch * (1.0 - smoothstep((times - t_absorbed) / max(level_at - t_absorbed, 1e-6))),
         pitch,
     )
     plan.pitch[:] = pitch
@@ -462,7 +560,8 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
         # further than 0.92 of the leg.
         dx, dy = air_x - base_x, air_y - base_y
         far = np.hypot(dx, dy)
-        shrink = np.minimum(1.0, 0.92 * skeleton.leg_length(leg) / np.maximum(far, 1e-9))
+        most = TOUCH_REACH if fore else 0.92
+        shrink = np.minimum(1.0, most * skeleton.leg_length(leg) / np.maximum(far, 1e-9))
         air_x, air_y = base_x + dx * shrink, base_y + dy * shrink
         plan.goals[:, k, 0] = np.where(air, air_x, planted_x)
         plan.goals[:, k, 1] = np.where(air, np.minimum(air_y, toe_y), toe_y)
@@ -494,6 +593,14 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
     # Once the forefeet are down, the hind feet coming forward to land count too: the body
     # does not dip lower than they can fold under it (else it would spring up when they land).
     counted = plan.contacts | (times >= t_land)[:, None]
+    # While the forelegs take the landing they fold deeper than a gait's lowering lets them
+    # (down to DEEPEST_FOLD), until the body has risen off them again.
+    fore_reach_now = _reach(context, plan, LEG_NAMES[:2])
+    deep = (times >= t_land) & (fore_reach_now < FOLD + 0.02)
+    if deep.any():
+        last = int(np.flatnonzero(deep)[-1])
+        deep[int(np.flatnonzero(times >= t_land)[0]) : last + 1] = True
+    counted[deep, :2] = False
     _lower_to_reach(context, plan, only=counted)
     plan.body[flying, 1] = lowered[flying]
     # A lifted foot's goal is in the body's frame: it moves with the body (a foot left where
@@ -508,7 +615,11 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
         # flat rather than have them flipped up out of the ground in one frame).
         clearance = (context.toe_y(leg) - plan.goals[:, k, 1]) / (0.15 * skeleton.leg_length(leg))
         plan.toes_flex[:, k] *= np.clip(clearance, 0.0, 1.0)
+        # ... and they neither fold nor flatten faster than TOES_RATE (a foot meeting the
+        # ground with the body dropping fast would flip them flat in one frame).
+        plan.toes_flex[:, k] = _rate_limited(plan.toes_flex[:, k], times, TOES_RATE)
 
+    _smooth_legs(context, plan)
     # The head stays on the target; the tail swings against the pitch.
     fade = np.clip(plan.pitch, -1.0, 1.0)
     plan.add_angle("neck", -0.5 * fade)
@@ -526,6 +637,33 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
         flight_time=float(flight),
     )
     return plan
+
+
+def _rate_limited(values: np.ndarray, times: np.ndarray, rate: float) -> np.ndarray:
+    """``values`` ``(F,)`` (non-negative) lowered where needed so that they change by at most
+    ``rate`` per second between frames (a lower value wins: it pulls its neighbours down)."""
+    out = values.copy()
+    steps = np.diff(times) * rate
+    for f in range(1, len(out)):
+        out[f] = min(out[f], out[f - 1] + steps[f - 1])
+    for f in range(len(out) - 2, -1, -1):
+        out[f] = min(out[f], out[f + 1] + steps[f])
+    return out
+
+
+def _reach(context: SegmentContext, plan: MotionPlan, legs: tuple[str, ...]) -> np.ndarray:
+    """``(F,)`` the shortest distance of a foot goal of ``legs`` from its shoulder or hip, in
+    leg lengths, as the plan poses the body."""
+    skeleton = context.skeleton
+    angles, roots = posed_angles(skeleton, plan)
+    nodes = skeleton.forward(roots, angles)
+    out = np.full(len(plan.body), np.inf)
+    for leg in legs:
+        k = LEG_NAMES.index(leg)
+        base = nodes[:, NODE_INDEX[LEG_CHAINS[leg][0]]]
+        distance = np.hypot(*(plan.goals[:, k] - base).T) / skeleton.leg_length(leg)
+        out = np.minimum(out, distance)
+    return out
 
 
 def _root_offset(context: SegmentContext, plan: MotionPlan) -> np.ndarray:
