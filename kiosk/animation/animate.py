@@ -377,14 +377,10 @@ def _get_up(previous: MotionPlan, plan: MotionPlan, times: np.ndarray) -> None:
         # whole get-up too, a gallop after a sit would get up with all four feet in the air.
         if np.hypot(*(plan.goals[rows[0], k] - start)) <= 0.25:
             continue
-        # It steps over the first half of the get-up (lifted only then), and from there
-        # follows the next motion, so the other feet's steps never leave it in the air too.
-        step = 1.0 - _ease01(times[rows] / (0.5 * GET_UP_TIME))
-        moving = step > 0.0
         length = float(np.hypot(*(plan.goals[rows[-1], k] - start)))
-        plan.goals[rows, k] = step[:, None] * start + (1.0 - step[:, None]) * plan.goals[rows, k]
-        plan.goals[rows, k, 1] -= 0.15 * length * np.sin(np.pi * (1.0 - step))
-        plan.contacts[rows[moving], k] = False
+        plan.goals[rows, k] = w[:, None] * start + (1.0 - w[:, None]) * plan.goals[rows, k]
+        plan.goals[rows, k, 1] -= 0.15 * length * np.sin(np.pi * (1.0 - w))
+        plan.contacts[rows, k] = False
 
 
 def _heels(plan: MotionPlan) -> tuple[np.ndarray, np.ndarray]:

@@ -312,7 +312,7 @@ def test_a_gallop_or_trot_starts_and_stops_without_a_long_leap(body: str) -> Non
 def test_a_gallop_after_a_sit_gets_up_without_floating() -> None:
     """Getting up from a sit lifted every foot that moved at all during the get-up, so a
     gallop (whose feet all swing soon) got up with all four feet off the ground for most of
-    a second; now only a foot the sit drew elsewhere steps, over the get-up's first half."""
+    a second; now only a foot the sit drew elsewhere steps."""
     segments = [
         Segment("sit", 0.0, 1.0, 650.0, 650.0),
         Segment("gallop", 1.0, 2.8, 650.0, 2050.0, footholds=(950.0, 1350.0, 1750.0)),
