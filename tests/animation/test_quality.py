@@ -14,7 +14,7 @@ from kiosk.animation.skeleton import NODE_INDEX, Skeleton
 from kiosk.animation.skinning import Skin
 from kiosk.sketch.model import JOINT_INDEX, LEG_NAMES
 from tests.animation.quality import (
-    BODIES,
+    MOTIONS,
     body,
     flight_gravity,
     landing_measures,
@@ -96,36 +96,13 @@ def test_a_walk_out_and_back_turns_round_without_popping(name: str) -> None:
     assert last.direction == -body(name).direction
 
 
-@pytest.mark.parametrize("name", NAMED)
-@pytest.mark.parametrize("motion", ["sit", "jump", "sequence"])
-def test_no_joint_jumps_between_frames(motion: str, name: str) -> None:
-    animation, _ = played(motion, name)
-    _, step = smoothness(animation, body(name))
-    assert step <= 0.35
-
-
-@pytest.mark.parametrize("name", ["cat", "horse", "cat_left"])
-@pytest.mark.parametrize("motion", ["sit", "jump"])
-def test_no_bone_turns_more_than_30_degrees_a_frame(motion: str, name: str) -> None:
-    animation, _ = played(motion, name)
-    turn, _ = smoothness(animation, body(name))
-    assert turn <= 30.0
-
-
-@pytest.mark.parametrize("name", list(BODIES))
-@pytest.mark.parametrize("motion", ["walk", "trot", "gallop"])
-def test_every_gait_is_smooth_for_every_body(motion: str, name: str) -> None:
-    # Issue 11, item 6, for the gaits: at 60 fps no bone turns more than 30 degrees and no
-    # joint moves more than 0.35 H relative to the root between two frames.
-    animation, _ = played(motion, name)
-    turn, step = smoothness(animation, body(name))
-    assert turn <= 30.0
-    assert step <= 0.35
-
-
 @pytest.mark.parametrize("name", ALL)
-def test_no_bone_turns_more_than_30_degrees_a_frame_in_a_jump(name: str) -> None:
-    animation, _ = played("jump", name)
+@pytest.mark.parametrize("motion", MOTIONS)
+def test_no_bone_turns_30_degrees_and_no_joint_jumps_between_frames(motion: str, name: str) -> None:
+    # Issue 11, item 6, for every motion and body, the seams included (the sequence walks,
+    # trots, jumps, turns round and walks, sits): at 60 fps no bone turns more than 30
+    # degrees and no joint moves more than 0.35 H relative to the root between two frames.
+    animation, _ = played(motion, name)
     turn, step = smoothness(animation, body(name))
     assert turn <= 30.0
     assert step <= 0.35
@@ -149,15 +126,6 @@ def test_the_forefeet_take_a_landing_over_three_frames_without_a_snap(
     assert landing.turn <= 30.0
     assert 3 <= landing.falling <= 7
     assert landing.sharpest <= 0.6
-
-
-@pytest.mark.parametrize("name", ALL)
-def test_no_bone_turns_more_than_30_degrees_a_frame_in_a_sequence(name: str) -> None:
-    # Walk, trot, jump, turn round and walk, sit: the seams and the landing included.
-    animation, _ = played("sequence", name)
-    turn, step = smoothness(animation, body(name))
-    assert turn <= 30.0
-    assert step <= 0.35
 
 
 @pytest.mark.parametrize("name", ["cat", "dachshund", "horse", "cat_left"])
