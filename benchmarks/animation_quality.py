@@ -13,6 +13,9 @@ by the real interpreter and played at 60 fps at the animal's scale:
   goes on down after the forefeet touch (3-6), the largest loss of its fall speed in one frame
   over the touch-down speed (<= 0.6; 1 is a dead stop) and the largest bone turn about the
   touch-down;
+- gallop: stride in hip heights (>= 2) and spine flexion in degrees (>= 15);
+- walk, trot: share of stance frames whose planted legs keep 0.85 of their drawn length
+  (>= 0.95);
 - turn round: seconds it takes (>= 0.25), and the torso's drawn width over its depth when it
   faces the viewer half-way (a card seen edge-on: 0).
 
@@ -33,11 +36,13 @@ from tests.animation.quality import (
     body,
     end_on_width,
     flight_gravity,
+    gallop_measures,
     landing_measures,
     metres_per_pixel,
     played,
     sit_measures,
     smoothness,
+    stance_share,
     turn_measures,
 )
 
@@ -79,6 +84,14 @@ def main() -> None:
                         f"land {landing.falling} fr, stop {landing.sharpest:.2f}, "
                         f"turn {landing.turn:.0f}"
                     )
+            if motion == "gallop":
+                stride, spine = gallop_measures(animation, character, segments)
+                bad |= not (stride >= 2.0 and spine >= 15.0)
+                details.append(f"stride {stride:.2f} h, spine {spine:.0f} deg")
+            if motion in ("walk", "trot"):
+                share = stance_share(animation, character)
+                bad |= not share >= 0.95
+                details.append(f"stance >= 0.85 in {100 * share:.0f} %")
             if motion in ("turn", "sequence"):
                 seconds, yaw_step = turn_measures(animation)
                 bad |= seconds < 0.25

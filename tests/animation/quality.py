@@ -20,6 +20,8 @@ Measures (H: standing height; 60 fps):
   move of any joint relative to the root, in H;
 - :func:`sit_measures`: the seated pose at the end of the sit;
 - :func:`flight_gravity`: the gravity the root's flight implies, in m/s^2;
+- :func:`gallop_measures`: a gallop's stride in hip heights and its spine flexion;
+- :func:`stance_share`: how much of the stance planted legs keep 0.85 of their length;
 - :func:`landing_measures`: how the forefeet take each jump's landing (the bones' turn about
   the touch-down, how many frames the body goes on down, how sharply its fall stops);
 - :func:`turn_measures`: how long a turn round takes;
@@ -29,6 +31,7 @@ Measures (H: standing height; 60 fps):
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cache
 
@@ -53,10 +56,12 @@ __all__ = [
     "doodle_segments",
     "end_on_width",
     "flight_gravity",
+    "gallop_measures",
     "landing_measures",
     "played",
     "sit_measures",
     "smoothness",
+    "stance_share",
     "turn_measures",
 ]
 
@@ -237,6 +242,52 @@ def smoothness(animation: Animation, character: Character) -> tuple[float, float
     relative = nodes - nodes[:, NODE_INDEX["root"]][:, None]
     step = np.linalg.norm(np.diff(relative, axis=0), axis=-1).max()
     return turn, float(step / character.standing_height)
+
+
+def gallop_measures(
+    animation: Animation, character: Character, segments: tuple[Segment, ...]
+) -> tuple[float, float]:
+    """(stride in hip heights, spine flexion in degrees) of the first gallop.
+
+    The stride is the gallop's mean speed over its stride frequency (one over the median
+    time between a foot's lift-offs); the flexion is the range, over the gallop's middle
+    half, of the angle between the first and the last spine bone.
+    """
+    index = next(i for i, s in enumerate(segments) if s.type == "gallop")
+    frames = [f for f in animation.frames if f.segment == index]
+    times = np.array([f.t for f in frames])
+    contacts = np.array([[f.contacts[leg] for leg in LEG_NAMES] for f in frames])
+    lifts = [times[1:][contacts[:-1, k] & ~contacts[1:, k]] for k in range(len(LEG_NAMES))]
+    intervals = np.concatenate([np.diff(t) for t in lifts if len(t) >= 2] or [np.array([])])
+    segment = segments[index]
+    hip = character.ground_y - character.joint("rear_near_hip")[1]
+    stride = math.nan
+    if len(intervals):
+        speed = abs(segment.x_end - segment.x_start) / max(segment.duration, 1e-9)
+        stride = float(speed * np.median(intervals) / hip)
+    nodes = np.array([np.vstack([f.joints, f.ends]) for f in frames])
+    bones = []
+    for a, b in (("root", "spine_1"), ("spine_2", "spine_3")):
+        d = nodes[:, NODE_INDEX[b]] - nodes[:, NODE_INDEX[a]]
+        bones.append(np.arctan2(d[:, 1], d[:, 0]))
+    flex = np.degrees(np.unwrap(bones[1] - bones[0]))
+    middle = flex[len(flex) // 4 : max(len(flex) // 4 + 1, 3 * len(flex) // 4)]
+    return stride, float(np.ptp(middle))
+
+
+def stance_share(animation: Animation, character: Character) -> float:
+    """Share of stance frames (feet planted, seen side-on) whose leg, shoulder or hip to
+    toe, is at least 0.85 of its drawn length."""
+    ratios = []
+    for k, leg in enumerate(LEG_NAMES):
+        girdle = f"{leg}_shoulder" if k < 2 else f"{leg}_hip"
+        base, toe = NODE_INDEX[girdle], NODE_INDEX[f"{leg}_toe"]
+        drawn = np.linalg.norm(character.joint(f"{leg}_toe") - character.joint(girdle))
+        for pose in animation.frames:
+            if pose.contacts[leg] and abs(np.cos(pose.yaw)) > 0.999:
+                nodes = np.vstack([pose.joints, pose.ends])
+                ratios.append(np.linalg.norm(nodes[toe] - nodes[base]) / drawn)
+    return float(np.mean(np.array(ratios) >= 0.85)) if ratios else math.nan
 
 
 @dataclass(frozen=True)

@@ -17,11 +17,13 @@ from tests.animation.quality import (
     MOTIONS,
     body,
     flight_gravity,
+    gallop_measures,
     landing_measures,
     metres_per_pixel,
     played,
     sit_measures,
     smoothness,
+    stance_share,
     turn_measures,
 )
 
@@ -188,21 +190,18 @@ def test_a_long_body_on_short_legs_sits_as_steep_as_its_straight_forelegs_allow(
 def test_planted_legs_keep_085_of_their_length_in_every_bodys_walk_and_trot(name: str) -> None:
     """Issue 11 item 5, for every generated body (a dachshund's forefeet drawn ahead of its
     chest, a cat drawn mid-stride): planted legs at least 0.85 of their drawn shoulder- or
-    hip-to-toe length in at least 95 % of stance frames seen side-on."""
-    character = body(name)
-    ratios = []
+    hip-to-toe length in at least 95 % of stance frames seen side-on (the cat drawn mid-stride
+    kept 84 % while every stride was centred on where its feet were drawn)."""
     for motion in ("walk", "trot"):
-        animation, _ = played(motion, name)
-        for k, leg in enumerate(LEG_NAMES):
-            base = NODE_INDEX[f"{leg}_shoulder" if k < 2 else f"{leg}_hip"]
-            toe = NODE_INDEX[f"{leg}_toe"]
-            drawn = np.linalg.norm(
-                character.joint(f"{leg}_toe")
-                - character.joint(f"{leg}_shoulder" if k < 2 else f"{leg}_hip")
-            )
-            for pose in animation.frames:
-                if pose.contacts[leg] and abs(np.cos(pose.yaw)) > 0.999:
-                    nodes = np.vstack([pose.joints, pose.ends])
-                    ratios.append(np.linalg.norm(nodes[toe] - nodes[base]) / drawn)
-    share = float(np.mean(np.array(ratios) >= 0.85))
-    assert share >= 0.95, f"{name}: {share:.3f}"
+        share = stance_share(played(motion, name)[0], body(name))
+        assert share >= 0.95, f"{name} {motion}: {share:.3f}"
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_every_gallop_strides_two_hip_heights_and_flexes_its_spine(name: str) -> None:
+    """Issue 11 item 4 on the gallop each body's doodle draws: at least 2 hip heights a
+    stride, the spine flexing at least 15 degrees over the stride."""
+    animation, segments = played("gallop", name)
+    stride, spine = gallop_measures(animation, body(name), segments)
+    assert stride >= 2.0
+    assert spine >= 15.0
