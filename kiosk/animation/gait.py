@@ -9,7 +9,9 @@ steps than a small one however short the segment: each foot lifts once per
 cycle, swings along an arc and lands where the body will be over it half-way
 through its next stance, its strides centred near its shoulder or hip
 (:func:`stance_centres`); the first stance starts from the standing pose and
-the last one ends in it, so segments chain. The body
+the last one ends in it, so segments chain. The first and last cycle bring
+the feet's lift-offs closer together, as an animal setting off or stopping
+does, but never into one long leap (:func:`_squeeze`). The body
 centre speeds up and slows down over the first and last cycle. Footholds the
 doodle asks for (trot, gallop) bend the body's progress so that the named
 foot lands on them. The body is lowered wherever a stance or swing foot
@@ -329,10 +331,11 @@ def plan_gait(
     (:func:`timed_cycles`; ``gallop`` for a gallop or canter), or a few more
     so that each of the doodle's ground touches gets a landing (at most
     :data:`TOUCH_HURRY` quicker, and never so many that a gallop's stride
-    falls below :data:`GALLOP_STRIDE` hip heights). When a foot would have to reach further
-    than the gait's ``reach`` from where it stands in the drawing, the
-    segment is replanned with more, shorter cycles (a short segment with a
-    long way to go gets quick steps), one :func:`cycle_step` at a time.
+    falls below :data:`GALLOP_STRIDE` hip heights). When a planted foot would
+    have to reach further than the gait's ``reach`` from where it stands
+    (:func:`_worst_reach`), the segment is replanned with more, shorter cycles
+    (a short segment with a long way to go gets quick steps), one
+    :func:`cycle_step` at a time.
     """
     period = wanted_period(context, gait, gallop)
     step = cycle_step(gait)
