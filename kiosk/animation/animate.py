@@ -53,7 +53,15 @@ from kiosk.animation.plan import (
     SegmentContext,
     posed_angles,
 )
-from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX, NODE_NAMES, Skeleton, wrap_angle
+from kiosk.animation.skeleton import (
+    LEG_CHAINS,
+    NODE_INDEX,
+    NODE_NAMES,
+    Skeleton,
+    held_leg,
+    two_link,
+    wrap_angle,
+)
 from kiosk.doodle.model import Segment
 from kiosk.errors import UnusableInput
 from kiosk.sketch.model import JOINT_NAMES, LEG_NAMES, Character
@@ -481,17 +489,7 @@ def _solve_legs(
         named = np.isfinite(wanted) & (weight > 0.0)
         heel = np.where(named, heel + np.nan_to_num(wrap_angle(wanted - heel)) * weight, heel)
         wrist = goal - heel_len * np.c_[np.cos(heel), np.sin(heel)]
-        to_wrist = wrist - base
-        reach = np.clip(
-            np.hypot(to_wrist[:, 0], to_wrist[:, 1]),
-            abs(upper_len - lower_len) + 1e-3,
-            upper_len + lower_len - 1e-3,
-        )
-        cos_knee = (upper_len**2 + reach**2 - lower_len**2) / (2.0 * upper_len * reach)
-        first = np.arctan2(to_wrist[:, 1], to_wrist[:, 0]) + side * np.arccos(
-            np.clip(cos_knee, -1.0, 1.0)
-        )
-        knee_at = base + upper_len * np.c_[np.cos(first), np.sin(first)]
+        first, knee_at = two_link(base, wrist, upper_len, lower_len, side)
         second = np.arctan2(wrist[:, 1] - knee_at[:, 1], wrist[:, 0] - knee_at[:, 0])
         seed = np.c_[
             wrap_angle(first - base_angle), wrap_angle(second - first), wrap_angle(heel - second)
@@ -545,27 +543,9 @@ def _locked_seed(
     straight: float,
     side: float,
 ) -> np.ndarray:
-    """``(M, 3)`` leg angles reaching ``goal`` with the third joint held at ``straight``.
-
-    Forearm and cannon make one rigid link from the elbow to the toe joint; the
-    law of cosines places the elbow.
-    """
-    rigid = np.array([lower_len + heel_len * np.cos(straight), heel_len * np.sin(straight)])
-    rigid_len = float(np.hypot(*rigid))
-    bend = float(np.arctan2(rigid[1], rigid[0]))  # rigid link's angle from the forearm
-    to_goal = goal - base
-    reach = np.clip(
-        np.hypot(to_goal[:, 0], to_goal[:, 1]),
-        abs(upper_len - rigid_len) + 1e-3,
-        upper_len + rigid_len - 1e-3,
-    )
-    cos_at_base = (upper_len**2 + reach**2 - rigid_len**2) / (2.0 * upper_len * reach)
-    first = np.arctan2(to_goal[:, 1], to_goal[:, 0]) + side * np.arccos(
-        np.clip(cos_at_base, -1.0, 1.0)
-    )
-    elbow = base + upper_len * np.c_[np.cos(first), np.sin(first)]
-    link = np.arctan2(goal[:, 1] - elbow[:, 1], goal[:, 0] - elbow[:, 0])
-    forearm = link - bend
+    """``(M, 3)`` leg angles reaching ``goal`` with the third joint held at ``straight``
+    (forearm and cannon one rigid link: :func:`~kiosk.animation.skeleton.held_leg`)."""
+    first, forearm = held_leg(base, goal, (upper_len, lower_len, heel_len), straight, side)
     return np.c_[
         wrap_angle(first - base_angle),
         wrap_angle(forearm - first),

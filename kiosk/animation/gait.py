@@ -39,7 +39,7 @@ from kiosk.animation.plan import (
     posed_angles,
     smoothstep,
 )
-from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX, wrap_angle
+from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX, held_leg, two_link, wrap_angle
 from kiosk.peaks import find_peaks
 from kiosk.sketch.model import LEG_NAMES
 
@@ -960,25 +960,16 @@ def _smooth_legs(context: SegmentContext, plan: MotionPlan) -> None:
         heel = seed[:, None] + HEEL_CHOICES[None, :]  # (F, C)
         if plan.locked is not None and plan.locked[:, k].any():
             locked = plan.locked[:, k]
-            heel[locked] = _locked_heel(
-                base[locked],
-                goal[locked],
-                upper,
-                lower,
-                heel_len,
-                skeleton.rest_angles[chain_i[2]],
-                side,
-            )[:, None]
+            straight = float(skeleton.rest_angles[chain_i[2]])
+            _, forearm = held_leg(
+                base[locked], goal[locked], (upper, lower, heel_len), straight, side
+            )
+            heel[locked] = (forearm + straight)[:, None]
         wrist = goal[:, None, :] - heel_len * np.stack([np.cos(heel), np.sin(heel)], axis=-1)
+        first, knee = two_link(base[:, None, :], wrist, upper, lower, side)
         to_wrist = wrist - base[:, None, :]
         distance = np.hypot(to_wrist[..., 0], to_wrist[..., 1])
         shortest, longest = abs(upper - lower) + 1e-3, upper + lower - 1e-3
-        reach = np.clip(distance, shortest, longest)
-        cos_knee = (upper**2 + reach**2 - lower**2) / (2.0 * upper * reach)
-        first = np.arctan2(to_wrist[..., 1], to_wrist[..., 0]) + side * np.arccos(
-            np.clip(cos_knee, -1.0, 1.0)
-        )
-        knee = base[:, None, :] + upper * np.stack([np.cos(first), np.sin(first)], axis=-1)
         second = np.arctan2(wrist[..., 1] - knee[..., 1], wrist[..., 0] - knee[..., 0])
         relative = np.stack(
             [
@@ -1037,33 +1028,6 @@ def _within_reach(
     eased = knee + (cap - knee) * np.tanh((distance[far] - knee) / (cap - knee))
     out[far] = base[far] + offset[far] * (eased / distance[far])[:, None]
     return out
-
-
-def _locked_heel(
-    base: np.ndarray,
-    goal: np.ndarray,
-    upper: float,
-    lower: float,
-    heel_len: float,
-    straight: float,
-    side: float,
-) -> np.ndarray:
-    """``(M,)`` absolute heel-link angle of a leg whose third joint is held at ``straight``
-    (forearm and cannon one rigid link), reaching from ``base`` to ``goal`` ``(M, 2)``."""
-    rigid = np.array([lower + heel_len * math.cos(straight), heel_len * math.sin(straight)])
-    rigid_len = float(np.hypot(*rigid))
-    bend = math.atan2(rigid[1], rigid[0])
-    to_goal = goal - base
-    reach = np.clip(
-        np.hypot(to_goal[:, 0], to_goal[:, 1]),
-        abs(upper - rigid_len) + 1e-3,
-        upper + rigid_len - 1e-3,
-    )
-    cos_base = (upper**2 + reach**2 - rigid_len**2) / (2.0 * upper * reach)
-    first = np.arctan2(to_goal[:, 1], to_goal[:, 0]) + side * np.arccos(np.clip(cos_base, -1, 1))
-    elbow = base + upper * np.c_[np.cos(first), np.sin(first)]
-    forearm = np.arctan2(goal[:, 1] - elbow[:, 1], goal[:, 0] - elbow[:, 0]) - bend
-    return np.asarray(forearm + straight)
 
 
 def _cheapest_paths(cost: np.ndarray, links: np.ndarray) -> np.ndarray:

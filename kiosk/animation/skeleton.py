@@ -30,6 +30,8 @@ __all__ = [
     "NODE_INDEX",
     "NODE_NAMES",
     "Skeleton",
+    "held_leg",
+    "two_link",
     "wrap_angle",
 ]
 
@@ -113,6 +115,47 @@ def _limit_key(name: str) -> str:
 def wrap_angle(angle: np.ndarray | float) -> np.ndarray:
     """Angles wrapped into ``[-pi, pi)``."""
     return (np.asarray(angle) + np.pi) % (2.0 * np.pi) - np.pi
+
+
+def two_link(
+    base: np.ndarray, target: np.ndarray, first: float, second: float, side: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """A two-link chain from ``base`` to ``target`` ``(..., 2)``: links ``first`` and
+    ``second`` long, bending to ``side`` (+1 or -1; a cat's elbow points back, its knee
+    forward). Returns the first link's absolute angle ``(...)`` and the middle joint
+    ``(..., 2)``, by the law of cosines; a target out of range is taken at the nearest
+    distance the chain reaches."""
+    to_target = target - base
+    reach = np.clip(
+        np.hypot(to_target[..., 0], to_target[..., 1]),
+        abs(first - second) + 1e-3,
+        first + second - 1e-3,
+    )
+    cos_base = (first**2 + reach**2 - second**2) / (2.0 * first * reach)
+    angle = np.arctan2(to_target[..., 1], to_target[..., 0]) + side * np.arccos(
+        np.clip(cos_base, -1.0, 1.0)
+    )
+    joint = base + first * np.stack([np.cos(angle), np.sin(angle)], axis=-1)
+    return angle, joint
+
+
+def held_leg(
+    base: np.ndarray,
+    goal: np.ndarray,
+    lengths: tuple[float, float, float],
+    straight: float,
+    side: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """A leg of three links (``lengths``: upper, lower, heel) whose third joint is held at
+    ``straight`` (a horse's carpus locked in stance: forearm and cannon one rigid link),
+    reaching from ``base`` to ``goal`` ``(M, 2)``. Returns the absolute angles ``(M,)`` of
+    the upper and the lower link (the heel link's is the lower's plus ``straight``)."""
+    upper, lower, heel = lengths
+    rigid = np.array([lower + heel * np.cos(straight), heel * np.sin(straight)])
+    bend = float(np.arctan2(rigid[1], rigid[0]))  # the rigid link's angle from the forearm
+    first, elbow = two_link(base, goal, upper, float(np.hypot(*rigid)), side)
+    link = np.arctan2(goal[:, 1] - elbow[:, 1], goal[:, 0] - elbow[:, 0])
+    return first, link - bend
 
 
 @dataclass(frozen=True, eq=False)
