@@ -40,31 +40,12 @@ from kiosk.animation.plan import (
     smoothstep,
 )
 from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX, held_leg, two_link, wrap_angle
-from kiosk.peaks import find_peaks
 from kiosk.sketch.model import LEG_NAMES
 
-__all__ = ["Gait", "gait_for", "plan_gait", "predicted_frequency", "stride_limits"]
+__all__ = ["Gait", "gait_for", "plan_gait", "predicted_frequency"]
 
 #: Fraction of a leg's full length a foot may be from its shoulder or hip.
 REACH = 0.95
-
-
-def stride_limits(context: SegmentContext, gait: Gait) -> tuple[float, float]:
-    """(preferred, longest) stride per cycle in pixels for this character and gait."""
-    legs = min(context.skeleton.leg_length(leg) for leg in LEG_NAMES)
-    longest = 2.0 * 0.5 * legs / max(gait.duty, 0.2)
-    return gait.preferred_stride * legs, max(longest, gait.preferred_stride * legs)
-
-
-def count_arcs(context: SegmentContext) -> int:
-    """How many up-and-down arcs the segment's doodle path makes (0 when it has no path)."""
-    path = context.path
-    if len(path) < 5:
-        return 0
-    height = -path[:, 1]
-    prominence = 0.05 * context.skeleton.standing_height
-    peaks, _ = find_peaks(height, prominence=prominence)
-    return len(peaks)
 
 
 #: Largest horizontal distance of a foot goal from its shoulder or hip, in leg lengths,
@@ -259,13 +240,6 @@ SWING_LAUNCH = 0.3
 #: Shortest swing of a foot, seconds: at 60 frames a second a quicker one turns the leg's
 #: bones more than 30 degrees a frame. (Cats swing a foot in about 0.2-0.3 s.)
 MIN_SWING = 0.12
-
-
-def _swing_time(context: SegmentContext, gait: Gait, cycles: float, gallop: bool = False) -> float:
-    """Seconds each foot swings with ``cycles`` cycles over the segment."""
-    period = wanted_period(context, gait, gallop)
-    pad = pad_for(context.duration, gait, cycles, period)
-    return period_of(context.duration, gait, cycles, pad) * (1.0 - gait.duty)
 
 
 def wanted_period(context: SegmentContext, gait: Gait, gallop: bool = False) -> float:
@@ -543,8 +517,7 @@ def _plan_cycles(
     plan.pitch[:] = pitch * np.sin(2.0 * np.pi * phase) * fade
     plan.spine_bend[:] = _spine_wave(plan, offsets, gait.spine_swing * (1.0 - body.spine_stiffness))
     plan.spine_bend *= fade
-    crouch = 0.0 * _crouch_needed(context, plan, gait, grid, body_x_of, period)
-    body_y = skeleton.body_centre[1] + (crouch + dip - rise) * fade
+    body_y = skeleton.body_centre[1] + (dip - rise) * fade
     plan.body[:, 0] = progress
     plan.body[:, 1] = body_y
     _lower_smoothly(context, plan, period)
@@ -807,35 +780,6 @@ def _suspension_phase(gait: Gait) -> float:
     return float(np.angle(np.exp(2j * np.pi * quiet).mean()) / (2.0 * np.pi) % 1.0) - float(
         min((gait.footfall[leg] - (1.0 - gait.duty)) % 1.0 for leg in LEG_NAMES)
     )
-
-
-def _crouch_needed(
-    context: SegmentContext,
-    plan: MotionPlan,
-    gait: Gait,
-    grid: np.ndarray,
-    body_x_of: Callable[[np.ndarray], np.ndarray],
-    period: float,
-) -> float:
-    """How far to lower the body for the whole gait so that the longest reach is comfortable."""
-    skeleton = context.skeleton
-    worst = 0.0
-    times = context.times
-    body_x = body_x_of(times)
-    for k, leg in enumerate(LEG_NAMES):
-        base = context.base_offset(leg)
-        reach = REACH * skeleton.leg_length(leg) * 0.97
-        # Only planted feet ask the body down: a swinging foot may stretch toward its goal.
-        planted = plan.contacts[:, k]
-        horizontal = np.abs(plan.goals[planted, k, 0] - (body_x[planted] + base[0]))
-        vertical = np.sqrt(np.maximum(reach**2 - horizontal**2, 0.0))
-        rest_vertical = context.toe_y(leg) - (skeleton.body_centre[1] + base[1])
-        worst = max(worst, float(np.max(rest_vertical - vertical, initial=0.0)))
-    # Never so low that a leg cannot fold under the body.
-    for leg in LEG_NAMES:
-        rest_vertical = context.toe_y(leg) - (skeleton.body_centre[1] + context.base_offset(leg)[1])
-        worst = min(worst, max(0.0, rest_vertical - FOLD * skeleton.leg_length(leg)))
-    return worst
 
 
 #: Seconds either side over which a change in how low the body must be is spread.

@@ -12,27 +12,12 @@ Pure: numpy only.
 
 from __future__ import annotations
 
-import math
-
-from kiosk.animation.body import DEFAULT_BODY, Gait
-from kiosk.animation.gait import gait_for, plan_gait, stride_limits
+from kiosk.animation.body import DEFAULT_BODY
+from kiosk.animation.gait import gait_for, plan_gait
 from kiosk.animation.plan import MotionPlan, SegmentContext, controller
 
 #: The default body plan's walk (a cat's).
 WALK = DEFAULT_BODY.gaits["walk"]
-
-
-def cycles_for(context: SegmentContext, gait: Gait, arcs: int) -> int:
-    """Cycles to cover the segment: ``arcs`` where the legs allow, else more or fewer.
-
-    (The count a doodle's arcs would give; the gaits now take theirs from the
-    body's timing, :func:`kiosk.animation.gait.timed_cycles`.)
-    """
-    preferred, longest = stride_limits(context, gait)
-    fewest = max(1, math.ceil(context.distance / longest))
-    wanted = arcs if arcs > 0 else max(1, round(context.distance / preferred))
-    most = max(1, math.floor(context.duration / gait.min_period))
-    return max(fewest, min(wanted, most))
 
 
 @controller("walk")
