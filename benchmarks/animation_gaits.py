@@ -25,6 +25,13 @@ Then the same cat drawing and doodles played as ``--species cat``, ``horse``
 and a 50/50 mix: strides per second of each, and the horse over the cat, over
 the whole animation (a jump's take-off and a sit's shuffle count as strides, and
 are the same for every species) and over the walk, trot and gallop segments only.
+For the doodles where the horse strides more than 0.7 times as often as the
+cat: which of its gait segments stepped more often than the body's timing
+asked, and why (``kiosk.animation.gait.plan_gait``'s notes): landings for the
+doodle's ground touches, or reach, a planted foot that would otherwise stand
+further from its shoulder or hip than the gait allows (in a short segment, the
+first or last stance: a walk's feet lift and land up to 3/4 of a cycle apart
+while the body starts or stops).
 
 Targets (issue 10): species right >= 90 %; frequency within a factor 1.6
 of the prediction for >= 90 % of segments; horse <= 0.7 x cat with the mix in
@@ -38,10 +45,12 @@ Run: ``PYTHONPATH=$PWD python benchmarks/animation_gaits.py [--count N]``.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import statistics
 import sys
 from collections import defaultdict
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -52,7 +61,7 @@ from kiosk import bodyplans
 from kiosk.animation import animate
 from kiosk.animation.body import BodyPlan
 from kiosk.animation.model import Animation
-from kiosk.animation.plan import GRAVITY
+from kiosk.animation.plan import CONTROLLERS, GRAVITY, MotionPlan, SegmentContext
 from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX
 from kiosk.doodle.interpret import interpret
 from kiosk.doodle.model import Segment
@@ -243,6 +252,41 @@ def strides_per_second(animation: Animation, segments: list[Segment] | None = No
     return float(lifted.sum()) / 4.0 / max(duration, 1e-6)
 
 
+@contextlib.contextmanager
+def plan_notes() -> Iterator[dict[int, dict[str, float]]]:
+    """While open, each walk, trot and gallop plan's notes (why it took its count of
+    cycles, :func:`kiosk.animation.gait.plan_gait`) by segment index."""
+    notes: dict[int, dict[str, float]] = {}
+    saved = {name: CONTROLLERS[name] for name in GAITS}
+
+    def recording(name: str):  # type: ignore[no-untyped-def]
+        def plan(context: SegmentContext) -> MotionPlan:
+            made = saved[name](context)
+            notes[context.index] = dict(made.notes)
+            return made
+
+        return plan
+
+    CONTROLLERS.update({name: recording(name) for name in GAITS})
+    try:
+        yield notes
+    finally:
+        CONTROLLERS.update(saved)
+
+
+def stepped_more(notes: dict[str, float], lifted: float) -> str:
+    """Why a gait segment of ``lifted`` lift-offs per foot stepped more than its timing asked:
+    ``"touches"`` (landings for the doodle's ground touches), ``"reach"`` (a planted foot
+    would have reached beyond the gait's reach), both, or ``""``."""
+    timed, touches = notes.get("timed_cycles", math.nan), notes.get("touch_cycles", math.nan)
+    why = []
+    if touches > timed + 1e-9:
+        why.append("touches")
+    if lifted > touches + 1e-9 and notes.get("touch_reach", 0.0) > notes.get("reach_limit", 1.0):
+        why.append("reach")
+    return "+".join(why)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--count", type=int, default=12, help="drawings per preset")
@@ -345,6 +389,7 @@ def main() -> None:
     rates: dict[str, list[float]] = defaultdict(list)
     gait_rates: dict[str, list[float]] = defaultdict(list)
     kinds: dict[str, dict[str, int]] = defaultdict(lambda: defaultdict(int))
+    horse_notes: list[tuple[list[Segment], Animation, dict[int, dict[str, float]]]] = []
     for seed in range(args.count * 2):
         try:
             segments = interpret(fitted_doodle(seed, cat_drawing), cat_drawing)
@@ -353,7 +398,10 @@ def main() -> None:
         if not any(s.type in GAITS for s in segments):
             continue
         for name, body in plans.items():
-            animation = animate(cat_drawing, segments, fps=60.0, body=body)
+            with plan_notes() as notes:
+                animation = animate(cat_drawing, segments, fps=60.0, body=body)
+            if name == "horse":
+                horse_notes.append((segments, animation, notes))
             rates[name].append(strides_per_second(animation))
             gait_rates[name].append(strides_per_second(animation, segments))
             for index, segment in enumerate(segments):
@@ -380,6 +428,32 @@ def main() -> None:
             f"  horse / cat over the {label}: median {statistics.median(ratio):.2f}, worst "
             f"{max(ratio):.2f}, <= 0.7 in {under}/{len(ratio)} (target <= 0.7); mix in "
             f"between: {between}/{len(ratio)}"
+        )
+    # Why the horse steps more often than its own timing asks, doodle by doodle.
+    ratio = [h / c for h, c in zip(gait_rates["horse"], gait_rates["cat"], strict=True)]
+    misses = [i for i, r in enumerate(ratio) if r > 0.7]
+    reasons: dict[str, int] = defaultdict(int)
+    reach_excess = []
+    for i in misses:
+        segments, animation, notes = horse_notes[i]
+        for index, note in notes.items():
+            frames = [f for f in animation.frames if f.segment == index]
+            contacts = np.array([[f.contacts[leg] for leg in LEG_NAMES] for f in frames])
+            lifted = float((contacts[:-1] & ~contacts[1:]).sum()) / 4.0
+            why = stepped_more(note, lifted)
+            if why:
+                reasons[why] += 1
+            if "reach" in why:
+                reach_excess.append(note["touch_reach"] / note["reach_limit"])
+    told = ", ".join(f"{why} {n}" for why, n in sorted(reasons.items())) or "none"
+    print(
+        f"  the {len(misses)} doodles over 0.7: horse gait segments that stepped more than "
+        f"its timing asked, and why: {told}"
+    )
+    if reach_excess:
+        print(
+            "    at the timed count a planted foot would reach "
+            f"{min(reach_excess):.2f}-{max(reach_excess):.2f} x the gait's reach"
         )
 
 

@@ -313,8 +313,9 @@ def plan_gait(
     """
     period = wanted_period(context, gait, gallop)
     step = cycle_step(gait)
+    timed = math.nan  # a count given by the caller: no timing asked
     if cycles is None:
-        cycles = timed_cycles(context, gait, gallop)
+        cycles = timed = timed_cycles(context, gait, gallop)
         # Enough landings for the doodle's ground touches, unless that would stride much
         # faster than the body does.
         # (Fractional counts too: a trot of 2.5 cycles lands its fore feet five times, and
@@ -353,13 +354,21 @@ def plan_gait(
 
     plan = planned(cycles)
     best, best_reach = plan, _worst_reach(context, plan, gallop)
+    # Why the plan took the count it did: what the body's timing asked, what the doodle's
+    # touches asked, and how far a planted foot would have reached at that count.
+    why = {"timed_cycles": timed, "touch_cycles": cycles, "touch_reach": best_reach}
     while best_reach > limit and cycles < most:
         cycles += step
         plan = planned(cycles)
         reach = _worst_reach(context, plan, gallop)
         if reach < best_reach:
             best, best_reach = plan, reach
-    best.notes.update(predicted_frequency=predicted_frequency(context), froude=context.froude)
+    best.notes.update(
+        why,
+        predicted_frequency=predicted_frequency(context),
+        froude=context.froude,
+        reach_limit=limit,
+    )
     _smooth_legs(context, best)
     return best
 

@@ -93,3 +93,43 @@ def test_a_trot_of_three_touches_takes_two_and_a_half_cycles_for_a_horse() -> No
     plan = G.plan_gait(context, gait)
     assert plan.notes["cycles"] == 2.5
     assert math.isclose(plan.notes["cycles"] / G.cycle_step(gait), 5.0)
+
+
+def _walk_context(hips: float, duration: float, species: str):  # type: ignore[no-untyped-def]
+    """A walk of the test cat drawing ``hips`` hip heights long over ``duration`` seconds."""
+    from kiosk.animation.animate import _context
+    from kiosk.animation.skeleton import Skeleton
+    from kiosk.doodle.model import Segment
+    from tests.characters import make_cat
+
+    cat = make_cat()
+    body = bodyplans.body_for(species)
+    skeleton = Skeleton.from_character(cat, limits=body.joint_limits)
+    mpp = body.standing_height_m / skeleton.standing_height
+    probe = Segment("walk", 0.0, 1.0, 650.0, 651.0)
+    one = _context(skeleton, probe, 0, np.zeros(1), 1.0, 1.0, 1.0, True, mpp, body)
+    hip_px = one.hip_height_m / one.metres_per_pixel
+    segment = Segment("walk", 0.0, duration, 650.0, 650.0 + hips * hip_px)
+    times = np.arange(0.0, duration + 1e-9, 1 / 60)
+    return _context(skeleton, segment, 0, times, duration, 1.0, 1.0, True, mpp, body)
+
+
+def test_a_plan_notes_why_it_stepped_more_often_than_its_timing_asked() -> None:
+    """A horse walking the cat drawing 2.5 hip heights in 1.2 s: its timing asks for fewer
+    cycles than its legs can take (a planted foot would reach too far while the body starts
+    or stops), so it takes more, and its notes say so; a long slow walk keeps its timing."""
+    short = _walk_context(2.5, 1.2, "horse")
+    gait, _ = G.gait_for(short, "walk")
+    plan = G.plan_gait(short, gait)
+    notes = plan.notes
+    assert notes["timed_cycles"] == G.timed_cycles(short, gait)
+    assert notes["touch_cycles"] == notes["timed_cycles"]  # no ground touches drawn
+    assert notes["touch_reach"] > notes["reach_limit"]
+    assert notes["cycles"] > notes["timed_cycles"]
+    assert G._worst_reach(short, plan) < notes["touch_reach"]
+
+    long = _walk_context(12.0, 12.0, "horse")
+    gait, _ = G.gait_for(long, "walk")
+    plan = G.plan_gait(long, gait)
+    assert plan.notes["touch_reach"] <= plan.notes["reach_limit"]
+    assert plan.notes["cycles"] == plan.notes["timed_cycles"]
