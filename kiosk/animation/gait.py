@@ -12,11 +12,16 @@ through its next stance, its strides centred near its shoulder or hip
 the last one ends in it, so segments chain. The first and last cycle bring
 the feet's lift-offs closer together, as an animal setting off or stopping
 does, but never into one long leap (:func:`_squeeze`). The body
-centre speeds up and slows down over the first and last cycle. Footholds the
-doodle asks for (trot, gallop) bend the body's progress so that the named
-foot lands on them. The body is lowered wherever a stance or swing foot
-would otherwise be out of the leg's reach, so inverse kinematics always has
-a solution and planted feet never slide.
+centre rides over its feet, speeding up and slowing down over the first and
+last cycle. Footholds the doodle asks for (trot, gallop) bend the body's
+progress so that the named foot lands on them. Where riding over the feet
+would leave a planted foot far from its shoulder or hip (a short, fast walk
+or trot: the last foot to lift is left behind while the others step, the
+first to land waits ahead while the body comes), a briskly started and
+stopped body is tried too (:data:`_SHAPES`), and taken where it keeps more
+legs at their length (:func:`_kept_share`). The body is lowered wherever a
+stance or swing foot would otherwise be out of the leg's reach, so inverse
+kinematics always has a solution and planted feet never slide.
 
 Pure: numpy/scipy only.
 """
@@ -307,9 +312,13 @@ def plan_gait(
     :data:`TOUCH_HURRY` quicker, and never so many that a gallop's stride
     falls below :data:`GALLOP_STRIDE` hip heights). When a planted foot would
     have to reach further than the gait's ``reach`` from where it stands
-    (:func:`_worst_reach`), the segment is replanned with more, shorter cycles
-    (a short segment with a long way to go gets quick steps), one
-    :func:`cycle_step` at a time.
+    (:func:`_worst_reach`), and no shaped body progress (:data:`_SHAPES`)
+    keeps it within reach with :data:`KEPT_SHARE` of the planted legs at
+    their length, the segment is replanned with more, shorter cycles (a short
+    segment with a long way to go gets quick steps), one :func:`cycle_step`
+    at a time. The plan's ``notes`` say why it took its count:
+    ``timed_cycles`` (what the body's timing asked), ``touch_cycles`` (with
+    landings for the doodle's touches), ``touch_reach`` and ``reach_limit``.
     """
     period = wanted_period(context, gait, gallop)
     step = cycle_step(gait)
@@ -348,19 +357,36 @@ def plan_gait(
     most = max(cycles, math.ceil(context.duration / 0.15))
     limit = max(gait.reach, COMFORTABLE_REACH)
 
-    def planned(count: float) -> MotionPlan:
+    def planned(count: float) -> tuple[MotionPlan, float]:
+        """The plan of ``count`` cycles and its worst reach: the body riding over its feet,
+        or a shaped progress (:data:`_SHAPES`) where that keeps more legs their length
+        within the reach, or, for a plan out of reach, keeps :data:`KEPT_SHARE` of them."""
         pad = pad_for(context.duration, gait, count, period)
-        return _plan_cycles(context, gait, count, gallop, pad)
+        plan = _plan_cycles(context, gait, count, gallop, pad)
+        reach = _worst_reach(context, plan, gallop)
+        if reach <= COMFORTABLE_REACH or gallop:
+            return plan, reach
+        kept = _kept_share(context, plan)
+        if reach <= limit and kept >= 1.0:
+            return plan, reach
+        rough = _shape_reaches(context, gait, count, pad)
+        for shape in _SHAPES[rough <= limit + ROUGH_SLACK]:
+            shaped = _plan_cycles(context, gait, count, gallop, pad, shape)
+            shaped_reach = _worst_reach(context, shaped, gallop)
+            if shaped_reach > limit:
+                continue
+            shaped_kept = _kept_share(context, shaped)
+            if shaped_kept > kept if reach <= limit else shaped_kept >= max(kept, KEPT_SHARE):
+                plan, reach, kept = shaped, shaped_reach, shaped_kept
+        return plan, reach
 
-    plan = planned(cycles)
-    best, best_reach = plan, _worst_reach(context, plan, gallop)
+    best, best_reach = planned(cycles)
     # Why the plan took the count it did: what the body's timing asked, what the doodle's
     # touches asked, and how far a planted foot would have reached at that count.
     why = {"timed_cycles": timed, "touch_cycles": cycles, "touch_reach": best_reach}
     while best_reach > limit and cycles < most:
         cycles += step
-        plan = planned(cycles)
-        reach = _worst_reach(context, plan, gallop)
+        plan, reach = planned(cycles)
         if reach < best_reach:
             best, best_reach = plan, reach
     best.notes.update(
@@ -417,9 +443,111 @@ def _worst_reach(context: SegmentContext, plan: MotionPlan, gallop: bool = False
     return worst
 
 
+#: The body progresses :func:`plan_gait` tries where the body riding over its feet leaves a
+#: planted foot far from its shoulder or hip: (start delay, early arrival, ramp) in periods
+#: (:func:`_shaped_progress`). Short ramps start and stop the body briskly, where a long
+#: ease leaves the last foot to lift far behind and the first to land far ahead.
+_SHAPES = np.array(
+    [(delay, early, ramp) for delay in (0.0, 0.1) for early in (0.0, 0.1) for ramp in (0.25, 0.5)]
+)
+#: How much further (leg lengths) than the gait's reach :func:`_shape_reaches` may put a
+#: shape's feet and still have it planned in full (its estimate runs a little high).
+ROUGH_SLACK = 0.05
+#: Share of planted leg-frames a shaped plan must keep at :data:`KEPT_LENGTH` of their drawn
+#: length to be taken instead of one more step.
+KEPT_SHARE = 0.95
+#: A planted leg's shoulder- or hip-to-toe distance over the drawn one that counts as kept.
+KEPT_LENGTH = 0.85
+
+
+def _stance_windows(
+    gait: Gait, cycles: float, period: float, pad: float, duration: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each foot's stances: ``(4, m + 1)`` landing and lift-off times (the first stance
+    lands at 0, the last lifts at ``duration``; past a foot's last, empty stances at
+    ``duration``) and ``(4,)`` each foot's count of steps."""
+    starts = _lift_times(gait, cycles, period, pad)
+    ends = starts + (1.0 - gait.duty) * period
+    counts = np.isfinite(starts).sum(axis=1)
+    legs, most = starts.shape
+    lands = np.full((legs, most + 1), duration)
+    lifts = np.full((legs, most + 1), duration)
+    lands[:, 0] = 0.0
+    for k in range(legs):
+        n = int(counts[k])
+        lands[k, 1 : n + 1] = np.minimum(ends[k, :n], duration)
+        lifts[k, :n] = np.minimum(starts[k, :n], duration)
+    return lands, lifts, counts
+
+
+def _shaped_progress(
+    grid: np.ndarray, duration: float, distance: float, period: float, shape: np.ndarray
+) -> np.ndarray:
+    """``(len(grid),)`` body progress 0 -> ``distance`` that waits ``shape[0]`` periods, speeds
+    up and slows down over ramps of ``shape[2]`` periods (:func:`ease`) and arrives
+    ``shape[1]`` periods before ``duration``."""
+    delay, early, ramp = (float(x) * period for x in shape)
+    span = max(duration - delay - early, 1e-6)
+    return distance * ease(np.clip(grid - delay, 0.0, span), span, ramp)
+
+
+def _shape_reaches(context: SegmentContext, gait: Gait, cycles: float, pad: float) -> np.ndarray:
+    """``(len(_SHAPES),)`` about how far a planted foot reaches (leg lengths) with each of
+    :data:`_SHAPES`, without planning it: a foot in a middle stance stands under the middle
+    of the body's travel over it and so reaches half of it; in its first stance it stands
+    where it is drawn until it lifts, in its last where it stands at the end from its
+    landing on."""
+    duration = max(context.duration, 1e-6)
+    period = period_of(duration, gait, cycles, pad)
+    lands, lifts, counts = _stance_windows(gait, cycles, period, pad, duration)
+    legs = np.array([context.skeleton.leg_length(leg) for leg in LEG_NAMES])
+    grid = np.linspace(0.0, duration, 129)
+    middle = np.zeros(lands.shape, dtype=bool)
+    for k, n in enumerate(counts):
+        middle[k, 1 : int(n)] = True
+    rows = np.arange(len(counts))
+    out = np.empty(len(_SHAPES))
+    for i, shape in enumerate(_SHAPES):
+        progress = _shaped_progress(grid, duration, context.distance, period, shape)
+        at_land = np.interp(lands, grid, progress)
+        at_lift = np.interp(lifts, grid, progress)
+        first = at_lift[:, 0] / legs
+        last = (context.distance - at_land[rows, counts]) / legs
+        moved = np.where(middle, 0.5 * (at_lift - at_land) / legs[:, None], 0.0)
+        out[i] = max(float(first.max()), float(last.max()), float(moved.max()))
+    return out
+
+
+def _kept_share(context: SegmentContext, plan: MotionPlan) -> float:
+    """Share of the plan's planted leg-frames whose shoulder or hip stays at least
+    :data:`KEPT_LENGTH` of the drawn leg from the foot. A foot far ahead or behind lowers
+    its girdle, which folds the other leg of the pair; a plan that reaches less far but
+    over more of its stances can fold more legs."""
+    skeleton = context.skeleton
+    angles, roots = posed_angles(skeleton, plan)
+    nodes = skeleton.forward(roots, angles)
+    kept = []
+    for k, leg in enumerate(LEG_NAMES):
+        girdle, toe = LEG_CHAINS[leg][0], LEG_CHAINS[leg][2]
+        drawn = float(np.linalg.norm(skeleton.node(toe) - skeleton.node(girdle)))
+        planted = plan.contacts[:, k]
+        apart = np.linalg.norm(plan.goals[planted, k] - nodes[planted, NODE_INDEX[girdle]], axis=1)
+        kept.append(apart >= KEPT_LENGTH * drawn)
+    every = np.concatenate(kept)
+    return float(every.mean()) if len(every) else 1.0
+
+
 def _plan_cycles(
-    context: SegmentContext, gait: Gait, cycles: float, gallop: bool = False, pad: float = PAD
+    context: SegmentContext,
+    gait: Gait,
+    cycles: float,
+    gallop: bool = False,
+    pad: float = PAD,
+    shape: np.ndarray | None = None,
 ) -> MotionPlan:
+    """``cycles`` cycles of ``gait`` standing ``pad`` periods at each end; the body rides
+    over its feet, or (``shape``, one of :data:`_SHAPES`) follows that progress with each
+    foot under the middle of the body's travel over its stance."""
     plan = MotionPlan.standing(context)
     skeleton = context.skeleton
     times = context.times
@@ -454,6 +582,10 @@ def _plan_cycles(
     if drawn is not None:
         # Half the pace of the pen: where the visitor slowed down, so does the animal.
         body_grid = 0.5 * body_grid + 0.5 * drawn
+    if shape is not None:
+        body_grid = _shaped_progress(grid, duration, distance, period, shape)
+        lands, lifts, _ = _stance_windows(gait, cycles, period, pad, duration)
+        lands, lifts = lands[:, 1:], lifts[:, 1:]
     footholds = np.empty((legs, most_steps + 1))
     for round_ in range(4):
         if round_ == 1:
@@ -461,7 +593,14 @@ def _plan_cycles(
                 context, gait, counts, footholds - centres[:, None], cycles, centres
             )
         footholds[:, 0] = offsets
-        footholds[:, 1:] = np.interp(stance_mid, grid, body_grid) + centres[:, None]
+        if shape is not None:
+            # Each foot stands under the middle of the body's travel over its stance.
+            footholds[:, 1:] = (
+                0.5 * (np.interp(lands, grid, body_grid) + np.interp(lifts, grid, body_grid))
+                + centres[:, None]
+            )
+        else:
+            footholds[:, 1:] = np.interp(stance_mid, grid, body_grid) + centres[:, None]
         for k in range(legs):
             footholds[k, counts[k] :] = distance + offsets[k]
         for (k, j), x in anchored.items():
@@ -469,6 +608,8 @@ def _plan_cycles(
         feet = np.stack(
             [_foot_x(grid, starts[k], ends[k], footholds[k]) - centres[k] for k in range(legs)]
         )
+        if shape is not None:
+            continue
         body_grid = _smooth(feet.mean(axis=0), grid, 0.75 * period)
         # Smoothing pulls the ends in: put them back where the feet stand at rest.
         weight = grid / duration

@@ -133,3 +133,88 @@ def test_a_plan_notes_why_it_stepped_more_often_than_its_timing_asked() -> None:
     plan = G.plan_gait(long, gait)
     assert plan.notes["touch_reach"] <= plan.notes["reach_limit"]
     assert plan.notes["cycles"] == plan.notes["timed_cycles"]
+
+
+@settings(max_examples=80, deadline=None)
+@given(
+    duration=st.floats(0.3, 8.0),
+    distance=st.floats(1.0, 2000.0),
+    period=st.floats(0.2, 2.0),
+    index=st.integers(0, len(G._SHAPES) - 1),
+)
+def test_a_shaped_progress_waits_then_goes_forward_and_arrives_early(
+    duration: float, distance: float, period: float, index: int
+) -> None:
+    shape = G._SHAPES[index]
+    grid = np.linspace(0.0, duration, 257)
+    progress = G._shaped_progress(grid, duration, distance, period, shape)
+    assert progress[0] == 0.0
+    assert progress[-1] == pytest.approx(distance)
+    assert np.all(np.diff(progress) >= -1e-9)
+    assert np.all((progress >= 0.0) & (progress <= distance + 1e-9))
+    delay, early = shape[0] * period, shape[1] * period
+    if delay + early < duration:
+        assert np.all(progress[grid <= delay] == 0.0)
+        assert np.allclose(progress[grid >= duration - early], distance)
+
+
+@settings(max_examples=60, deadline=None)
+@given(index=st.integers(0, len(GAITS) - 1), steps=st.integers(0, 16))
+def test_each_foot_stands_from_its_landing_to_its_lift_off(index: int, steps: int) -> None:
+    _, _, gait = GAITS[index]
+    cycles = 1.0 + steps * G.cycle_step(gait)
+    duration = 3.0
+    period = G.period_of(duration, gait, cycles)
+    lands, lifts, counts = G._stance_windows(gait, cycles, period, G.PAD, duration)
+    assert counts.sum() == round(4 * cycles)
+    assert np.all(lands <= lifts + 1e-9)
+    assert np.all(lands[:, 0] == 0.0)
+    for k, n in enumerate(counts):
+        # n steps: n + 1 stances, the last lasting to the end; a swing between each two.
+        assert lifts[k, n] == duration
+        swings = lands[k, 1 : n + 1] - lifts[k, :n]
+        assert np.allclose(swings, (1.0 - gait.duty) * period)
+
+
+@pytest.mark.parametrize("species", ["cat", "horse"])
+@pytest.mark.parametrize(("hips", "seconds"), [(2.6, 1.9), (4.0, 2.0), (6.0, 5.0)])
+def test_a_shapes_estimated_reach_is_near_its_planned_one(
+    species: str, hips: float, seconds: float
+) -> None:
+    context = _walk_context(hips, seconds, species)
+    gait, _ = G.gait_for(context, "walk")
+    cycles = G.timed_cycles(context, gait)
+    pad = G.pad_for(context.duration, gait, cycles, G.wanted_period(context, gait))
+    rough = G._shape_reaches(context, gait, cycles, pad)
+    for shape, estimate in zip(G._SHAPES, rough, strict=True):
+        planned = G._worst_reach(context, G._plan_cycles(context, gait, cycles, False, pad, shape))
+        assert planned - 0.01 <= estimate <= planned + G.ROUGH_SLACK
+
+
+def test_a_plans_kept_share_is_the_animations_stance(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The planner's measure of legs kept at their length is the one the animation shows
+    (this walk folds some of a horse's legs, none of a cat's)."""
+    import kiosk.animation.controllers.walk as walk
+    from kiosk.animation import animate
+    from kiosk.doodle.model import Segment
+    from tests.animation.quality import stance_share
+    from tests.characters import make_cat
+
+    cat = make_cat()
+    planner = G.plan_gait
+    kept: list[float] = []
+
+    def recording(context, gait, cycles=None, *, gallop=False):  # type: ignore[no-untyped-def]
+        plan = planner(context, gait, cycles, gallop=gallop)
+        kept.append(G._kept_share(context, plan))
+        return plan
+
+    monkeypatch.setattr(walk, "plan_gait", recording)
+    shares = {}
+    for species, seconds in (("cat", 1.3), ("horse", 1.9)):
+        kept.clear()
+        segment = Segment("walk", 0.0, seconds, 650.0, 1550.0)
+        animation = animate(cat, [segment], fps=60.0, body=bodyplans.body_for(species))
+        shares[species] = stance_share(animation, cat)
+        assert kept == [pytest.approx(shares[species], abs=0.02)]
+    assert shares["horse"] < 0.99 < shares["cat"]

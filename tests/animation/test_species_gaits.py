@@ -167,6 +167,42 @@ def test_on_the_example_doodles_a_horse_strides_at_most_0_7_times_as_often_as_a_
     assert rates["horse"] <= rates["mix"] <= rates["cat"], rates
 
 
+def test_on_the_example_walk_a_horse_takes_the_steps_its_timing_asks_and_keeps_its_legs() -> None:
+    """examples/cat.inkml walking examples/walk.inkml as a horse: 2.6 hip heights in 1.9 s
+    from standing to standing. Its timing asks for two cycles; with the body easing in
+    and out over the whole segment the far hind foot landed 0.76 leg ahead of where it
+    stands while the body came on, so the planner took a quarter cycle more, and still
+    stretched a foreleg 0.92 of its drawn length ahead of its shoulder, the withers down to
+    0.44 of their height (stance 0.94). A body that starts and stops briskly keeps two
+    cycles."""
+    import argparse
+
+    from kiosk.cli.animate import load
+    from tests.animation.quality import stance_share
+    from tests.conftest import REPO
+
+    args = argparse.Namespace(
+        cat=str(REPO / "examples" / "cat.inkml"),
+        doodle=str(REPO / "examples" / "walk.inkml"),
+        fps=60.0,
+        speed=1.0,
+        config=None,
+        species="horse",
+        mix=None,
+    )
+    character, animation = load(args)
+    assert [len(t) for t in _lift_times(animation)] == [2, 2, 2, 2]
+    assert stance_share(animation, character) >= 0.95
+    nodes, contacts = _nodes(animation), _contacts(animation)
+    for k, (base, _, toe, _) in enumerate(LEG_CHAINS.values()):
+        drawn = np.linalg.norm(character.joint(toe) - character.joint(base))
+        ahead = np.abs(nodes[:, NODE_INDEX[toe], 0] - nodes[:, NODE_INDEX[base], 0])[contacts[:, k]]
+        height = (nodes[:, NODE_INDEX[toe], 1] - nodes[:, NODE_INDEX[base], 1])[contacts[:, k]]
+        standing = character.joint(toe)[1] - character.joint(base)[1]
+        assert ahead.max() <= 0.8 * drawn, base
+        assert height.min() >= 0.6 * standing, base
+
+
 def test_stride_frequency_follows_dynamic_similarity() -> None:
     from kiosk.animation.animate import _context
 
