@@ -507,8 +507,11 @@ def _shape_reaches(context: SegmentContext, gait: Gait, cycles: float, pad: floa
         middle[k, 1 : int(n)] = True
     rows = np.arange(len(counts))
     out = np.empty(len(_SHAPES))
+    drawn = _drawn_progress(context, grid)
     for i, shape in enumerate(_SHAPES):
         progress = _shaped_progress(grid, duration, context.distance, period, shape)
+        if drawn is not None:  # half the pace of the pen, as planned
+            progress = 0.5 * progress + 0.5 * drawn
         at_land = np.interp(lands, grid, progress)
         at_lift = np.interp(lifts, grid, progress)
         first = at_lift[:, 0] / legs
@@ -546,8 +549,9 @@ def _plan_cycles(
     shape: np.ndarray | None = None,
 ) -> MotionPlan:
     """``cycles`` cycles of ``gait`` standing ``pad`` periods at each end; the body rides
-    over its feet, or (``shape``, one of :data:`_SHAPES`) follows that progress with each
-    foot under the middle of the body's travel over its stance."""
+    over its feet, or (``shape``, one of :data:`_SHAPES`) follows that progress (and half
+    the pace of the pen, as the body riding over its feet starts from) with each foot
+    under the middle of the body's travel over its stance."""
     plan = MotionPlan.standing(context)
     skeleton = context.skeleton
     times = context.times
@@ -584,6 +588,8 @@ def _plan_cycles(
         body_grid = 0.5 * body_grid + 0.5 * drawn
     if shape is not None:
         body_grid = _shaped_progress(grid, duration, distance, period, shape)
+        if drawn is not None:
+            body_grid = 0.5 * body_grid + 0.5 * drawn
         lands, lifts, _ = _stance_windows(gait, cycles, period, pad, duration)
         lands, lifts = lands[:, 1:], lifts[:, 1:]
     footholds = np.empty((legs, most_steps + 1))

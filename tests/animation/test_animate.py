@@ -11,13 +11,16 @@ from functools import cache
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
+from kiosk import bodyplans
 from kiosk.animation import animate
 from kiosk.animation.model import Animation
 from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX, Skeleton
 from kiosk.doodle.model import Segment
 from kiosk.errors import UnusableInput
-from kiosk.sketch.model import BONES, JOINT_INDEX, LEG_NAMES
+from kiosk.sketch.model import BONES, JOINT_INDEX, LEG_NAMES, Character
 from tests.animation.conftest import MOTIONS
 from tests.characters import make_cat
 
@@ -77,8 +80,38 @@ def _contacts(animation: Animation) -> np.ndarray:
 @pytest.mark.parametrize("scale,facing", BODIES)
 @pytest.mark.parametrize("motion", sorted(MOTIONS))
 def test_physically_sane_in_every_frame(motion: str, scale: float, facing: str) -> None:
-    cat = make_cat(scale=scale, facing=facing)
-    animation = _played(motion, scale, facing)
+    _assert_sane(make_cat(scale=scale, facing=facing), _played(motion, scale, facing))
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    motion=st.sampled_from(["walk", "trot"]),
+    species=st.sampled_from(["cat", "kitten", "dachshund", "horse"]),
+    hips=st.floats(0.5, 6.0),
+    pace=st.floats(0.3, 4.0),
+)
+def test_any_walk_or_trot_for_any_body_is_physically_sane(
+    motion: str, species: str, hips: float, pace: float
+) -> None:
+    """``hips`` hip heights at ``pace`` hip heights a second, from standing to standing:
+    short, fast segments included, where the planner may start and stop the body briskly
+    instead of taking more steps (kiosk.animation.gait._SHAPES). (Visitors' walk doodles
+    go at most about 2 hip heights a second for a cat; at 12, a planted forefoot's toes
+    dip 5 px into the ground, their joint limit holding them.)"""
+    seconds = hips / pace
+    cat = make_cat()
+    hip = float(cat.joint("rear_near_toe")[1] - cat.joint("rear_near_hip")[1])
+    segment = Segment(motion, 0.0, seconds, 650.0, 650.0 + hips * hip)
+    body = bodyplans.body_for(species)
+    animation = animate(cat, [segment], fps=60.0, body=body)
+    _assert_sane(cat, animation, body.joint_limits)
+
+
+def _assert_sane(
+    cat: Character, animation: Animation, limits: dict[str, tuple[float, float]] | None = None
+) -> None:
+    """Bone lengths, the ground line, planted feet still and on it, joint limits (the body
+    plan's ``limits``, default the cat's)."""
     nodes = _nodes(animation)
     # Bone lengths: those of the drawing, seen side-on (a pose turning round is projected
     # from its side view, Pose.turn, which has them).
@@ -112,7 +145,7 @@ def test_physically_sane_in_every_frame(motion: str, scale: float, facing: str) 
         rest = cat.ground_y - cat.joint(toe)[1]
         assert np.allclose(heights[contacts[:, k]], rest, atol=tolerance)
     # Joint limits.
-    skeleton = Skeleton.from_character(cat)
+    skeleton = Skeleton.from_character(cat, limits=limits)
     angles = np.array([p.angles for p in animation.frames])
     assert np.all(angles >= skeleton.lower - 1e-9)
     assert np.all(angles <= skeleton.upper + 1e-9)
