@@ -995,7 +995,8 @@ def _lower_to_reach(
         width = max(1, round(SETTLE / step))
         down = np.maximum(lowered - before, 0.0)
         held = down.copy()
-        for lag in range(1, width + 1):
+        # (A segment shorter than SETTLE, a 40 ms flick of the pen, fades over what it has.)
+        for lag in range(1, min(width, len(down) - 1) + 1):
             fading = np.r_[np.zeros(lag), down[:-lag]] * (1.0 - lag / (width + 1))
             held = np.maximum(held, fading)
             if anticipate:

@@ -360,6 +360,45 @@ def test_json_of_the_contract() -> None:
     assert set(frame["contacts"]) == set(LEG_NAMES)
 
 
+@pytest.mark.filterwarnings("error")
+@pytest.mark.parametrize("motion", ["walk", "trot", "gallop", "jump", "sit", "stand"])
+@pytest.mark.parametrize("species", ["cat", "horse"])
+def test_a_flick_of_the_pen_animates(motion: str, species: str) -> None:
+    """A segment a few frames long (an arc flicked in 40 ms is read as a walk) or none at
+    all, going a long way: it used to stop the walk with a ValueError (the body's settling
+    fade was longer than the segment) and warn of a division by zero in the jump."""
+    cat = make_cat()
+    for seconds in (0.0, 0.01, 0.04, 0.1):
+        segment = (
+            Segment(motion, 0.0, seconds, 650.0, 1250.0, apex_height=150.0, apex_x=950.0)
+            if motion == "jump"
+            else Segment(motion, 0.0, seconds, 650.0, 1250.0)
+        )
+        animation = animate(cat, [segment], fps=60.0, body=bodyplans.body_for(species))
+        assert len(animation.frames) == int(seconds * 60.0 + 1e-9) + 1
+        assert all(
+            np.isfinite(p.joints).all() and np.isfinite(p.ends).all() for p in animation.frames
+        )
+
+
+def test_a_40_ms_flick_read_by_the_interpreter_animates() -> None:
+    """examples/cat.inkml and an arc flicked in 40 ms: read as a walk, played in 3 frames."""
+    from kiosk.doodle.interpret import interpret
+    from kiosk.files.drawing import read_drawing
+    from kiosk.sketch.recognize import recognize
+    from kiosk.strokes import Stroke
+    from tests.conftest import REPO
+
+    cat = recognize(read_drawing(REPO / "examples" / "cat.inkml"))
+    times = np.linspace(0.0, 0.04, 9)
+    x = float(cat.joint("root")[0]) + np.linspace(0.0, 300.0, 9)
+    y = cat.ground_y - 90.0 * np.sin(np.linspace(0.0, np.pi, 9))
+    segments = interpret([Stroke.from_points(np.c_[x, y], times)], cat)
+    assert [s.type for s in segments] == ["walk"]
+    animation = animate(cat, segments, fps=60.0)
+    assert len(animation.frames) == 3
+
+
 def test_bad_arguments_are_unusable_input() -> None:
     cat = make_cat()
     with pytest.raises(UnusableInput):

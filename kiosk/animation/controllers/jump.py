@@ -421,7 +421,9 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
     x = np.zeros(len(times))
     crouching = (times > t_crouch) & (times <= t_push)
     y = np.where(
-        crouching, rest_y + crouch * smoothstep((times - t_crouch) / (t_push - t_crouch)), y
+        crouching,
+        rest_y + crouch * smoothstep((times - t_crouch) / max(t_push - t_crouch, 1e-6)),
+        y,
     )
     y = np.where(pushing, _hermite(times, t_push, t_off, crouch_y, takeoff_y, 0.0, -up_speed), y)
     x = np.where(pushing, _hermite(times, t_push, t_off, 0.0, takeoff_x, 0.0, speed), x)
@@ -450,7 +452,8 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
     y = np.where(
         settling,
         lowest_y
-        + (rest_y - lowest_y) * smoothstep((times - t_absorbed) / (t_settled - t_absorbed)),
+        + (rest_y - lowest_y)
+        * smoothstep((times - t_absorbed) / max(t_settled - t_absorbed, 1e-6)),
         y,
     )
     # Over the absorption the pitch follows from where the front and the centre are (the
