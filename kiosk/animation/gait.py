@@ -461,13 +461,12 @@ KEPT_LENGTH = 0.85
 
 
 def _stance_windows(
-    gait: Gait, cycles: float, period: float, pad: float, duration: float
+    starts: np.ndarray, ends: np.ndarray, duration: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Each foot's stances: ``(4, m + 1)`` landing and lift-off times (the first stance
-    lands at 0, the last lifts at ``duration``; past a foot's last, empty stances at
+    """Each foot's stances from its ``(4, m)`` lift-off and landing times (``inf`` past its
+    last step, :func:`_lift_times`): ``(4, m + 1)`` landing and lift-off times (the first
+    stance lands at 0, the last lifts at ``duration``; past a foot's last, empty stances at
     ``duration``) and ``(4,)`` each foot's count of steps."""
-    starts = _lift_times(gait, cycles, period, pad)
-    ends = starts + (1.0 - gait.duty) * period
     counts = np.isfinite(starts).sum(axis=1)
     legs, most = starts.shape
     lands = np.full((legs, most + 1), duration)
@@ -499,7 +498,9 @@ def _shape_reaches(context: SegmentContext, gait: Gait, cycles: float, pad: floa
     landing on."""
     duration = max(context.duration, 1e-6)
     period = period_of(duration, gait, cycles, pad)
-    lands, lifts, counts = _stance_windows(gait, cycles, period, pad, duration)
+    starts = _lift_times(gait, cycles, period, pad)
+    ends = starts + (1.0 - gait.duty) * period
+    lands, lifts, counts = _stance_windows(starts, ends, duration)
     legs = np.array([context.skeleton.leg_length(leg) for leg in LEG_NAMES])
     grid = np.linspace(0.0, duration, 129)
     middle = np.zeros(lands.shape, dtype=bool)
@@ -521,23 +522,33 @@ def _shape_reaches(context: SegmentContext, gait: Gait, cycles: float, pad: floa
     return out
 
 
+def girdle_gaps(context: SegmentContext, plan: MotionPlan) -> np.ndarray:
+    """``(F, 4)`` how far each foot goal is from its shoulder or hip, in pixels, as the plan
+    poses the body."""
+    skeleton = context.skeleton
+    angles, roots = posed_angles(skeleton, plan)
+    nodes = skeleton.forward(roots, angles)
+    out = np.empty((len(plan.body), len(LEG_NAMES)))
+    for k, leg in enumerate(LEG_NAMES):
+        base = nodes[:, NODE_INDEX[LEG_CHAINS[leg][0]]]
+        out[:, k] = np.hypot(*(plan.goals[:, k] - base).T)
+    return out
+
+
 def _kept_share(context: SegmentContext, plan: MotionPlan) -> float:
     """Share of the plan's planted leg-frames whose shoulder or hip stays at least
     :data:`KEPT_LENGTH` of the drawn leg from the foot. A foot far ahead or behind lowers
     its girdle, which folds the other leg of the pair; a plan that reaches less far but
     over more of its stances can fold more legs."""
     skeleton = context.skeleton
-    angles, roots = posed_angles(skeleton, plan)
-    nodes = skeleton.forward(roots, angles)
-    kept = []
-    for k, leg in enumerate(LEG_NAMES):
-        girdle, toe = LEG_CHAINS[leg][0], LEG_CHAINS[leg][2]
-        drawn = float(np.linalg.norm(skeleton.node(toe) - skeleton.node(girdle)))
-        planted = plan.contacts[:, k]
-        apart = np.linalg.norm(plan.goals[planted, k] - nodes[planted, NODE_INDEX[girdle]], axis=1)
-        kept.append(apart >= KEPT_LENGTH * drawn)
-    every = np.concatenate(kept)
-    return float(every.mean()) if len(every) else 1.0
+    drawn = np.array(
+        [
+            np.linalg.norm(skeleton.node(LEG_CHAINS[leg][2]) - skeleton.node(LEG_CHAINS[leg][0]))
+            for leg in LEG_NAMES
+        ]
+    )
+    kept = girdle_gaps(context, plan) >= KEPT_LENGTH * drawn
+    return float(kept[plan.contacts].mean()) if plan.contacts.any() else 1.0
 
 
 def _plan_cycles(
@@ -590,7 +601,7 @@ def _plan_cycles(
         body_grid = _shaped_progress(grid, duration, distance, period, shape)
         if drawn is not None:
             body_grid = 0.5 * body_grid + 0.5 * drawn
-        lands, lifts, _ = _stance_windows(gait, cycles, period, pad, duration)
+        lands, lifts, _ = _stance_windows(starts, ends, duration)
         lands, lifts = lands[:, 1:], lifts[:, 1:]
     footholds = np.empty((legs, most_steps + 1))
     for round_ in range(4):

@@ -165,7 +165,9 @@ def test_each_foot_stands_from_its_landing_to_its_lift_off(index: int, steps: in
     cycles = 1.0 + steps * G.cycle_step(gait)
     duration = 3.0
     period = G.period_of(duration, gait, cycles)
-    lands, lifts, counts = G._stance_windows(gait, cycles, period, G.PAD, duration)
+    starts = G._lift_times(gait, cycles, period)
+    ends = starts + (1.0 - gait.duty) * period
+    lands, lifts, counts = G._stance_windows(starts, ends, duration)
     assert counts.sum() == round(4 * cycles)
     assert np.all(lands <= lifts + 1e-9)
     assert np.all(lands[:, 0] == 0.0)

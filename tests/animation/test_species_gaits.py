@@ -14,7 +14,7 @@ from kiosk.animation.gait import predicted_frequency
 from kiosk.animation.model import Animation
 from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX, Skeleton
 from kiosk.doodle.model import Segment
-from kiosk.sketch.model import LEG_NAMES
+from kiosk.sketch.model import LEG_NAMES, Character
 from tests.characters import make_cat
 
 SEGMENTS = {
@@ -138,6 +138,27 @@ def _strides_per_second(animation: Animation) -> float:
     return float(np.mean([len(t) for t in _lift_times(animation)])) / animation.duration
 
 
+def _example(
+    doodle: str, species: str | None, mix: str | None = None
+) -> tuple[Character, Animation]:
+    """examples/cat.inkml and examples/``doodle``.inkml as ``animate`` loads them."""
+    import argparse
+
+    from kiosk.cli.animate import load
+    from tests.conftest import REPO
+
+    args = argparse.Namespace(
+        cat=str(REPO / "examples" / "cat.inkml"),
+        doodle=str(REPO / "examples" / f"{doodle}.inkml"),
+        fps=60.0,
+        speed=1.0,
+        config=None,
+        species=species,
+        mix=mix,
+    )
+    return load(args)
+
+
 @pytest.mark.parametrize("doodle", ["walk", "trot", "gallop"])
 def test_on_the_example_doodles_a_horse_strides_at_most_0_7_times_as_often_as_a_cat(
     doodle: str,
@@ -145,23 +166,9 @@ def test_on_the_example_doodles_a_horse_strides_at_most_0_7_times_as_often_as_a_
     """The example drawing and doodle files, as --species cat / horse / --mix: the trot's
     drawn ground touches and a short walk both used to give the horse as many strides as the
     cat (whole cycles: 4 against 3 in the trot, 0.75)."""
-    import argparse
-
-    from kiosk.cli.animate import load
-    from tests.conftest import REPO
-
     rates = {}
     for species, mix in (("cat", None), ("horse", None), (None, "cat:0.5,horse:0.5")):
-        args = argparse.Namespace(
-            cat=str(REPO / "examples" / "cat.inkml"),
-            doodle=str(REPO / "examples" / f"{doodle}.inkml"),
-            fps=60.0,
-            speed=1.0,
-            config=None,
-            species=species,
-            mix=mix,
-        )
-        rates[species or "mix"] = _strides_per_second(load(args)[1])
+        rates[species or "mix"] = _strides_per_second(_example(doodle, species, mix)[1])
     assert rates["horse"] <= 0.7 * rates["cat"], rates
     # In between (a gallop's whole cycles may give the mix the same count as one of them).
     assert rates["horse"] <= rates["mix"] <= rates["cat"], rates
@@ -175,22 +182,9 @@ def test_on_the_example_walk_a_horse_takes_the_steps_its_timing_asks_and_keeps_i
     stretched a foreleg 0.92 of its drawn length ahead of its shoulder, the withers down to
     0.44 of their height (stance 0.94). A body that starts and stops briskly keeps two
     cycles."""
-    import argparse
-
-    from kiosk.cli.animate import load
     from tests.animation.quality import stance_share
-    from tests.conftest import REPO
 
-    args = argparse.Namespace(
-        cat=str(REPO / "examples" / "cat.inkml"),
-        doodle=str(REPO / "examples" / "walk.inkml"),
-        fps=60.0,
-        speed=1.0,
-        config=None,
-        species="horse",
-        mix=None,
-    )
-    character, animation = load(args)
+    character, animation = _example("walk", "horse")
     assert [len(t) for t in _lift_times(animation)] == [2, 2, 2, 2]
     assert stance_share(animation, character) >= 0.95
     nodes, contacts = _nodes(animation), _contacts(animation)

@@ -54,10 +54,9 @@ from collections.abc import Callable
 
 import numpy as np
 
-from kiosk.animation.gait import FOLD, _lower_to_reach, _smooth_legs
+from kiosk.animation.gait import FOLD, _lower_to_reach, _smooth_legs, girdle_gaps
 from kiosk.animation.keyframes import KeyFrames
 from kiosk.animation.plan import MotionPlan, SegmentContext, controller, posed_angles, smoothstep
-from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX
 from kiosk.sketch.model import LEG_NAMES
 
 __all__ = ["JumpTiming", "plan_jump", "timing"]
@@ -269,14 +268,11 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
     # them as it goes down, instead of the upper arms swinging back under a falling body.
     ahead = FORE_AHEAD * fore_reach
 
-    def landing_height(pitch: float) -> float:
-        """Body centre y when the forefeet touch down, the legs reaching but not locked
-        straight (0.92 of their length), so that they can start to fold at once. Nose down,
-        that is higher than standing: the feet meet the ground there, and a body planned
-        to touch down lower would drive the legs from 0.92 to their standing reach and
-        beyond in the touch-down frame (a fall stopped dead, one forearm snapping)."""
-        y = -math.inf
+    def touch_downs(pitch: float) -> dict[str, float]:
+        """How far below its shoulder each forefoot is when it touches down on its landing
+        spot, the body ``pitch`` nose down and the leg reaching ``TOUCH_REACH`` of its length."""
         cos_l, sin_l = math.cos(pitch), math.sin(pitch)
+        out = {}
         for leg, spot in (
             ("fore_near", landing_x + ahead),
             ("fore_far", landing_x + ahead - 0.04 * body_length),
@@ -286,7 +282,19 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
             across = (
                 spot + context.foot_offset(leg) - (landing_x + cos_l * base[0] - sin_l * base[1])
             )
-            down = math.sqrt(max(length**2 - across**2, 0.0))
+            out[leg] = math.sqrt(max(length**2 - across**2, 0.0))
+        return out
+
+    def landing_height(pitch: float) -> float:
+        """Body centre y when the forefeet touch down, the legs reaching but not locked
+        straight (0.92 of their length), so that they can start to fold at once. Nose down,
+        that is higher than standing: the feet meet the ground there, and a body planned
+        to touch down lower would drive the legs from 0.92 to their standing reach and
+        beyond in the touch-down frame (a fall stopped dead, one forearm snapping)."""
+        y = -math.inf
+        cos_l, sin_l = math.cos(pitch), math.sin(pitch)
+        for leg, down in touch_downs(pitch).items():
+            base = context.base_offset(leg)
             y = max(y, context.toe_y(leg) - down - (sin_l * base[0] + cos_l * base[1]))
         return y
 
@@ -319,19 +327,10 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
         about the front, and the pitch it levels out to), in pixels and radians. The hips
         go on down toward the hind feet, but no lower than ``HIND_LANDING`` of the hind legs
         above the ground once the centre is all the way down."""
-        cos_l, sin_l = math.cos(pitch), math.sin(pitch)
-        folded = []
-        for leg, spot in (
-            ("fore_near", landing_x + ahead),
-            ("fore_far", landing_x + ahead - 0.04 * body_length),
-        ):
-            base = context.base_offset(leg)
-            length = skeleton.leg_length(leg)
-            across = (
-                spot + context.foot_offset(leg) - (landing_x + cos_l * base[0] - sin_l * base[1])
-            )
-            down = math.sqrt(max((TOUCH_REACH * length) ** 2 - across**2, 0.0))
-            folded.append(down - LANDING_FOLD * length)
+        folded = [
+            down - LANDING_FOLD * skeleton.leg_length(leg)
+            for leg, down in touch_downs(pitch).items()
+        ]
         front = max(min(folded), 0.0)
         touch = landing_height(pitch)
         level, end = 0.0, pitch
@@ -657,16 +656,9 @@ def _rate_limited(values: np.ndarray, times: np.ndarray, rate: float) -> np.ndar
 def _reach(context: SegmentContext, plan: MotionPlan, legs: tuple[str, ...]) -> np.ndarray:
     """``(F,)`` the shortest distance of a foot goal of ``legs`` from its shoulder or hip, in
     leg lengths, as the plan poses the body."""
-    skeleton = context.skeleton
-    angles, roots = posed_angles(skeleton, plan)
-    nodes = skeleton.forward(roots, angles)
-    out = np.full(len(plan.body), np.inf)
-    for leg in legs:
-        k = LEG_NAMES.index(leg)
-        base = nodes[:, NODE_INDEX[LEG_CHAINS[leg][0]]]
-        distance = np.hypot(*(plan.goals[:, k] - base).T) / skeleton.leg_length(leg)
-        out = np.minimum(out, distance)
-    return out
+    columns = [LEG_NAMES.index(leg) for leg in legs]
+    lengths = np.array([context.skeleton.leg_length(leg) for leg in legs])
+    return (girdle_gaps(context, plan)[:, columns] / lengths).min(axis=1)
 
 
 def _root_offset(context: SegmentContext, plan: MotionPlan) -> np.ndarray:
