@@ -56,6 +56,8 @@ _PLAN_KEYS = {
     "tail_sway",
     "carpus_locked",
     "canter_below_froude",
+    "trot_above_froude",
+    "gallop_above_froude",
 }
 
 

@@ -85,7 +85,13 @@ class BodyPlan:
     scales the gaits' tail motion. ``carpus_locked`` 0..1: at 0.5 or more the
     carpus (fore wrist) stays straight while the foot is planted.
     ``canter_below_froude``: a gallop slower than this Froude number is
-    played as the plan's ``canter`` (0: never). ``joint_limits`` maps a joint
+    played as the plan's ``canter`` (0: never). ``trot_above_froude``: a walk
+    faster than this is played as the trot, and ``gallop_above_froude``: a
+    trot faster than this as the gallop (0: never). No animal walks above
+    Froude number 1, where the body vaulting over a straight leg would leave
+    the ground (Alexander 1989), and quadrupeds change from trot to gallop by
+    about 2.5 (Alexander & Jayes 1983): a walk flicked faster than a walk can
+    go, which no leg could carry, runs instead. ``joint_limits`` maps a joint
     key of :mod:`kiosk.animation.skeleton` (``fore_toe``, ``spine_1``, ...)
     to a (low, high) range in degrees about the rest angle.
     """
@@ -102,6 +108,8 @@ class BodyPlan:
     tail_sway: float = 1.0
     carpus_locked: float = 0.0
     canter_below_froude: float = 0.0
+    trot_above_froude: float = 1.0
+    gallop_above_froude: float = 2.5
     joint_limits: Mapping[str, tuple[float, float]] = field(default_factory=dict)
     mix: Mapping[str, float] = field(default_factory=dict)
 
@@ -268,6 +276,8 @@ def blend(plans: Sequence[tuple[BodyPlan, float]]) -> BodyPlan:
         tail_sway=mean_of("tail_sway"),
         carpus_locked=mean_of("carpus_locked"),
         canter_below_froude=mean_of("canter_below_froude"),
+        trot_above_froude=mean_of("trot_above_froude"),
+        gallop_above_froude=mean_of("gallop_above_froude"),
         joint_limits=limits,
         mix=mix,
     )

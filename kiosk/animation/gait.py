@@ -35,7 +35,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from kiosk.animation.body import Gait
+from kiosk.animation.body import GAIT_NAMES, Gait
 from kiosk.animation.plan import (
     GRAVITY,
     MotionPlan,
@@ -47,7 +47,7 @@ from kiosk.animation.plan import (
 from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX, held_leg, two_link, wrap_angle
 from kiosk.sketch.model import LEG_NAMES
 
-__all__ = ["Gait", "gait_for", "plan_gait", "predicted_frequency"]
+__all__ = ["Gait", "gait_for", "plan_drawn", "plan_gait", "predicted_frequency"]
 
 #: Fraction of a leg's full length a foot may be from its shoulder or hip.
 REACH = 0.95
@@ -290,15 +290,34 @@ def timed_cycles(context: SegmentContext, gait: Gait, gallop: bool = False) -> f
 def gait_for(context: SegmentContext, name: str) -> tuple[Gait, str]:
     """The body plan's gait for a ``walk``, ``trot`` or ``gallop`` segment, and its name.
 
-    A gallop slower than the plan's ``canter_below_froude`` is its canter.
+    A walk faster than the plan's ``trot_above_froude`` is its trot, a trot
+    faster than ``gallop_above_froude`` its gallop (a walk flicked far faster
+    than any animal walks is run, as no leg could carry it), and a gallop
+    slower than ``canter_below_froude`` its canter (0 turns each off).
     The duty factor is the one the gait has at the segment's Froude number
     (:meth:`Gait.duty_at`): the faster, the shorter each foot is down.
     """
     body = context.body
-    if name == "gallop" and "canter" in body.gaits and context.froude < body.canter_below_froude:
+    froude = context.froude
+    if name == "walk" and 0.0 < body.trot_above_froude < froude:
+        name = "trot"
+    if name == "trot" and 0.0 < body.gallop_above_froude < froude:
+        name = "gallop"
+    if name == "gallop" and "canter" in body.gaits and froude < body.canter_below_froude:
         name = "canter"
     gait = body.gait(name)
     return replace(gait, duty=gait.duty_at(context.froude)), name
+
+
+def plan_drawn(context: SegmentContext, drawn: str) -> MotionPlan:
+    """The plan of a drawn ``walk``, ``trot`` or ``gallop`` segment in the gait the body takes
+    for it (:func:`gait_for`); its notes say which (``gait``: the index in
+    :data:`~kiosk.animation.body.GAIT_NAMES`)."""
+    gait, name = gait_for(context, drawn)
+    plan = plan_gait(context, gait, gallop=name in ("gallop", "canter"))
+    plan.notes["gait"] = float(GAIT_NAMES.index(name))
+    plan.notes["canter"] = float(name == "canter")
+    return plan
 
 
 def plan_gait(

@@ -11,7 +11,7 @@ from functools import cache
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
 from kiosk import bodyplans
@@ -85,20 +85,27 @@ def test_physically_sane_in_every_frame(motion: str, scale: float, facing: str) 
 
 @settings(max_examples=30, deadline=None)
 @given(
-    motion=st.sampled_from(["walk", "trot"]),
+    motion=st.sampled_from(["walk", "trot", "gallop"]),
     species=st.sampled_from(["cat", "kitten", "dachshund", "horse"]),
     hips=st.floats(0.5, 6.0),
-    pace=st.floats(0.3, 4.0),
+    pace=st.one_of(st.floats(0.3, 4.0), st.floats(4.0, 40.0)),
 )
-def test_any_walk_or_trot_for_any_body_is_physically_sane(
+# Flicks that sank a walking or trotting body into the ground before a walk that fast ran.
+@example(motion="walk", species="cat", hips=4.0, pace=12.0)
+@example(motion="walk", species="horse", hips=6.0, pace=16.0)
+@example(motion="trot", species="cat", hips=3.0, pace=24.0)
+def test_any_walk_trot_or_gallop_for_any_body_is_physically_sane(
     motion: str, species: str, hips: float, pace: float
 ) -> None:
     """``hips`` hip heights at ``pace`` hip heights a second, from standing to standing:
     short, fast segments included, where the planner may start and stop the body briskly
-    instead of taking more steps (kiosk.animation.gait._SHAPES). (Visitors' walk doodles
-    go at most about 2 hip heights a second for a cat; at 12, a planted forefoot's toes
-    dip 5 px into the ground, their joint limit holding them.)"""
+    instead of taking more steps (kiosk.animation.gait._SHAPES). Visitors' walk doodles
+    go at most about 2 hip heights a second for a cat, but a flick goes 40: a walk that
+    fast, which no leg could carry, is run (kiosk.animation.gait.gait_for); walked, its
+    body sank to the ground and an elbow went 60 px below it. (A segment under two frames
+    long shows no step at all: the body is where it ends a frame later.)"""
     seconds = hips / pace
+    assume(seconds >= 2.0 / 60.0)
     cat = make_cat()
     hip = float(cat.joint("rear_near_toe")[1] - cat.joint("rear_near_hip")[1])
     segment = Segment(motion, 0.0, seconds, 650.0, 650.0 + hips * hip)

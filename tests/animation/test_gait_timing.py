@@ -10,12 +10,12 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from kiosk import bodyplans
 from kiosk.animation import gait as G
-from kiosk.animation.body import Gait
+from kiosk.animation.body import GAIT_NAMES, Gait, blend
 
 GAITS: list[tuple[str, str, Gait]] = [
     (body, name, gait)
@@ -37,12 +37,16 @@ def test_a_walk_steps_a_foot_at_a_time_a_trot_a_pair_a_gallop_a_whole_cycle(
 @given(
     index=st.integers(0, len(GAITS) - 1),
     steps=st.integers(0, 24),
-    squeeze=st.floats(0.5, 1.0),
+    share=st.floats(0.0, 1.0),
 )
+@example(index=IDS.index("horse-trot"), steps=1, share=0.0)
 def test_the_lift_offs_of_any_count_of_cycles_are_a_sequence_of_whole_steps(
-    index: int, steps: int, squeeze: float
+    index: int, steps: int, share: float
 ) -> None:
+    """Any squeeze from none to the planner's (:func:`G._squeeze`; a horse's trot squeezed
+    to 0.5 would lift a foot again 0.5 of a period after it lifted, before it landed)."""
     _, _, gait = GAITS[index]
+    squeeze = 1.0 - share * (1.0 - G._squeeze(gait))
     step = G.cycle_step(gait)
     cycles = 1.0 + steps * step
     lifts = G._unpadded_lifts(gait, cycles, squeeze)
@@ -196,7 +200,6 @@ def test_a_shapes_estimated_reach_is_near_its_planned_one(
 def test_a_plans_kept_share_is_the_animations_stance(monkeypatch: pytest.MonkeyPatch) -> None:
     """The planner's measure of legs kept at their length is the one the animation shows
     (this walk folds some of a horse's legs, none of a cat's)."""
-    import kiosk.animation.controllers.walk as walk
     from kiosk.animation import animate
     from kiosk.doodle.model import Segment
     from tests.animation.quality import stance_share
@@ -211,7 +214,7 @@ def test_a_plans_kept_share_is_the_animations_stance(monkeypatch: pytest.MonkeyP
         kept.append(G._kept_share(context, plan))
         return plan
 
-    monkeypatch.setattr(walk, "plan_gait", recording)
+    monkeypatch.setattr(G, "plan_gait", recording)
     shares = {}
     for species, seconds in (("cat", 1.3), ("horse", 1.9)):
         kept.clear()
@@ -220,3 +223,56 @@ def test_a_plans_kept_share_is_the_animations_stance(monkeypatch: pytest.MonkeyP
         shares[species] = stance_share(animation, cat)
         assert kept == [pytest.approx(shares[species], abs=0.02)]
     assert shares["horse"] < 0.99 < shares["cat"]
+
+
+@pytest.mark.parametrize("species", ["kitten", "cat", "dachshund", "dog", "horse"])
+def test_a_walk_faster_than_any_walk_trots_and_a_trot_faster_than_a_trot_gallops(
+    species: str,
+) -> None:
+    """No animal walks above Froude number 1 or trots far above 2.5: a walk drawn faster is
+    trotted, a trot galloped; slower, each is played as drawn. Setting a threshold to 0
+    plays the drawn gait at any speed."""
+    from dataclasses import replace
+
+    body = bodyplans.body_for(species)
+    slow = _walk_context(3.0, 3.0, species)
+    assert slow.froude < body.trot_above_froude  # a visitor's walk: 1 hip height a second
+    assert [G.gait_for(slow, name)[1] for name in ("walk", "trot", "gallop")] == [
+        "walk",
+        "trot",
+        "canter" if body.canter_below_froude > slow.froude else "gallop",
+    ]
+    for hips_a_second, walked, trotted in ((9.0, "trot", "trot"), (30.0, "gallop", "gallop")):
+        # The test cat at 9 and 30 hip heights a second: Froude over 1, then over 2.5,
+        # for every body from the kitten to the horse.
+        fast = _walk_context(hips_a_second, 1.0, species)
+        if hips_a_second == 9.0 and fast.froude > body.gallop_above_froude:
+            walked = trotted = "gallop"  # a dog or horse at 9 is already past trotting
+        assert body.trot_above_froude < fast.froude
+        assert G.gait_for(fast, "walk")[1] == walked
+        assert G.gait_for(fast, "trot")[1] == trotted
+        assert G.gait_for(fast, "gallop")[1] == "gallop"
+        off = replace(fast, body=replace(body, trot_above_froude=0.0, gallop_above_froude=0.0))
+        assert [G.gait_for(off, name)[1] for name in ("walk", "trot")] == ["walk", "trot"]
+        # The plan of a walk run as a trot or gallop says so.
+        plan = G.plan_drawn(fast, "walk")
+        assert GAIT_NAMES[int(plan.notes["gait"])] == walked
+
+
+def test_the_run_thresholds_are_the_species_files_and_a_mix_blends_them() -> None:
+    for species in bodyplans.names():
+        body = bodyplans.body_for(species)
+        assert (body.trot_above_froude, body.gallop_above_froude) == (1.0, 2.5)
+    text = (bodyplans.package_data("kiosk", "species") / "dog.toml").read_text()
+    goat = bodyplans.parse_species(
+        text.replace('species = "dog"', 'species = "goat"').replace(
+            "trot_above_froude = 1.0", "trot_above_froude = 0.6"
+        ),
+        "goat.toml",
+    )
+    goat_body = next(iter(goat.forms.values()))
+    assert goat_body.trot_above_froude == 0.6
+    cat = bodyplans.body_for("cat")
+    mix = blend([(cat, 0.5), (goat_body, 0.5)])
+    assert mix.trot_above_froude == pytest.approx(0.8)
+    assert mix.gallop_above_froude == pytest.approx(2.5)

@@ -264,7 +264,10 @@ def _duty(animation: Animation) -> float:
 def test_the_duty_factor_falls_as_speed_rises(body: str, motion: str) -> None:
     plan = _body(body)
     slow = animate(make_cat(), [Segment(motion, 0.0, 3.0, 650.0, 1250.0)], body=plan)
-    fast = animate(make_cat(), [Segment(motion, 0.0, 1.2, 650.0, 1850.0)], body=plan)
+    # A fast walk at 2.6 hip heights a second (a horse's Froude number 0.9): any faster and
+    # a horse could not walk at all, and trots (kiosk.animation.gait.gait_for).
+    end = 1400.0 if motion == "walk" else 1850.0
+    fast = animate(make_cat(), [Segment(motion, 0.0, 1.2, 650.0, end)], body=plan)
     assert _duty(fast) < _duty(slow) - 0.02
     if motion == "walk":
         assert _duty(fast) > 0.5

@@ -15,7 +15,7 @@ Pure: numpy only.
 from __future__ import annotations
 
 from kiosk.animation.body import DEFAULT_BODY
-from kiosk.animation.gait import gait_for, plan_gait
+from kiosk.animation.gait import plan_drawn
 from kiosk.animation.plan import MotionPlan, SegmentContext, controller
 
 #: The default body plan's gallop (a cat's).
@@ -24,7 +24,4 @@ GALLOP = DEFAULT_BODY.gaits["gallop"]
 
 @controller("gallop")
 def plan_gallop(context: SegmentContext) -> MotionPlan:
-    gait, name = gait_for(context, "gallop")
-    plan = plan_gait(context, gait, gallop=True)
-    plan.notes["canter"] = float(name == "canter")
-    return plan
+    return plan_drawn(context, "gallop")

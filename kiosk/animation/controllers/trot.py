@@ -12,7 +12,7 @@ Pure: numpy only.
 from __future__ import annotations
 
 from kiosk.animation.body import DEFAULT_BODY
-from kiosk.animation.gait import gait_for, plan_gait
+from kiosk.animation.gait import plan_drawn
 from kiosk.animation.plan import MotionPlan, SegmentContext, controller
 
 #: The default body plan's trot (a cat's).
@@ -21,5 +21,4 @@ TROT = DEFAULT_BODY.gaits["trot"]
 
 @controller("trot")
 def plan_trot(context: SegmentContext) -> MotionPlan:
-    gait, _ = gait_for(context, "trot")
-    return plan_gait(context, gait)
+    return plan_drawn(context, "trot")

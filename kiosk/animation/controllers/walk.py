@@ -13,7 +13,7 @@ Pure: numpy only.
 from __future__ import annotations
 
 from kiosk.animation.body import DEFAULT_BODY
-from kiosk.animation.gait import gait_for, plan_gait
+from kiosk.animation.gait import plan_drawn
 from kiosk.animation.plan import MotionPlan, SegmentContext, controller
 
 #: The default body plan's walk (a cat's).
@@ -22,5 +22,4 @@ WALK = DEFAULT_BODY.gaits["walk"]
 
 @controller("walk")
 def plan_walk(context: SegmentContext) -> MotionPlan:
-    gait, _ = gait_for(context, "walk")
-    return plan_gait(context, gait)
+    return plan_drawn(context, "walk")
