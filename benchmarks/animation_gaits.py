@@ -33,6 +33,11 @@ further from its shoulder or hip than the gait allows (in a short segment, the
 first or last stance: a walk's feet lift and land up to 3/4 of a cycle apart
 while the body starts or stops).
 
+Last, the same on the hand-drawn example files (``examples/``, made apart from
+the generators): every example drawing with every gait doodle as a kitten, a
+cat, a dachshund, a dog and a horse, and the horse over the cat doodle by
+doodle.
+
 Targets (issue 10): species right >= 90 %; frequency within a factor 1.6
 of the prediction for >= 90 % of segments; horse <= 0.7 x cat with the mix in
 between; horse gallops transverse, cat rotary. Issue 11: gallop stride >= 2
@@ -138,13 +143,20 @@ def measure(
     animation: Animation, segment: Segment, index: int, character: Character, body: BodyPlan
 ) -> dict[str, object] | None:
     """The figures of one gait segment (see the module docstring)."""
-    frames = [f for f in animation.frames if f.segment == index]
+    inside = [k for k, f in enumerate(animation.frames) if f.segment == index]
+    frames = [animation.frames[k] for k in inside]
     if len(frames) < 10:
         return None
     times = np.array([f.t for f in frames])
     contacts = np.array([[f.contacts[leg] for leg in LEG_NAMES] for f in frames])
     nodes = np.array([np.vstack([f.joints, f.ends]) for f in frames])
-    lifts = liftoffs(contacts, times)
+    # A foot that lifts after the segment starts but before its first frame (a trot setting
+    # off from a sit) lifts between the last frame before the segment and its first.
+    before = animation.frames[max(inside[0] - 1, 0)]
+    lifts = liftoffs(
+        np.vstack([[before.contacts[leg] for leg in LEG_NAMES], contacts]),
+        np.r_[before.t, times],
+    )
     intervals = [np.diff(x) for x in lifts if len(x) >= 2]
     duration = float(segment.duration)
     if intervals:
@@ -235,20 +247,19 @@ def gallop_type(lands: list[tuple[float, int]]) -> str:
 
 def strides_per_second(animation: Animation, segments: list[Segment] | None = None) -> float:
     """Lift-offs per foot per second over the whole animation, or (``segments``) over its
-    walk, trot and gallop segments only (a jump's take-off or a sit's shuffle is no stride)."""
+    walk, trot and gallop segments only (a jump's take-off or a sit's shuffle is no stride;
+    a foot lifting between a segment's last frame and a gait's first, as a trot sets off
+    from a sit, lifts in the gait)."""
     frames = animation.frames
-    duration = animation.duration
-    if segments is not None:
-        gaits = {i for i, s in enumerate(segments) if s.type in GAITS}
-        frames = [f for f in frames if f.segment in gaits]
-        duration = sum(float(segments[i].duration) for i in gaits)
     if len(frames) < 2:
         return 0.0
+    duration = animation.duration
     contacts = np.array([[f.contacts[leg] for leg in LEG_NAMES] for f in frames])
-    segment = np.array([f.segment for f in frames])
     lifted = contacts[:-1] & ~contacts[1:]
-    if segments is not None:  # frames of different segments are no step
-        lifted &= (segment[:-1] == segment[1:])[:, None]
+    if segments is not None:
+        gaits = {i for i, s in enumerate(segments) if s.type in GAITS}
+        lifted &= np.array([f.segment in gaits for f in frames[1:]])[:, None]
+        duration = sum(float(segments[i].duration) for i in gaits)
     return float(lifted.sum()) / 4.0 / max(duration, 1e-6)
 
 
@@ -455,6 +466,66 @@ def main() -> None:
             "    at the timed count a planted foot would reach "
             f"{min(reach_excess):.2f}-{max(reach_excess):.2f} x the gait's reach"
         )
+    example_files()
+
+
+#: The hand-drawn example files (not the generators): drawings and doodles.
+EXAMPLE_DRAWINGS = ("cat", "cat_left", "cat_with_ears")
+EXAMPLE_DOODLES = ("walk", "trot", "gallop", "doodle_sequence", "doodle_right_to_left")
+EXAMPLE_BODIES = ("kitten", "cat", "dachshund", "dog", "horse")
+
+
+def example_files() -> None:
+    """The same figures on the hand-drawn example files: every example drawing with every
+    gait doodle, as each body plan (frequency against the prediction), and the horse over
+    the cat with the 50/50 mix between them, doodle by doodle."""
+    from kiosk.files.drawing import read_drawing
+
+    examples = Path(__file__).resolve().parents[1] / "examples"
+    within = count = 0
+    lines = []
+    for name in EXAMPLE_DRAWINGS:
+        character = recognize(read_drawing(examples / f"{name}.inkml"))
+        for doodle in EXAMPLE_DOODLES:
+            segments = interpret(read_drawing(examples / f"{doodle}.inkml"), character)
+            ok = seen = 0
+            for plan in EXAMPLE_BODIES:
+                body = bodyplans.body_for(plan)
+                animation = animate(character, segments, fps=60.0, body=body)
+                for index, segment in enumerate(segments):
+                    figures = measure(animation, segment, index, character, body)
+                    if segment.type in GAITS and figures is not None:
+                        ratio = float(figures["measured"]) / float(figures["predicted"])  # type: ignore[arg-type]
+                        ok += 1 / 1.6 <= ratio <= 1.6
+                        seen += 1
+            within += ok
+            count += seen
+            rate = {
+                plan: strides_per_second(
+                    animate(character, segments, fps=60.0, body=body), segments
+                )
+                for plan, body in (
+                    ("cat", bodyplans.body_for("cat")),
+                    ("horse", bodyplans.body_for("horse")),
+                    ("mix", bodyplans.choose(mix="cat:0.5,horse:0.5")),
+                )
+            }
+            low, high = sorted((rate["cat"], rate["horse"]))
+            lines.append(
+                f"  {name:<14} {doodle:<21} in 1.6 {ok:>2}/{seen:<2}  horse / cat "
+                f"{rate['horse'] / max(rate['cat'], 1e-9):.2f}  mix between: "
+                f"{'yes' if low - 1e-9 <= rate['mix'] <= high + 1e-9 else 'NO'}"
+            )
+    print()
+    print(
+        f"hand-drawn example files ({len(EXAMPLE_DRAWINGS)} drawings x "
+        f"{len(EXAMPLE_DOODLES)} doodles, as {', '.join(EXAMPLE_BODIES)}):"
+    )
+    print("\n".join(lines))
+    print(
+        f"  segments within a factor 1.6 of the prediction: {within}/{count} = "
+        f"{100.0 * within / max(count, 1):.1f} %"
+    )
 
 
 if __name__ == "__main__":
