@@ -107,7 +107,16 @@ def skip_collection_at_exit() -> None:
 def main(argv: Sequence[str] | None = None) -> int:
     skip_collection_at_exit()
     argv = sys.argv[1:] if argv is None else list(argv)
-    parser = build_parser(argv)
+    try:
+        parser = build_parser(argv)
+    except ImportError as error:  # a broken install: one line, not a traceback
+        missing = error.name or str(error)
+        print(
+            f"motion-doodles: cannot load {missing} ({error}); reinstall the package "
+            "with its dependencies (see the README)",
+            file=sys.stderr,
+        )
+        return 1
     args = parser.parse_args(argv)
     logging.basicConfig(
         level=getattr(logging, args.log_level),

@@ -130,3 +130,26 @@ def test_on_disk_settings_that_cannot_work_are_exit_2_at_run(
         code, err = one_line(capsys, "run", "--headless", "--config", config, "--exit-after", "1")
         assert code == 2, err
         assert key in err, (text, err)
+
+
+def test_a_dependency_missing_from_a_broken_install_is_one_line_not_a_traceback(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """``replay`` imports the kiosk (pygame) when its command is named: with pygame gone (a
+    half-finished install, a venv without the project's dependencies) it said so in a
+    40-line traceback."""
+    import importlib
+
+    import kiosk.cli
+
+    real = importlib.import_module
+
+    def without_pygame(name: str, package: str | None = None) -> object:
+        if name == "kiosk.cli.replay":
+            raise ModuleNotFoundError("No module named 'pygame'", name="pygame")
+        return real(name, package)
+
+    monkeypatch.setattr(kiosk.cli.importlib, "import_module", without_pygame)
+    code, err = one_line(capsys, "replay", REPO / "examples" / "session.jsonl")
+    assert code == 1
+    assert "cannot load pygame" in err and "reinstall" in err
