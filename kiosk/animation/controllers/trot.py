@@ -4,7 +4,9 @@ The body plan says how long each foot is down: a cat's trot (duty 0.5)
 always has a pair planted, a horse's (duty 0.4) has a moment of flight
 after each pair lifts. The cycle count follows the body's size at the
 doodle's speed; each ground touch of the doodle is taken by the nearest
-fore-foot landing, which is moved onto it.
+fore-foot landing, which is moved onto it. A trot drawn faster than
+quadrupeds trot (the body plan's ``gallop_above_froude``) is galloped instead
+(:func:`kiosk.animation.gait.gait_for`).
 
 Pure: numpy only.
 """

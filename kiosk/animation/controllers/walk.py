@@ -5,7 +5,9 @@ The near legs are the animal's left side when it faces right; the sequence
 is the same cycle whichever side is near. How many cycles the segment takes
 follows the body's size at the doodle's speed (dynamic similarity, see
 :func:`kiosk.animation.gait.timed_cycles`), as long as the legs drawn can
-take the stride; the body dips a little at each footfall pair.
+take the stride; the body dips a little at each footfall pair. A walk drawn
+faster than any animal walks (the body plan's ``trot_above_froude``) is
+trotted instead (:func:`kiosk.animation.gait.gait_for`).
 
 Pure: numpy only.
 """
