@@ -482,18 +482,22 @@ def example_files() -> None:
     from kiosk.files.drawing import read_drawing
 
     examples = Path(__file__).resolve().parents[1] / "examples"
+    bodies = {plan: bodyplans.body_for(plan) for plan in EXAMPLE_BODIES}
+    bodies["mix"] = bodyplans.choose(mix="cat:0.5,horse:0.5")
     within = count = 0
     lines = []
     for name in EXAMPLE_DRAWINGS:
         character = recognize(read_drawing(examples / f"{name}.inkml"))
         for doodle in EXAMPLE_DOODLES:
             segments = interpret(read_drawing(examples / f"{doodle}.inkml"), character)
+            played = {
+                plan: animate(character, segments, fps=60.0, body=body)
+                for plan, body in bodies.items()
+            }
             ok = seen = 0
             for plan in EXAMPLE_BODIES:
-                body = bodyplans.body_for(plan)
-                animation = animate(character, segments, fps=60.0, body=body)
                 for index, segment in enumerate(segments):
-                    figures = measure(animation, segment, index, character, body)
+                    figures = measure(played[plan], segment, index, character, bodies[plan])
                     if segment.type in GAITS and figures is not None:
                         ratio = float(figures["measured"]) / float(figures["predicted"])  # type: ignore[arg-type]
                         ok += 1 / 1.6 <= ratio <= 1.6
@@ -501,14 +505,7 @@ def example_files() -> None:
             within += ok
             count += seen
             rate = {
-                plan: strides_per_second(
-                    animate(character, segments, fps=60.0, body=body), segments
-                )
-                for plan, body in (
-                    ("cat", bodyplans.body_for("cat")),
-                    ("horse", bodyplans.body_for("horse")),
-                    ("mix", bodyplans.choose(mix="cat:0.5,horse:0.5")),
-                )
+                plan: strides_per_second(played[plan], segments) for plan in ("cat", "horse", "mix")
             }
             low, high = sorted((rate["cat"], rate["horse"]))
             lines.append(

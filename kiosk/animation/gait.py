@@ -316,7 +316,6 @@ def plan_drawn(context: SegmentContext, drawn: str) -> MotionPlan:
     gait, name = gait_for(context, drawn)
     plan = plan_gait(context, gait, gallop=name in ("gallop", "canter"))
     plan.notes["gait"] = float(GAIT_NAMES.index(name))
-    plan.notes["canter"] = float(name == "canter")
     return plan
 
 
@@ -611,15 +610,15 @@ def _plan_cycles(
     # The body centre rides over the centroid of its feet: start from an eased
     # progress, place the footholds under it, move the body to their smoothed
     # centroid and place them again. Footholds a doodle names stay where it says.
-    body_grid = distance * ease(grid, duration, min(period, duration / 3.0))
+    if shape is None:
+        body_grid = distance * ease(grid, duration, min(period, duration / 3.0))
+    else:
+        body_grid = _shaped_progress(grid, duration, distance, period, shape)
     drawn = _drawn_progress(context, grid)
     if drawn is not None:
         # Half the pace of the pen: where the visitor slowed down, so does the animal.
         body_grid = 0.5 * body_grid + 0.5 * drawn
     if shape is not None:
-        body_grid = _shaped_progress(grid, duration, distance, period, shape)
-        if drawn is not None:
-            body_grid = 0.5 * body_grid + 0.5 * drawn
         lands, lifts, _ = _stance_windows(starts, ends, duration)
         lands, lifts = lands[:, 1:], lifts[:, 1:]
     footholds = np.empty((legs, most_steps + 1))

@@ -81,41 +81,37 @@ def test_the_ends_are_squeezed_no_further_than_the_steady_cycles_allow(
 
 def test_a_trot_of_three_touches_takes_two_and_a_half_cycles_for_a_horse() -> None:
     """The doodle's three ground touches ask for 3/2 + 1 = 2.5 trot cycles, not 3."""
-    from kiosk.animation.animate import _context
-    from kiosk.animation.skeleton import Skeleton
     from kiosk.doodle.model import Segment
-    from tests.characters import make_cat
 
-    cat = make_cat()
-    body = bodyplans.body_for("horse")
-    skeleton = Skeleton.from_character(cat, limits=body.joint_limits)
     segment = Segment("trot", 0.0, 2.4, 650.0, 1450.0, footholds=(850.0, 1050.0, 1250.0))
-    times = np.arange(0.0, 2.4 + 1e-9, 1 / 60)
-    mpp = body.standing_height_m / skeleton.standing_height
-    context = _context(skeleton, segment, 0, times, 2.4, 1.0, 1.0, True, mpp, body)
+    context = _segment_context(segment, "horse")
     gait, _ = G.gait_for(context, "trot")
     plan = G.plan_gait(context, gait)
     assert plan.notes["cycles"] == 2.5
     assert math.isclose(plan.notes["cycles"] / G.cycle_step(gait), 5.0)
 
 
-def _walk_context(hips: float, duration: float, species: str):  # type: ignore[no-untyped-def]
-    """A walk of the test cat drawing ``hips`` hip heights long over ``duration`` seconds."""
+def _segment_context(segment, species: str, fps: float = 60.0):  # type: ignore[no-untyped-def]
+    """``segment`` of the test cat drawing as ``species``, as ``animate`` sets it up."""
     from kiosk.animation.animate import _context
     from kiosk.animation.skeleton import Skeleton
-    from kiosk.doodle.model import Segment
     from tests.characters import make_cat
 
-    cat = make_cat()
     body = bodyplans.body_for(species)
-    skeleton = Skeleton.from_character(cat, limits=body.joint_limits)
+    skeleton = Skeleton.from_character(make_cat(), limits=body.joint_limits)
     mpp = body.standing_height_m / skeleton.standing_height
-    probe = Segment("walk", 0.0, 1.0, 650.0, 651.0)
-    one = _context(skeleton, probe, 0, np.zeros(1), 1.0, 1.0, 1.0, True, mpp, body)
-    hip_px = one.hip_height_m / one.metres_per_pixel
-    segment = Segment("walk", 0.0, duration, 650.0, 650.0 + hips * hip_px)
-    times = np.arange(0.0, duration + 1e-9, 1 / 60)
+    duration = segment.duration
+    times = np.arange(0.0, duration + 1e-9, 1 / fps)
     return _context(skeleton, segment, 0, times, duration, 1.0, 1.0, True, mpp, body)
+
+
+def _walk_context(hips: float, duration: float, species: str):  # type: ignore[no-untyped-def]
+    """A walk of the test cat drawing ``hips`` hip heights long over ``duration`` seconds."""
+    from kiosk.doodle.model import Segment
+
+    probe = _segment_context(Segment("walk", 0.0, 1.0, 650.0, 651.0), species, fps=1.0)
+    hip_px = probe.hip_height_m / probe.metres_per_pixel
+    return _segment_context(Segment("walk", 0.0, duration, 650.0, 650.0 + hips * hip_px), species)
 
 
 def test_a_plan_notes_why_it_stepped_more_often_than_its_timing_asked() -> None:
