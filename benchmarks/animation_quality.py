@@ -8,7 +8,8 @@ by the real interpreter and played at 60 fps at the animal's scale:
 - ``turn``: the largest turn of any bone between two frames, degrees (target <= 30);
 - ``step``: the largest move of any joint relative to the root, in H (<= 0.35);
 - sit: pelvis over its standing height (<= 0.35), hocks above the ground in
-  H (<= 0.15), torso pitch in degrees (30-70), forefeet planted, seated to the end;
+  H (<= 0.15), torso pitch in degrees (30-70, or for a long body on short legs at least 0.8
+  of the steepest its straight forelegs allow), forefeet planted, seated to the end;
 - jump: gravity of each flight of the root, m/s^2 (5-20); each landing: the frames the body
   goes on down after the forefeet touch (3-6), the largest loss of its fall speed in one frame
   over the touch-down speed (<= 0.6; 1 is a dead stop) and the largest bone turn about the
@@ -41,6 +42,7 @@ from tests.animation.quality import (
     metres_per_pixel,
     played,
     sit_measures,
+    sit_torso_range,
     smoothness,
     stance_share,
     turn_measures,
@@ -60,10 +62,11 @@ def main() -> None:
             details = []
             if any(s.type == "sit" for s in segments):
                 sit = sit_measures(animation, character, segments)
+                low, high = sit_torso_range(character)
                 ok = (
                     sit.pelvis <= 0.35
                     and sit.hocks <= 0.15
-                    and 30.0 <= sit.torso <= 70.0
+                    and low <= sit.torso <= high
                     and sit.forefeet_planted
                     and sit.seated_to_end
                 )

@@ -18,7 +18,9 @@ Measures (H: standing height; 60 fps):
 - :func:`smoothness`: the largest turn of any bone between two frames (in
   3-D: a turn round swings bones about the vertical axis), and the largest
   move of any joint relative to the root, in H;
-- :func:`sit_measures`: the seated pose at the end of the sit;
+- :func:`sit_measures`: the seated pose at the end of the sit, and :func:`sit_torso_range`
+  the torso pitch it should have (30-70 degrees, or nearly the steepest the body's straight
+  forelegs allow, :func:`steepest_sit`);
 - :func:`flight_gravity`: the gravity the root's flight implies, in m/s^2;
 - :func:`gallop_measures`: a gallop's stride in hip heights and its spine flexion;
 - :func:`stance_share`: how much of the stance planted legs keep 0.85 of their length;
@@ -60,8 +62,10 @@ __all__ = [
     "landing_measures",
     "played",
     "sit_measures",
+    "sit_torso_range",
     "smoothness",
     "stance_share",
+    "steepest_sit",
     "turn_measures",
 ]
 
@@ -342,6 +346,28 @@ def sit_measures(
             and (until < len(segments) or hold[-1] == len(animation.frames) - 1)
         ),
     )
+
+
+def steepest_sit(character: Character) -> float:
+    """The steepest torso pitch (degrees, root to withers) a sit can have with the forefeet
+    planted, the forelegs straight and the hips on the ground: the withers at most a fore leg
+    (plus the shoulder's depth below them) above the ground, the root at least its height
+    above the hips. A long body on short legs (a dachshund drawing: a 2.1 H torso on
+    forelegs of 0.49 H) cannot sit steeper than about 13 degrees."""
+    skeleton = Skeleton.from_character(character)
+    chord = float(np.hypot(*(skeleton.node("spine_3") - skeleton.node("root"))))
+    withers = skeleton.leg_length("fore_near") + float(
+        skeleton.node("fore_near_shoulder")[1] - skeleton.node("spine_3")[1]
+    )
+    root = float(skeleton.node("rear_near_hip")[1] - skeleton.node("root")[1])
+    return float(np.degrees(np.arcsin(np.clip((withers - root) / chord, -1.0, 1.0))))
+
+
+def sit_torso_range(character: Character) -> tuple[float, float]:
+    """The torso pitch (degrees) a sit should hold: 30 to 70, the chest well up; a body whose
+    straight forelegs cannot lift it to 30 (:func:`steepest_sit`) at least 0.8 of what they
+    allow."""
+    return min(30.0, 0.8 * steepest_sit(character)), 70.0
 
 
 def flight_gravity(animation: Animation, segments: tuple[Segment, ...], mpp: float) -> list[float]:

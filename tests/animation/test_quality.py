@@ -22,8 +22,10 @@ from tests.animation.quality import (
     metres_per_pixel,
     played,
     sit_measures,
+    sit_torso_range,
     smoothness,
     stance_share,
+    steepest_sit,
     turn_measures,
 )
 
@@ -176,14 +178,10 @@ def test_a_long_body_on_short_legs_sits_as_steep_as_its_straight_forelegs_allow(
     assert sit.hocks <= 0.15
     assert sit.forefeet_planted
     assert sit.seated_to_end
-    skeleton = Skeleton.from_character(character)
-    chord = float(np.hypot(*(skeleton.node("spine_3") - skeleton.node("root"))))
-    withers = skeleton.leg_length("fore_near") + float(
-        skeleton.node("fore_near_shoulder")[1] - skeleton.node("spine_3")[1]
-    )
-    root = float(skeleton.node("rear_near_hip")[1] - skeleton.node("root")[1])
-    steepest = np.degrees(np.arcsin((withers - root) / chord))
-    assert 0.8 * steepest <= sit.torso <= steepest + 1.0
+    steepest = steepest_sit(character)
+    assert steepest < 30.0
+    assert sit_torso_range(character)[0] <= sit.torso
+    assert sit.torso <= steepest + 1.0
 
 
 @pytest.mark.parametrize("name", ALL)
