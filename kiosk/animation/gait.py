@@ -30,10 +30,11 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Callable
 from dataclasses import replace
+from typing import overload
 
 import numpy as np
+from scipy.ndimage import maximum_filter1d, minimum_filter1d
 
 from kiosk.animation.body import GAIT_NAMES, Gait
 from kiosk.animation.plan import (
@@ -172,7 +173,14 @@ def _unpadded_lifts(gait: Gait, cycles: float, squeeze: float) -> np.ndarray:
     lift, and the last four toward the first of them, by ``squeeze``
     (:data:`SQUEEZE`); with whole cycles that is the first and the last cycle.
     """
-    liftoff = _liftoffs(gait)
+    liftoff = tuple(float(x) for x in _liftoffs(gait))
+    return _unpadded_lifts_of(liftoff, float(cycles), float(squeeze))
+
+
+@functools.lru_cache(maxsize=1024)
+def _unpadded_lifts_of(liftoffs: tuple[float, ...], cycles: float, squeeze: float) -> np.ndarray:
+    # The planner asks again for the same counts while it times a segment (read-only).
+    liftoff = np.array(liftoffs)
     order = np.argsort(liftoff, kind="stable")
     steps = max(len(LEG_NAMES), round(len(LEG_NAMES) * cycles))
     legs = len(LEG_NAMES)
@@ -187,6 +195,7 @@ def _unpadded_lifts(gait: Gait, cycles: float, squeeze: float) -> np.ndarray:
     out = np.full((legs, int(counts.max())), np.inf)
     for k in range(legs):
         out[k, : counts[k]] = squeezed[feet == k]
+    out.setflags(write=False)
     return out
 
 
@@ -389,10 +398,10 @@ def plan_gait(
             return plan, reach
         rough = _shape_reaches(context, gait, count, pad)
         for shape in _SHAPES[rough <= limit + ROUGH_SLACK]:
-            shaped = _plan_cycles(context, gait, count, gallop, pad, shape)
-            shaped_reach = _worst_reach(context, shaped, gallop)
-            if shaped_reach > limit:
+            shaped = _plan_cycles(context, gait, count, gallop, pad, shape, within=limit)
+            if shaped is None:  # out of reach
                 continue
+            shaped_reach = _worst_reach(context, shaped, gallop)
             shaped_kept = _kept_share(context, shaped)
             if shaped_kept > kept if reach <= limit else shaped_kept >= max(kept, KEPT_SHARE):
                 plan, reach, kept = shaped, shaped_reach, shaped_kept
@@ -569,6 +578,7 @@ def _kept_share(context: SegmentContext, plan: MotionPlan) -> float:
     return float(kept[plan.contacts].mean()) if plan.contacts.any() else 1.0
 
 
+@overload
 def _plan_cycles(
     context: SegmentContext,
     gait: Gait,
@@ -576,11 +586,38 @@ def _plan_cycles(
     gallop: bool = False,
     pad: float = PAD,
     shape: np.ndarray | None = None,
-) -> MotionPlan:
+    within: None = None,
+) -> MotionPlan: ...
+
+
+@overload
+def _plan_cycles(
+    context: SegmentContext,
+    gait: Gait,
+    cycles: float,
+    gallop: bool = False,
+    pad: float = PAD,
+    shape: np.ndarray | None = None,
+    *,
+    within: float,
+) -> MotionPlan | None: ...
+
+
+def _plan_cycles(
+    context: SegmentContext,
+    gait: Gait,
+    cycles: float,
+    gallop: bool = False,
+    pad: float = PAD,
+    shape: np.ndarray | None = None,
+    within: float | None = None,
+) -> MotionPlan | None:
     """``cycles`` cycles of ``gait`` standing ``pad`` periods at each end; the body rides
     over its feet, or (``shape``, one of :data:`_SHAPES`) follows that progress (and half
     the pace of the pen, as the body riding over its feet starts from) with each foot
-    under the middle of the body's travel over its stance."""
+    under the middle of the body's travel over its stance. ``None`` (before the body's
+    height, bend and key frames are worked out) when a planted foot would reach further
+    than ``within`` leg lengths (:func:`_worst_reach`, which they do not change)."""
     plan = MotionPlan.standing(context)
     skeleton = context.skeleton
     times = context.times
@@ -622,7 +659,9 @@ def _plan_cycles(
         lands, lifts, _ = _stance_windows(starts, ends, duration)
         lands, lifts = lands[:, 1:], lifts[:, 1:]
     footholds = np.empty((legs, most_steps + 1))
-    for round_ in range(4):
+    # A shaped progress does not follow the feet: its footholds are final once the doodle's
+    # ones are anchored (the second round).
+    for round_ in range(2 if shape is not None else 4):
         if round_ == 1:
             anchored = _anchors(
                 context, gait, counts, footholds - centres[:, None], cycles, centres
@@ -640,11 +679,11 @@ def _plan_cycles(
             footholds[k, counts[k] :] = distance + offsets[k]
         for (k, j), x in anchored.items():
             footholds[k, j + 1] = x
+        if shape is not None:
+            continue
         feet = np.stack(
             [_foot_x(grid, starts[k], ends[k], footholds[k]) - centres[k] for k in range(legs)]
         )
-        if shape is not None:
-            continue
         body_grid = _smooth(feet.mean(axis=0), grid, 0.75 * period)
         # Smoothing pulls the ends in: put them back where the feet stand at rest.
         weight = grid / duration
@@ -685,6 +724,9 @@ def _plan_cycles(
         plan.contacts[:, k] = ~in_swing
         plan.toes_flex[:, k] = np.where(in_swing, gait.toes_flex * np.sin(np.pi * s), 0.0)
         swing_phase[:, k] = s
+    plan.body[:, 0] = progress
+    if within is not None and _worst_reach(context, plan, gallop) > within:
+        return None
 
     # The body: dips and hops, pitch and spine waves, all faded in and out with the gait.
     body = context.body
@@ -703,7 +745,6 @@ def _plan_cycles(
     plan.spine_bend[:] = _spine_wave(plan, offsets, gait.spine_swing * (1.0 - body.spine_stiffness))
     plan.spine_bend *= fade
     body_y = skeleton.body_centre[1] + (dip - rise) * fade
-    plan.body[:, 0] = progress
     plan.body[:, 1] = body_y
     _lower_smoothly(context, plan, period)
 
@@ -759,8 +800,9 @@ def _lower_smoothly(context: SegmentContext, plan: MotionPlan, period: float) ->
                 fold_need = (plan.goals[:, k, 1] - folded) - base[:, 1]
                 down = np.maximum(down, np.where(plan.contacts[:, k], reach_need, 0.0))
                 up = np.minimum(up, np.minimum(fold_need, 0.0))
-            smooth_down = _box(_running(down, width, np.max), width)
-            smooth_up = _box(_running(up, width, np.min), width)
+            window = 2 * width + 1
+            smooth_down = _box(maximum_filter1d(down, window, mode="nearest"), width)
+            smooth_up = _box(minimum_filter1d(up, window, mode="nearest"), width)
             needs.append((smooth_down + smooth_up) * ends)
         front, rear = needs
         chord = max(
@@ -769,13 +811,6 @@ def _lower_smoothly(context: SegmentContext, plan: MotionPlan, period: float) ->
         plan.body[:, 1] += (front + rear) / 2.0
         plan.pitch += np.arctan2(front - rear, chord)
     _lower_to_reach(context, plan, anticipate=True)
-
-
-def _running(values: np.ndarray, width: int, reduce: Callable[..., np.ndarray]) -> np.ndarray:
-    """``reduce`` (np.max or np.min) over a window ``2 * width + 1`` frames wide (ends held)."""
-    padded = np.pad(values, (width, width), mode="edge")
-    windows = np.lib.stride_tricks.sliding_window_view(padded, 2 * width + 1)
-    return np.asarray(reduce(windows, axis=1))
 
 
 def _box(values: np.ndarray, width: int) -> np.ndarray:
