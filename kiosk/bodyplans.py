@@ -216,7 +216,9 @@ def parse_mix(text: str) -> list[tuple[str, float]]:
         except ValueError:
             raise UnusableInput(f"--mix {text!r}: weight {weight_text!r} is not a number") from None
         if not (math.isfinite(weight) and weight > 0.0):
-            raise UnusableInput(f"--mix {text!r}: weight of {name.strip()} must be positive")
+            raise UnusableInput(
+                f"--mix {text!r}: weight of {name.strip()} must be a positive finite number"
+            )
         body_for(name)  # raises for an unknown name
         out.append((name.strip().lower(), weight))
     return out

@@ -78,7 +78,8 @@ def test_a_mix_blends_sizes_and_takes_the_heavier_footfalls() -> None:
 
 
 @pytest.mark.parametrize(
-    "text", ["", "cat", "cat:", "cat:x", "cat:0", "cat:-1", "cat:nan", "unicorn:1", "cat:1,,"]
+    "text",
+    ["", "cat", "cat:", "cat:x", "cat:0", "cat:-1", "cat:nan", "cat:1e309", "unicorn:1", "cat:1,,"],
 )
 def test_a_bad_mix_is_unusable_input_naming_the_problem(text: str) -> None:
     with pytest.raises(UnusableInput) as error:
@@ -109,3 +110,9 @@ def test_adding_a_species_is_adding_a_file() -> None:
     assert {look.species for look in species.looks} == {"goat"}
     with pytest.raises(ValueError, match="gait"):
         bodyplans.parse_species(text.replace("[gaits.trot]", "[gaits.amble]"), "bad.toml")
+
+
+@pytest.mark.parametrize("weight", ["0", "-1", "nan", "inf", "1e309"])
+def test_a_weight_that_is_not_a_positive_finite_number_says_so(weight: str) -> None:
+    with pytest.raises(UnusableInput, match="weight of cat must be a positive finite number"):
+        bodyplans.parse_mix(f"cat:{weight},horse:1")
