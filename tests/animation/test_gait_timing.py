@@ -272,3 +272,40 @@ def test_the_run_thresholds_are_the_species_files_and_a_mix_blends_them() -> Non
     mix = blend([(cat, 0.5), (goat_body, 0.5)])
     assert mix.trot_above_froude == pytest.approx(0.8)
     assert mix.gallop_above_froude == pytest.approx(2.5)
+
+
+@pytest.mark.parametrize("species", ["cat", "dog", "horse"])
+def test_a_candidate_dropped_early_for_its_reach_is_one_the_full_plan_would_drop(
+    species: str,
+) -> None:
+    """The planner gives up on a candidate before working out its height and key frames when a
+    planted foot is out of reach; that reach is the finished plan's, and a candidate it keeps
+    is the finished plan."""
+    context = _walk_context(2.6, 1.2, species)
+    gait, _ = G.gait_for(context, "walk")
+    period = G.wanted_period(context, gait)
+    limit = max(gait.reach, G.COMFORTABLE_REACH)
+    dropped = kept = 0
+    for cycles in (1.5, 2.0, 2.5, 3.0):
+        pad = G.pad_for(context.duration, gait, cycles, period)
+        for shape in [None, *G._SHAPES]:
+            full = G._plan_cycles(context, gait, cycles, False, pad, shape)
+            early = G._plan_cycles(context, gait, cycles, False, pad, shape, within=limit)
+            if G._worst_reach(context, full) > limit:
+                assert early is None
+                dropped += 1
+            else:
+                assert early is not None
+                assert np.array_equal(early.body, full.body)
+                assert np.array_equal(early.goals, full.goals)
+                assert np.array_equal(early.angles, full.angles)
+                kept += 1
+    assert dropped and kept  # both sides are tried
+
+
+def test_cached_lift_offs_cannot_be_changed_by_a_caller() -> None:
+    gait = bodyplans.body_for("horse").gait("walk")
+    lifts = G._unpadded_lifts(gait, 2.25, G._squeeze(gait))
+    with pytest.raises(ValueError):
+        lifts[0, 0] = 1.0
+    assert np.array_equal(lifts, G._unpadded_lifts(gait, 2.25, G._squeeze(gait)))
