@@ -274,14 +274,19 @@ def timed_cycles(context: SegmentContext, gait: Gait, gallop: bool = False) -> f
     one whose stride and period are together nearest (in ratio) to the
     stride the body takes at that speed (:func:`predicted_stride`) and the
     period that stride gives; never quicker than the gait's ``min_period``
-    when a slower count exists.
+    when a slower count exists. A gallop's stretched stride (drawn slowly for
+    the body's size) keeps its period within :data:`GALLOP_STRETCH` of
+    dynamic similarity's when a count does: a whole cycle fewer would often
+    stride in slow motion.
     """
     if context.distance <= 1e-6 or context.duration <= 1e-6:
         return 1.0
     stride = predicted_stride(context, gait, gallop)
     period = wanted_period(context, gait, gallop)
     step = cycle_step(gait)
-    best, best_error = 1.0, math.inf
+    # Counts whose period is slower than GALLOP_STRETCH times dynamic similarity's come last.
+    slowest = GALLOP_STRETCH / max(predicted_frequency(context), 1e-6) if gallop else math.inf
+    best, best_error, best_slow = 1.0, math.inf, True
     for n in range(
         round(1.0 / step), round(max(2, math.ceil(3.0 * context.distance / stride) + 3) / step)
     ):
@@ -291,8 +296,9 @@ def timed_cycles(context: SegmentContext, gait: Gait, gallop: bool = False) -> f
         if (planned < gait.min_period or planned * (1.0 - gait.duty) < MIN_SWING) and cycles > 1:
             break
         error = abs(math.log(planned / period)) + abs(math.log(context.distance / cycles / stride))
-        if error < best_error:
-            best, best_error = cycles, error
+        slow = planned > slowest
+        if (not slow and best_slow) or (slow == best_slow and error < best_error):
+            best, best_error, best_slow = cycles, error, slow
     return best
 
 

@@ -309,3 +309,38 @@ def test_cached_lift_offs_cannot_be_changed_by_a_caller() -> None:
     with pytest.raises(ValueError):
         lifts[0, 0] = 1.0
     assert np.array_equal(lifts, G._unpadded_lifts(gait, 2.25, G._squeeze(gait)))
+
+
+@pytest.mark.parametrize("species", ["kitten", "cat", "dog", "horse"])
+def test_a_slow_gallop_keeps_its_period_within_the_stretch_of_dynamic_similarity(
+    species: str,
+) -> None:
+    """A gallop drawn slowly for the body strides longer than dynamic similarity's stride (at
+    most GALLOP_STRETCH times), and its whole cycles keep the period within that stretch
+    too: examples/gallop.inkml's 5.3 hip heights at 1.7 a second took three cat strides of
+    0.93 s, 1.62 times the cat's 0.58 s, where four strides keep 1.2 times."""
+    from kiosk.doodle.model import Segment
+
+    probe = _segment_context(Segment("gallop", 0.0, 1.0, 650.0, 651.0), species, fps=1.0)
+    hip_px = probe.hip_height_m / probe.metres_per_pixel
+    checked = 0
+    for hips in (3.0, 5.3, 8.0):
+        for pace in (0.8, 1.2, 1.7, 2.5, 4.0):
+            segment = Segment("gallop", 0.0, hips / pace, 650.0, 650.0 + hips * hip_px)
+            context = _segment_context(segment, species)
+            gait, name = G.gait_for(context, "gallop")
+            cycles = G.timed_cycles(context, gait, gallop=True)
+            quicker = _planned_period(context, gait, cycles + G.cycle_step(gait))
+            if quicker < gait.min_period or quicker * (1 - gait.duty) < G.MIN_SWING:
+                continue  # no quicker count to take
+            stretch = _planned_period(context, gait, cycles) * G.predicted_frequency(context)
+            assert stretch <= G.GALLOP_STRETCH, (hips, pace, name)
+            checked += 1
+    assert checked >= 8
+
+
+def _planned_period(context, gait, cycles: float) -> float:  # type: ignore[no-untyped-def]
+    """The period ``cycles`` cycles of a gallop or canter take over the segment."""
+    wanted = G.wanted_period(context, gait, gallop=True)
+    pad = G.pad_for(context.duration, gait, cycles, wanted)
+    return G.period_of(context.duration, gait, cycles, pad)
