@@ -327,11 +327,34 @@ def gait_for(context: SegmentContext, name: str) -> tuple[Gait, str]:
 def plan_drawn(context: SegmentContext, drawn: str) -> MotionPlan:
     """The plan of a drawn ``walk``, ``trot`` or ``gallop`` segment in the gait the body takes
     for it (:func:`gait_for`); its notes say which (``gait``: the index in
-    :data:`~kiosk.animation.body.GAIT_NAMES`)."""
+    :data:`~kiosk.animation.body.GAIT_NAMES`).
+
+    A walk the legs could keep within their reach only by stepping more than
+    :data:`SCURRY` times the body's own rate (:func:`predicted_frequency`) is
+    trotted instead, where the trot steps nearer that rate: a horse walking
+    2.6 hip heights a second for 1.2 s, a dachshund six hip heights a second.
+    """
     gait, name = gait_for(context, drawn)
     plan = plan_gait(context, gait, gallop=name in ("gallop", "canter"))
+    if name == "walk" and "trot" in context.body.gaits and _hurry(plan) > SCURRY:
+        trot = context.body.gait("trot")
+        trotted = plan_gait(context, replace(trot, duty=trot.duty_at(context.froude)))
+        if _hurry(trotted) < _hurry(plan):
+            plan, name = trotted, "trot"
     plan.notes["gait"] = float(GAIT_NAMES.index(name))
     return plan
+
+
+#: How much quicker than dynamic similarity's rate (:func:`predicted_frequency`) a walk may
+#: step to keep its planted feet within the legs' reach before the body trots instead (the
+#: issue's own tolerance for a believable stride rate): legs short for the pace drawn (a
+#: dachshund's walking six hip heights a second) would otherwise scurry.
+SCURRY = 1.6
+
+
+def _hurry(plan: MotionPlan) -> float:
+    """How many times dynamic similarity's stride rate the plan steps at."""
+    return 1.0 / max(plan.notes["period"] * plan.notes["predicted_frequency"], 1e-9)
 
 
 def plan_gait(

@@ -264,13 +264,59 @@ def _duty(animation: Animation) -> float:
 def test_the_duty_factor_falls_as_speed_rises(body: str, motion: str) -> None:
     plan = _body(body)
     slow = animate(make_cat(), [Segment(motion, 0.0, 3.0, 650.0, 1250.0)], body=plan)
-    # A fast walk at 2.6 hip heights a second (a horse's Froude number 0.9): any faster and
-    # a horse could not walk at all, and trots (kiosk.animation.gait.gait_for).
-    end = 1400.0 if motion == "walk" else 1850.0
-    fast = animate(make_cat(), [Segment(motion, 0.0, 1.2, 650.0, end)], body=plan)
+    # A fast walk at 2.1 hip heights a second over 2 s (a horse's Froude number 0.58): much
+    # faster or shorter and a horse could walk it only in a scurry, and trots
+    # (kiosk.animation.gait.plan_drawn).
+    if motion == "walk":
+        fast = animate(make_cat(), [Segment(motion, 0.0, 2.0, 650.0, 1650.0)], body=plan)
+    else:
+        fast = animate(make_cat(), [Segment(motion, 0.0, 1.2, 650.0, 1850.0)], body=plan)
     assert _duty(fast) < _duty(slow) - 0.02
     if motion == "walk":
         assert _duty(fast) > 0.5
+
+
+def test_a_walk_the_legs_could_take_only_in_a_scurry_is_trotted() -> None:
+    """A horse walking the test cat 2.6 hip heights a second for 1.2 s (Froude number 0.9):
+    its legs can keep their reach only in quick short steps, 1.8 times the rate dynamic
+    similarity gives its size, so it trots at about its own rate; the cat walks it."""
+    from kiosk.animation.body import GAIT_NAMES
+    from kiosk.animation.gait import SCURRY
+    from kiosk.animation.plan import CONTROLLERS
+
+    segment = Segment("walk", 0.0, 1.2, 650.0, 1400.0)
+    played: dict[str, dict[str, float]] = {}
+    walk = CONTROLLERS["walk"]
+    for name in ("cat", "horse"):
+        animation = animate(make_cat(), [segment], body=bodyplans.body_for(name))
+        notes = walk(_context_of(segment, name)).notes
+        played[name] = notes
+        rate = 1.0 / (notes["period"] * notes["predicted_frequency"])
+        assert rate <= SCURRY, name
+        contacts = _contacts(animation)
+        # Diagonal pairs (near fore and far hind, far fore and near hind) step together.
+        together = min(
+            float(np.mean(contacts[:, 0] == contacts[:, 3])),
+            float(np.mean(contacts[:, 1] == contacts[:, 2])),
+        )
+        if name == "horse":
+            assert GAIT_NAMES[int(notes["gait"])] == "trot"
+            assert together >= 0.95
+        else:
+            assert GAIT_NAMES[int(notes["gait"])] == "walk"
+            assert together < 0.9
+    assert played["horse"]["froude"] > 0.8
+
+
+def _context_of(segment: Segment, species: str):  # type: ignore[no-untyped-def]
+    """``segment`` of the test cat as ``species``, as ``animate`` sets it up."""
+    from kiosk.animation.animate import _context
+
+    body = bodyplans.body_for(species)
+    skeleton = Skeleton.from_character(make_cat(), limits=body.joint_limits)
+    mpp = body.standing_height_m / skeleton.standing_height
+    times = np.arange(0.0, segment.duration + 1e-9, 1 / 60)
+    return _context(skeleton, segment, 0, times, segment.duration, 1.0, 1.0, True, mpp, body)
 
 
 def test_a_horse_gallop_drawn_at_a_doodles_usual_pace_is_transverse() -> None:

@@ -6,8 +6,10 @@ is the same cycle whichever side is near. How many cycles the segment takes
 follows the body's size at the doodle's speed (dynamic similarity, see
 :func:`kiosk.animation.gait.timed_cycles`), as long as the legs drawn can
 take the stride; the body dips a little at each footfall pair. A walk drawn
-faster than any animal walks (the body plan's ``trot_above_froude``) is
-trotted instead (:func:`kiosk.animation.gait.gait_for`).
+faster than any animal walks (the body plan's ``trot_above_froude``,
+:func:`kiosk.animation.gait.gait_for`), or one the legs could take only in a
+scurry of short quick steps (:data:`kiosk.animation.gait.SCURRY`,
+:func:`kiosk.animation.gait.plan_drawn`), is trotted instead.
 
 Pure: numpy only.
 """
