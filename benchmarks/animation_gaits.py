@@ -19,7 +19,10 @@ and gallop segment the animation's own feet are measured:
   distance over the drawn one (side-on frames: not while turning round);
   gallop stride in hip heights, spine flexion (angle between the first and
   last spine bone, range over the segment's middle) and head bob (in
-  standing heights).
+  standing heights);
+- rows are by the gait drawn; a segment the body played in another gait (a
+  walk its legs could take only in a scurry is trotted, ``plan_drawn``) is
+  counted at the end of the row.
 
 Then the same cat drawing and doodles played as ``--species cat``, ``horse``
 and a 50/50 mix: strides per second of each, and the horse over the cat, over
@@ -64,7 +67,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from kiosk import bodyplans
 from kiosk.animation import animate
-from kiosk.animation.body import BodyPlan
+from kiosk.animation.body import GAIT_NAMES, BodyPlan
 from kiosk.animation.model import Animation
 from kiosk.animation.plan import CONTROLLERS, GRAVITY, MotionPlan, SegmentContext
 from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX
@@ -321,11 +324,13 @@ def main() -> None:
                 segments = interpret(fitted_doodle(seed, character), character)
             except NotInterpretable:
                 continue
-            animation = animate(character, segments, fps=60.0, body=body)
+            with plan_notes() as notes:
+                animation = animate(character, segments, fps=60.0, body=body)
             for index, segment in enumerate(segments):
                 if segment.type in GAITS:
                     figures = measure(animation, segment, index, character, body)
                     if figures is not None:
+                        figures["played"] = GAIT_NAMES[int(notes[index]["gait"])]
                         rows[(preset, segment.type)].append(figures)
     print(f"species right: {right}/{total} = {100.0 * right / max(total, 1):.1f} %  (target >= 90)")
     print()
@@ -364,10 +369,16 @@ def main() -> None:
                 types[str(i["gallop_type"])] += 1
         order = max(orders, key=lambda o: orders[o])
         kind = ", ".join(f"{k} {v}" for k, v in sorted(types.items()))
+        # Segments played in another gait (a scurrying walk trotted, a flicked one galloped).
+        played = defaultdict(int)
+        for i in items:
+            if i["played"] not in (gait, "canter"):
+                played[str(i["played"])] += 1
+        other = "".join(f" (played as {k}: {v})" for k, v in sorted(played.items()))
         extra = ""
         if gait in ("walk", "trot"):
             stance = [float(i["stance_ok"]) for i in items]  # type: ignore[arg-type]
-            extra = f"stance>=0.85 {100 * statistics.mean(stance):.0f}%"
+            extra = f"stance>=0.85 {100 * statistics.mean(stance):.0f}%{other}"
         else:
             stride = min(float(i["stride_h"]) for i in items)  # type: ignore[arg-type]
             spine = min(float(i["spine"]) for i in items)  # type: ignore[arg-type]
