@@ -320,8 +320,21 @@ def gait_for(context: SegmentContext, name: str) -> tuple[Gait, str]:
         name = "gallop"
     if name == "gallop" and "canter" in body.gaits and froude < body.canter_below_froude:
         name = "canter"
-    gait = body.gait(name)
-    return replace(gait, duty=gait.duty_at(context.froude)), name
+    return _at_speed(context, name), name
+
+
+def _at_speed(context: SegmentContext, name: str) -> Gait:
+    """The body plan's gait ``name`` with the duty factor it has at the segment's Froude
+    number (:meth:`Gait.duty_at`)."""
+    gait = context.body.gait(name)
+    return replace(gait, duty=gait.duty_at(context.froude))
+
+
+#: How much quicker than dynamic similarity's rate (:func:`predicted_frequency`) a walk may
+#: step to keep its planted feet within the legs' reach before the body trots instead (the
+#: issue's own tolerance for a believable stride rate): legs short for the pace drawn (a
+#: dachshund's walking six hip heights a second) would otherwise scurry.
+SCURRY = 1.6
 
 
 def plan_drawn(context: SegmentContext, drawn: str) -> MotionPlan:
@@ -337,19 +350,11 @@ def plan_drawn(context: SegmentContext, drawn: str) -> MotionPlan:
     gait, name = gait_for(context, drawn)
     plan = plan_gait(context, gait, gallop=name in ("gallop", "canter"))
     if name == "walk" and "trot" in context.body.gaits and _hurry(plan) > SCURRY:
-        trot = context.body.gait("trot")
-        trotted = plan_gait(context, replace(trot, duty=trot.duty_at(context.froude)))
+        trotted = plan_gait(context, _at_speed(context, "trot"))
         if _hurry(trotted) < _hurry(plan):
             plan, name = trotted, "trot"
     plan.notes["gait"] = float(GAIT_NAMES.index(name))
     return plan
-
-
-#: How much quicker than dynamic similarity's rate (:func:`predicted_frequency`) a walk may
-#: step to keep its planted feet within the legs' reach before the body trots instead (the
-#: issue's own tolerance for a believable stride rate): legs short for the pace drawn (a
-#: dachshund's walking six hip heights a second) would otherwise scurry.
-SCURRY = 1.6
 
 
 def _hurry(plan: MotionPlan) -> float:
