@@ -13,7 +13,8 @@ frame, then, over all frames at once where it can:
 3. lays planted toes flat, folds lifted ones, keeps every toe above the
    ground line;
 4. adds the tail's follow-through: the tail joints turn with the body's
-   vertical speed, each a little later than the one before;
+   vertical speed, each a little later than the one before; a tail that
+   would go below the ground line is turned up to lie along it;
 5. places each segment into the drawing: an animal moving toward -x faces
    -x. When the way it goes reverses (or the first segment goes against the
    drawing's facing) it turns round over :data:`TURN_TIME` seconds or more about
@@ -451,6 +452,7 @@ def _solve(skeleton: Skeleton, plan: MotionPlan, fps: float) -> np.ndarray:
     _place_toes(skeleton, plan, angles)
     nodes = skeleton.forward(roots, angles)
     _keep_toes_above_ground(skeleton, angles, nodes)
+    _keep_tail_above_ground(skeleton, roots, angles)
     return skeleton.forward(roots, angles)
 
 
@@ -567,6 +569,17 @@ def _place_toes(skeleton: Skeleton, plan: MotionPlan, angles: np.ndarray) -> Non
         del chain
 
 
+def _onto_ground(current: np.ndarray, room: np.ndarray) -> np.ndarray:
+    """Turns (radians) that bring links at absolute angles ``current``, whose far ends dip
+    below the ground line, up onto it: ``room`` is the height of each link's base above the
+    ground over the link's length. A link pointing forward turns up forward, one pointing
+    back turns up backward, each no further than it must."""
+    forward = np.cos(current) >= 0.0
+    highest = np.arcsin(np.clip(room, -1.0, 1.0))
+    behind = np.where(current > 0.0, np.maximum(current, np.pi - highest), current)
+    return wrap_angle(np.where(forward, np.minimum(current, highest), behind) - current)
+
+
 def _keep_toes_above_ground(skeleton: Skeleton, angles: np.ndarray, nodes: np.ndarray) -> None:
     """Turn any toes link whose end dips below the ground line up onto it."""
     ground = skeleton.ground_y
@@ -576,16 +589,29 @@ def _keep_toes_above_ground(skeleton: Skeleton, angles: np.ndarray, nodes: np.nd
         length = skeleton.lengths[end]
         if length <= 0.0:
             continue
-        toe_y = nodes[:, NODE_INDEX[toe], 1]
-        end_y = nodes[:, end, 1]
-        low = end_y > ground
+        low = nodes[:, end, 1] > ground
         if not low.any():
             continue
-        room = np.clip((ground - toe_y[low]) / length, -1.0, 1.0)
-        current = wrap_angle(absolute[low, end])
-        forward = np.cos(current) >= 0.0
-        highest = np.arcsin(room)
-        behind = np.where(current > 0.0, np.maximum(current, np.pi - highest), current)
-        fixed = np.where(forward, np.minimum(current, highest), behind)
-        angles[low, end] += wrap_angle(fixed - current)
+        room = (ground - nodes[low, NODE_INDEX[toe], 1]) / length
+        angles[low, end] += _onto_ground(wrap_angle(absolute[low, end]), room)
     angles[:] = skeleton.clip_angles(angles)
+
+
+def _keep_tail_above_ground(skeleton: Skeleton, roots: np.ndarray, angles: np.ndarray) -> None:
+    """Turn the tail up, joint by joint from its base, wherever a tail bone's end would dip
+    below the ground line, so that it lies along it: a body crouched low and pitched
+    nose-up (a flicked gallop's landing) drags its tail on the ground, not through it.
+    Each joint turns only as far as its limits allow (the bones beyond it turn with it)."""
+    ground = skeleton.ground_y
+    for node in _TAIL:
+        length = skeleton.lengths[node]
+        if length <= 0.0:
+            continue
+        nodes = skeleton.forward(roots, angles)
+        low = nodes[:, node, 1] > ground
+        if not low.any():
+            continue
+        room = (ground - nodes[low, skeleton.parents[node], 1]) / length
+        absolute = skeleton.absolute_angles(angles[low])[:, node]
+        turned = angles[low, node] + _onto_ground(wrap_angle(absolute), room)
+        angles[low, node] = np.clip(turned, skeleton.lower[node], skeleton.upper[node])

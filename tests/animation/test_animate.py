@@ -16,8 +16,9 @@ from hypothesis import strategies as st
 
 from kiosk import bodyplans
 from kiosk.animation import animate
+from kiosk.animation.animate import _keep_tail_above_ground
 from kiosk.animation.model import Animation
-from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX, Skeleton
+from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX, NODE_NAMES, Skeleton
 from kiosk.doodle.model import Segment
 from kiosk.errors import UnusableInput
 from kiosk.sketch.model import BONES, JOINT_INDEX, LEG_NAMES, Character
@@ -94,6 +95,10 @@ def test_physically_sane_in_every_frame(motion: str, scale: float, facing: str) 
 @example(motion="walk", species="cat", hips=4.0, pace=12.0)
 @example(motion="walk", species="horse", hips=6.0, pace=16.0)
 @example(motion="trot", species="cat", hips=3.0, pace=24.0)
+# A flicked gallop landing hind first, crouched low and pitched nose-up: the tail went 76 px
+# through the ground (a dachshund's 95 px) before it was turned up onto the ground line.
+@example(motion="gallop", species="cat", hips=5.5, pace=40.0)
+@example(motion="gallop", species="dachshund", hips=5.0, pace=36.0)
 def test_any_walk_trot_or_gallop_for_any_body_is_physically_sane(
     motion: str, species: str, hips: float, pace: float
 ) -> None:
@@ -354,6 +359,50 @@ def test_tail_follows_through_with_a_lag() -> None:
     lags = np.arange(0, 40)
     best = lags[np.argmax([np.dot(base[: len(base) - lag], tip[lag:]) for lag in lags])]
     assert best > 0
+
+
+_TAIL_NODES = [NODE_INDEX[n] for n in ("tail_1", "tail_2", "tail_3", "tail_4", "tail_end")]
+
+
+@given(
+    pitch=st.floats(-1.0, 1.0),
+    drop=st.floats(0.0, 0.95),
+    bend=st.floats(-0.8, 0.8),
+)
+def test_the_tail_lies_along_the_ground_rather_than_through_it(
+    pitch: float, drop: float, bend: float
+) -> None:
+    """A body pitched ``pitch`` radians (nose up is negative in image coordinates), lowered
+    ``drop`` of the way to the ground, its tail joints bent ``bend`` each: the tail is turned
+    up, joint by joint, until no tail node is below the ground line (or a joint is at its
+    limit); a tail already above it, and everything but the tail, are left as they were."""
+    skeleton = Skeleton.from_character(make_cat())
+    angles = skeleton.clip_angles(skeleton.rest_angles[None].copy())
+    angles[0, NODE_INDEX["root"]] += pitch
+    angles[0, _TAIL_NODES] += bend
+    angles[:] = skeleton.clip_angles(angles)
+    root = skeleton.node("root").copy()
+    root[1] += drop * (skeleton.ground_y - root[1])
+    roots = root[None]
+    before = skeleton.forward(roots, angles)
+    turned = angles.copy()
+    _keep_tail_above_ground(skeleton, roots, turned)
+    after = skeleton.forward(roots, turned)
+    others = [i for i in range(len(NODE_NAMES)) if i not in _TAIL_NODES]
+    assert np.array_equal(after[:, others], before[:, others])
+    assert np.all(turned >= skeleton.lower - 1e-9) and np.all(turned <= skeleton.upper + 1e-9)
+    if before[0, _TAIL_NODES, 1].max() <= skeleton.ground_y:
+        assert np.array_equal(turned, angles)
+    for node in _TAIL_NODES:
+        at_limit = (
+            min(
+                abs(turned[0, node] - skeleton.lower[node]),
+                abs(turned[0, node] - skeleton.upper[node]),
+            )
+            < 1e-9
+        )
+        parent_low = after[0, skeleton.parents[node], 1] > skeleton.ground_y + 1e-6
+        assert after[0, node, 1] <= skeleton.ground_y + 1e-6 or at_limit or parent_low, node
 
 
 def test_json_of_the_contract() -> None:
