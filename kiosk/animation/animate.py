@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import replace
 
 import numpy as np
 
@@ -186,7 +187,7 @@ def animate(
         else:
             plan = CONTROLLERS[segment.type](context)
             if seated:
-                _get_up(plans[-1], plan, context.times)
+                _get_up(_seen_from(plans[-1], direction * facing), plan, context.times)
         plans.append(plan)
         placements.append((body_x, direction))
         body_x += direction * plan.end_body_x
@@ -212,7 +213,9 @@ def animate(
     frame_counts = [len(p.body) for p in plans]
     origin = np.repeat(np.array([p[0] for p in placements]), frame_counts)
     directions = np.repeat(np.array([p[1] for p in placements]), frame_counts)
-    nodes = _solve(skeleton, plan, fps)
+    starts_at = np.cumsum([0, *frame_counts[:-1]]).tolist()
+    fitted = np.repeat([p.end_standing for p in plans], frame_counts)
+    nodes = _solve(skeleton, plan, fps, starts_at, fitted)
     # Long enough that no joint swings more than about 0.3 H a frame at 60 fps.
     rest_x = skeleton.rest[:, 0] - skeleton.rest[_ROOT, 0]
     turn_time = float(
@@ -348,6 +351,21 @@ def _context(
     )
 
 
+def _seen_from(plan: MotionPlan, way: float) -> MotionPlan:
+    """``plan`` (a sit) as the next segment's local frame sees its last pose: the same for
+    ``way`` 1, and for -1 (the next segment goes the other way, its frame mirrored about the
+    same origin) with the body centre on the other side of the origin, the feet where they
+    stand from it. A sit that ends off its origin would otherwise jump twice that far as
+    the animal sets off the other way (35 px for a cat sitting back 18 px)."""
+    if way > 0.0:
+        return plan
+    shift = -2.0 * float(plan.body[-1, 0])
+    body, goals = plan.body.copy(), plan.goals.copy()
+    body[-1, 0] += shift
+    goals[-1, :, 0] += shift
+    return replace(plan, body=body, goals=goals)
+
+
 def _get_up(previous: MotionPlan, plan: MotionPlan, times: np.ndarray) -> None:
     """Blend the start of ``plan`` from the last pose of ``previous`` (a sit) over
     :data:`GET_UP_TIME`: the body rises, the hind feet step back to where ``plan`` has them.
@@ -427,10 +445,64 @@ def _concatenate(plans: list[MotionPlan]) -> MotionPlan:
     )
 
 
-def _solve(skeleton: Skeleton, plan: MotionPlan, fps: float) -> np.ndarray:
-    """``(F, 32, 2)`` node positions in the local frames; ``plan.angles`` is updated in place."""
-    angles, roots = posed_angles(skeleton, plan)
+def _solve(
+    skeleton: Skeleton,
+    plan: MotionPlan,
+    fps: float,
+    starts: Sequence[int] = (0,),
+    fitted: np.ndarray | None = None,
+) -> np.ndarray:
+    """``(F, 32, 2)`` node positions in the local frames; ``plan.angles`` is updated in place.
+
+    ``starts`` are the first frames of the segments. Where a leg cannot fold as far as the
+    plan asks (a foot planted under a shoulder the body has lowered for the other leg's
+    reach, a forefoot taking a small animal's deep landing), inverse kinematics leaves its
+    foot below the goal and its joints below the ground; the girdle it hangs from is then
+    lifted just enough, by raising and pitching the body (:func:`_fit_girdles`), and the
+    legs solved again; a swinging foot whose toes would scrape through the ground is lifted
+    clear. All this in the frames ``fitted`` ``(F,) bool`` allows (default all; a sit sets
+    its own haunches on the ground). A plan every leg can follow is left exactly as it
+    was."""
+    body, pitch = plan.body[:, 1].copy(), plan.pitch.copy()
+    keys, feet_y = plan.angles, plan.goals[..., 1].copy()
+    lift = np.zeros((len(keys), len(_GIRDLES)))
+    feet_lift = np.zeros((len(keys), len(LEG_NAMES)))
+    width = max(1, round(GIRDLE_EASE * fps))
+    for attempt in range(GIRDLE_ROUNDS + 1):
+        plan.angles = keys
+        nodes, angles = _solve_once(skeleton, plan, fps)
+        need, feet = _misfit(skeleton, plan, nodes)
+        if fitted is not None:
+            need[~fitted] = 0.0
+            feet[~fitted] = 0.0
+        if attempt == GIRDLE_ROUNDS or not (need.any() or feet.any()):
+            break
+        up = _eased(np.maximum(need, 0.0), starts, width) * GIRDLE_GAIN
+        lift += up - _eased(np.maximum(-need, 0.0), starts, width) * (up <= 0.0)
+        _fit_girdles(skeleton, plan, nodes, lift, body, pitch)
+        # A swinging foot lifts clear, easing in and out within its swing.
+        feet_lift += _eased(feet, starts, width) * ~plan.contacts
+        plan.goals[..., 1] = feet_y - feet_lift
     plan.angles = angles
+    return nodes
+
+
+#: Pixels a planted foot may be below its goal, or a leg joint below the ground line, before
+#: the girdle it hangs from is lifted (:func:`_solve`).
+GIRDLE_SLACK = 0.5
+#: Rounds of lifting the girdles and solving the legs again.
+GIRDLE_ROUNDS = 6
+#: How much more than the sinking it found each round lifts a girdle: a leg that cannot
+#: fold comes up by less than its girdle does, as the other joints give.
+GIRDLE_GAIN = 1.5
+#: Seconds over which a girdle rises into such a lift and settles out of it.
+GIRDLE_EASE = 0.06
+_GIRDLES = (("fore_near", "fore_far"), ("rear_near", "rear_far"))
+
+
+def _solve_once(skeleton: Skeleton, plan: MotionPlan, fps: float) -> tuple[np.ndarray, np.ndarray]:
+    """One solve of the plan as it stands: ``(F, 32, 2)`` nodes and ``(F, 32)`` angles."""
+    angles, roots = posed_angles(skeleton, plan)
     # Tail follow-through from the body's vertical speed, each joint a little later.
     # Only the past is looked at (backward differences, a trailing mean), so a frame
     # does not change when more segments are added after it (streaming).
@@ -453,7 +525,84 @@ def _solve(skeleton: Skeleton, plan: MotionPlan, fps: float) -> np.ndarray:
     nodes = skeleton.forward(roots, angles)
     _keep_toes_above_ground(skeleton, angles, nodes)
     _keep_tail_above_ground(skeleton, roots, angles)
-    return skeleton.forward(roots, angles)
+    return skeleton.forward(roots, angles), angles
+
+
+def _misfit(
+    skeleton: Skeleton, plan: MotionPlan, nodes: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """How the solved legs fail the plan: ``(F, 2)`` how far (pixels) each girdle, fore then
+    rear, should rise (positive) or sink (negative), and ``(F, 4)`` how far each swinging
+    foot should be lifted.
+
+    A girdle rises where a leg is sunk: a planted toe below its goal, or an elbow or knee,
+    wrist or hock, or toe joint below the ground line (or a planted foot's toes). Otherwise
+    it sinks where a planted leg, stretched as far as its joints let it, still falls short
+    of its goal: by as much as brings the goal within that stretch. Sunk wins over short:
+    nothing goes through the ground. A swinging foot whose toes' tip is below the ground
+    line, the toes unable to turn up onto it within their limits, is lifted clear."""
+    frames = len(nodes)
+    sunk = np.zeros((frames, len(_GIRDLES)))
+    short = np.zeros_like(sunk)
+    feet = np.zeros((frames, len(LEG_NAMES)))
+    ground = skeleton.ground_y
+    for g, legs in enumerate(_GIRDLES):
+        for leg in legs:
+            k = LEG_NAMES.index(leg)
+            base_name, chain, toe, toes_end = LEG_CHAINS[leg]
+            planted = plan.contacts[:, k]
+            base = nodes[:, NODE_INDEX[base_name]]
+            foot = nodes[:, NODE_INDEX[toe]]
+            goal = plan.goals[:, k]
+            below = np.where(planted, foot[:, 1] - goal[:, 1], 0.0)
+            joints = nodes[:, [NODE_INDEX[n] for n in chain], 1].max(axis=1) - ground
+            tip = nodes[:, NODE_INDEX[toes_end], 1] - ground
+            joints = np.where(planted, np.maximum(joints, tip), joints)
+            feet[:, k] = np.where(planted, 0.0, np.maximum(tip, 0.0))
+            sunk[:, g] = np.maximum(sunk[:, g], np.maximum(below, joints))
+            missed = planted & (np.hypot(*(goal - foot).T) > GIRDLE_SLACK) & (below <= 0.0)
+            stretch = np.hypot(*(foot - base).T)
+            across = np.abs(goal[:, 0] - base[:, 0])
+            drop = (goal[:, 1] - base[:, 1]) - np.sqrt(np.maximum(stretch**2 - across**2, 0.0))
+            short[:, g] = np.maximum(short[:, g], np.where(missed, np.maximum(drop, 0.0), 0.0))
+    girdles = np.where(sunk > GIRDLE_SLACK, sunk, np.where(short > GIRDLE_SLACK, -short, 0.0))
+    return girdles, np.where(feet > GIRDLE_SLACK, feet, 0.0)
+
+
+def _eased(need: np.ndarray, starts: Sequence[int], width: int) -> np.ndarray:
+    """``need`` ``(F, n)`` spread to the ``width`` frames either side within each segment,
+    fading linearly: at least ``need`` everywhere, and no step from one frame to the next
+    (frames of one segment never depend on the next one's, for streaming)."""
+    out = need.copy()
+    bounds = [*starts[1:], len(need)]
+    for start, end in zip(starts, bounds, strict=True):
+        part = need[start:end]
+        for lag in range(1, min(width, len(part) - 1) + 1):
+            fade = 1.0 - lag / (width + 1)
+            out[start + lag : end] = np.maximum(out[start + lag : end], part[:-lag] * fade)
+            out[start : end - lag] = np.maximum(out[start : end - lag], part[lag:] * fade)
+    return out
+
+
+def _fit_girdles(
+    skeleton: Skeleton,
+    plan: MotionPlan,
+    nodes: np.ndarray,
+    lift: np.ndarray,
+    body: np.ndarray,
+    pitch: np.ndarray,
+) -> None:
+    """Raise the shoulders by ``lift[:, 0]`` and the hips by ``lift[:, 1]`` (pixels, ``(F,)``
+    each) from the planned body height ``body`` and ``pitch``: the body centre rises and
+    the body pitches about it (a girdle ``x`` ahead of the centre moves ``x`` times the
+    turn)."""
+    centre = plan.body[:, 0]
+    fore = nodes[:, NODE_INDEX[LEG_CHAINS["fore_near"][0]], 0] - centre
+    rear = nodes[:, NODE_INDEX[LEG_CHAINS["rear_near"][0]], 0] - centre
+    span = np.where(np.abs(fore - rear) > 1e-6, fore - rear, 1e-6)
+    turn = (lift[:, 1] - lift[:, 0]) / span
+    plan.pitch = pitch + turn
+    plan.body[:, 1] = body - lift[:, 0] - turn * fore
 
 
 def _solve_legs(
@@ -603,15 +752,14 @@ def _keep_tail_above_ground(skeleton: Skeleton, roots: np.ndarray, angles: np.nd
     nose-up (a flicked gallop's landing) drags its tail on the ground, not through it.
     Each joint turns only as far as its limits allow (the bones beyond it turn with it)."""
     ground = skeleton.ground_y
+    nodes = skeleton.forward(roots, angles)
     for node in _TAIL:
-        length = skeleton.lengths[node]
-        if length <= 0.0:
-            continue
-        nodes = skeleton.forward(roots, angles)
         low = nodes[:, node, 1] > ground
-        if not low.any():
+        length = skeleton.lengths[node]
+        if length <= 0.0 or not low.any():
             continue
         room = (ground - nodes[low, skeleton.parents[node], 1]) / length
         absolute = skeleton.absolute_angles(angles[low])[:, node]
         turned = angles[low, node] + _onto_ground(wrap_angle(absolute), room)
         angles[low, node] = np.clip(turned, skeleton.lower[node], skeleton.upper[node])
+        nodes[low] = skeleton.forward(roots[low], angles[low])

@@ -361,6 +361,25 @@ def test_tail_follows_through_with_a_lag() -> None:
     assert best > 0
 
 
+@pytest.mark.parametrize("motion", ["walk", "trot", "gallop"])
+def test_getting_up_from_a_sit_to_go_back_the_other_way_moves_nothing_at_once(
+    motion: str,
+) -> None:
+    """A sit ends with the body centre off the segment's origin (the test cat's sits back
+    34 px); the next segment going the other way mirrors its frame about that origin. The
+    whole animal jumped 68 px in the first frame of the walk, trot or gallop back."""
+    cat = make_cat()
+    segments = [
+        Segment("sit", 0.0, 1.5, 650.0, 650.0),
+        Segment(motion, 1.5, 3.0, 650.0, 250.0, direction=-1.0),
+    ]
+    animation = animate(cat, segments, fps=60.0)
+    nodes = _nodes(animation)
+    first = next(i for i, p in enumerate(animation.frames) if p.segment == 1)
+    assert np.abs(nodes[first] - nodes[first - 1]).max() < 2.0
+    _assert_sane(cat, animation)
+
+
 _TAIL_NODES = [NODE_INDEX[n] for n in ("tail_1", "tail_2", "tail_3", "tail_4", "tail_end")]
 
 
