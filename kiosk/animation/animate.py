@@ -468,9 +468,10 @@ def _solve(
     lift = np.zeros((len(keys), len(_GIRDLES)))
     feet_lift = np.zeros((len(keys), len(LEG_NAMES)))
     width = max(1, round(GIRDLE_EASE * fps))
+    previous: tuple[np.ndarray, np.ndarray] | None = None
     for attempt in range(GIRDLE_ROUNDS + 1):
         plan.angles = keys
-        nodes, angles = _solve_once(skeleton, plan, fps)
+        nodes, angles = _solve_once(skeleton, plan, fps, previous)
         need, feet = _misfit(skeleton, plan, nodes)
         if fitted is not None:
             need[~fitted] = 0.0
@@ -478,30 +479,78 @@ def _solve(
         if attempt == GIRDLE_ROUNDS or not (need.any() or feet.any()):
             break
         up = _eased(np.maximum(need, 0.0), starts, width) * GIRDLE_GAIN
-        lift += up - _eased(np.maximum(-need, 0.0), starts, width) * (up <= 0.0)
+        # A girdle sinks for a short leg only where it never rose for a sunk one (it would
+        # sink that leg again): there the short foot lands late instead.
+        down = _eased(np.maximum(-need, 0.0), starts, width) * ((up <= 0.0) & (lift <= 0.0))
+        step = up - down
+        lift += step
         _fit_girdles(skeleton, plan, nodes, lift, body, pitch)
         # A swinging foot lifts clear, easing in and out within its swing.
-        feet_lift += _eased(feet, starts, width) * ~plan.contacts
+        raised = _eased(feet, starts, width) * ~plan.contacts
+        feet_lift += raised
         plan.goals[..., 1] = feet_y - feet_lift
+        # Only the frames this round moved are solved again.
+        previous = ((step != 0.0).any(axis=1) | (raised != 0.0).any(axis=1), angles)
     plan.angles = angles
+    _land_where_reached(plan, nodes, skeleton, fitted)
     return nodes
+
+
+def _land_where_reached(
+    plan: MotionPlan, nodes: np.ndarray, skeleton: Skeleton, fitted: np.ndarray | None
+) -> None:
+    """A foot planned down that its leg, stretched as far as it goes, still holds above its
+    goal at the start or the end of its stance has not landed yet, or has lifted already:
+    its contact starts when the foot gets there and ends when it leaves (a horse's forefoot
+    reaching for a landing far ahead of its shoulder while the other is still planted
+    behind)."""
+    for k, leg in enumerate(LEG_NAMES):
+        toe = nodes[:, NODE_INDEX[LEG_CHAINS[leg][2]]]
+        goal = plan.goals[:, k]
+        away = (np.hypot(*(goal - toe).T) > GIRDLE_SLACK) & (toe[:, 1] < goal[:, 1])
+        if fitted is not None:
+            away &= fitted
+        down = plan.contacts[:, k]
+        if not (away & down).any():
+            continue
+        edges = np.flatnonzero(np.diff(np.r_[False, down, False].astype(np.int8)))
+        for start, end in zip(edges[::2], edges[1::2], strict=True):
+            first, last = start, end
+            while first < last and away[first]:
+                first += 1
+            while last > first and away[last - 1]:
+                last -= 1
+            plan.contacts[start:first, k] = False
+            plan.contacts[last:end, k] = False
+    del skeleton
 
 
 #: Pixels a planted foot may be below its goal, or a leg joint below the ground line, before
 #: the girdle it hangs from is lifted (:func:`_solve`).
 GIRDLE_SLACK = 0.5
+#: Share of its length at which a leg that misses its goal counts as stretched short of it.
+STRETCHED = 0.9
 #: Rounds of lifting the girdles and solving the legs again.
 GIRDLE_ROUNDS = 6
 #: How much more than the sinking it found each round lifts a girdle: a leg that cannot
 #: fold comes up by less than its girdle does, as the other joints give.
-GIRDLE_GAIN = 1.5
+GIRDLE_GAIN = 2.0
 #: Seconds over which a girdle rises into such a lift and settles out of it.
 GIRDLE_EASE = 0.06
 _GIRDLES = (("fore_near", "fore_far"), ("rear_near", "rear_far"))
+_LEG_JOINTS = np.array([NODE_INDEX[n] for _, chain, _, _ in LEG_CHAINS.values() for n in chain])
 
 
-def _solve_once(skeleton: Skeleton, plan: MotionPlan, fps: float) -> tuple[np.ndarray, np.ndarray]:
-    """One solve of the plan as it stands: ``(F, 32, 2)`` nodes and ``(F, 32)`` angles."""
+def _solve_once(
+    skeleton: Skeleton,
+    plan: MotionPlan,
+    fps: float,
+    previous: tuple[np.ndarray, np.ndarray] | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """One solve of the plan as it stands: ``(F, 32, 2)`` nodes and ``(F, 32)`` angles.
+
+    ``previous`` (``(F,) bool`` frames that changed, ``(F, 32)`` angles solved before)
+    keeps the legs solved before in the frames that did not change."""
     angles, roots = posed_angles(skeleton, plan)
     # Tail follow-through from the body's vertical speed, each joint a little later.
     # Only the past is looked at (backward differences, a trailing mean), so a frame
@@ -520,7 +569,15 @@ def _solve_once(skeleton: Skeleton, plan: MotionPlan, fps: float) -> tuple[np.nd
     # Body first: the legs' bases do not depend on the legs.
     nodes = skeleton.forward(roots, angles)
     absolute = skeleton.absolute_angles(angles)
-    _solve_legs(skeleton, plan, angles, nodes, absolute)
+    if previous is None:
+        _solve_legs(skeleton, plan, angles, nodes, absolute)
+    else:
+        changed, solved = previous
+        wanted = plan.solve
+        plan.solve = wanted & changed[:, None]
+        _solve_legs(skeleton, plan, angles, nodes, absolute)
+        plan.solve = wanted
+        angles[np.ix_(~changed, _LEG_JOINTS)] = solved[np.ix_(~changed, _LEG_JOINTS)]
     _place_toes(skeleton, plan, angles)
     nodes = skeleton.forward(roots, angles)
     _keep_toes_above_ground(skeleton, angles, nodes)
@@ -536,11 +593,13 @@ def _misfit(
     foot should be lifted.
 
     A girdle rises where a leg is sunk: a planted toe below its goal, or an elbow or knee,
-    wrist or hock, or toe joint below the ground line (or a planted foot's toes). Otherwise
+    wrist or hock, or toe joint below the ground line (or the toes of a planted foot or of
+    one stretched short of its goal). Otherwise
     it sinks where a planted leg, stretched as far as its joints let it, still falls short
     of its goal: by as much as brings the goal within that stretch. Sunk wins over short:
     nothing goes through the ground. A swinging foot whose toes' tip is below the ground
-    line, the toes unable to turn up onto it within their limits, is lifted clear."""
+    line, the toes unable to turn up onto it within their limits, is lifted clear, or its
+    girdle is where the leg is stretched short of its goal."""
     frames = len(nodes)
     sunk = np.zeros((frames, len(_GIRDLES)))
     short = np.zeros_like(sunk)
@@ -557,11 +616,19 @@ def _misfit(
             below = np.where(planted, foot[:, 1] - goal[:, 1], 0.0)
             joints = nodes[:, [NODE_INDEX[n] for n in chain], 1].max(axis=1) - ground
             tip = nodes[:, NODE_INDEX[toes_end], 1] - ground
-            joints = np.where(planted, np.maximum(joints, tip), joints)
-            feet[:, k] = np.where(planted, 0.0, np.maximum(tip, 0.0))
+            # A swinging foot that follows its goal is lifted; one stretched short of it
+            # lifts with its girdle.
+            following = ~planted & (np.hypot(*(goal - foot).T) <= GIRDLE_SLACK)
+            joints = np.where(following, joints, np.maximum(joints, tip))
+            feet[:, k] = np.where(following, np.maximum(tip, 0.0), 0.0)
             sunk[:, g] = np.maximum(sunk[:, g], np.maximum(below, joints))
-            missed = planted & (np.hypot(*(goal - foot).T) > GIRDLE_SLACK) & (below <= 0.0)
             stretch = np.hypot(*(foot - base).T)
+            missed = (
+                planted
+                & (np.hypot(*(goal - foot).T) > GIRDLE_SLACK)
+                & (below <= 0.0)
+                & (stretch >= STRETCHED * skeleton.leg_length(leg))
+            )
             across = np.abs(goal[:, 0] - base[:, 0])
             drop = (goal[:, 1] - base[:, 1]) - np.sqrt(np.maximum(stretch**2 - across**2, 0.0))
             short[:, g] = np.maximum(short[:, g], np.where(missed, np.maximum(drop, 0.0), 0.0))

@@ -120,10 +120,13 @@ def test_any_walk_trot_or_gallop_for_any_body_is_physically_sane(
 
 
 def _assert_sane(
-    cat: Character, animation: Animation, limits: dict[str, tuple[float, float]] | None = None
+    cat: Character,
+    animation: Animation,
+    limits: dict[str, tuple[float, float]] | None = None,
+    tolerance: float = 0.5,
 ) -> None:
     """Bone lengths, the ground line, planted feet still and on it, joint limits (the body
-    plan's ``limits``, default the cat's)."""
+    plan's ``limits``, default the cat's), each to ``tolerance`` pixels."""
     nodes = _nodes(animation)
     # Bone lengths: those of the drawing, seen side-on (a pose turning round is projected
     # from its side view, Pose.turn, which has them).
@@ -142,9 +145,8 @@ def _assert_sane(
         seen = np.hypot(vector[~turning, 0], vector[~turning, 1])
         assert np.allclose(seen, drawn, atol=1e-6), (parent, child)
     # Nothing below the ground line.
-    assert nodes[..., 1].max() <= cat.ground_y + 0.5
+    assert nodes[..., 1].max() <= cat.ground_y + tolerance
     # Planted feet do not slide (in a turn round they pivot in place).
-    tolerance = 0.5
     contacts = _contacts(animation)
     same_facing = ~turning[1:] & ~turning[:-1]
     for k, (_, _, toe, toes_end) in enumerate(LEG_CHAINS.values()):

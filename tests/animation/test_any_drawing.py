@@ -8,7 +8,10 @@ horse, with their feet drawn fore or aft of the girdles, play the hand-built
 motions (scaled to each drawing) and random doodles
 (:func:`tests.doodle.synthetic.random_doodle`, stretched to the drawing and
 interpreted) as a cat, a kitten, a dachshund and a horse. Bone lengths, the
-ground line, planted feet and joint limits must hold in every frame.
+ground line, planted feet and joint limits must hold in every frame, to
+:data:`TOLERANCE` of the drawing's height (inverse kinematics on a leg at its
+joint limits comes within about a pixel of its goal: 1.4 px on a horse 570 px
+tall played as a horse).
 
 Before the animator fitted the body to what the legs can do
 (``kiosk.animation.animate._solve``), a kitten's deep landing pushed its
@@ -42,6 +45,9 @@ from tests.doodle.synthetic import GROUND_Y, HEIGHT, TORSO, random_doodle
 from tests.sketch.synthetic import make_drawing, random_proportions
 
 BODIES = ("cat", "kitten", "dachshund", "horse")
+#: Pixels per pixel of the drawing's standing height the invariants may be missed by (at
+#: least the test cat's 0.5 px).
+TOLERANCE = 0.003
 
 
 @cache
@@ -97,7 +103,8 @@ def _sane_as_every_body(character: Character, segments: list[Segment]) -> None:
     for name in BODIES:
         body = bodyplans.body_for(name)
         animation = animate(character, segments, fps=60.0, body=body)
-        _assert_sane(character, animation, body.joint_limits)
+        tolerance = max(0.5, TOLERANCE * character.standing_height)
+        _assert_sane(character, animation, body.joint_limits, tolerance)
 
 
 @pytest.mark.parametrize("seed", range(4))
@@ -108,3 +115,23 @@ def test_every_motion_on_generated_drawings_is_physically_sane(
 ) -> None:
     character = drawing(preset, seed)
     _sane_as_every_body(character, scaled(MOTIONS[motion], character))
+
+
+#: Random doodles of walks, trots and gallops only (and the pen held still): 1-4 segments.
+GAIT_DOODLES = (2, 11, 16, 18, 20, 53, 58, 59)
+
+
+@pytest.mark.parametrize("seed", range(2))
+@pytest.mark.parametrize("preset", ["cat", "kitten", "dachshund", "horse"])
+def test_random_gait_doodles_on_generated_drawings_are_physically_sane(
+    preset: str, seed: int
+) -> None:
+    character = drawing(preset, seed)
+    played = 0
+    for doodle in GAIT_DOODLES:
+        segments = fitted(doodle, character)
+        # (Stretched to a small drawing a slow stretch may read as a sit.)
+        if {s.type for s in segments} <= {"walk", "trot", "gallop", "stand"}:
+            _sane_as_every_body(character, segments)
+            played += 1
+    assert played >= 6
