@@ -15,7 +15,16 @@ frame, then, over all frames at once where it can:
 4. adds the tail's follow-through: the tail joints turn with the body's
    vertical speed, each a little later than the one before; a tail that
    would go below the ground line is turned up to lie along it;
-5. places each segment into the drawing: an animal moving toward -x faces
+5. fits the body to what the legs can do (:func:`_solve`): a plan made for
+   the drawing's proportions can ask a leg to fold further than its joints
+   allow (feet drawn well fore or aft, a small animal's deep landing, a
+   cat's drawing played as a horse), and then the foot would go through the
+   ground; that girdle is raised and the body pitched just enough, eased
+   over a few frames, and the legs solved again; a girdle whose planted leg
+   is stretched short of its foot is lowered, a foot that still cannot reach
+   its landing lands a moment later, and swinging toes that cannot turn up
+   clear of the ground are lifted. A plan the legs can follow is untouched;
+6. places each segment into the drawing: an animal moving toward -x faces
    -x. When the way it goes reverses (or the first segment goes against the
    drawing's facing) it turns round over :data:`TURN_TIME` seconds or more about
    its body centre, the nose coming toward the viewer: the head leads and the
