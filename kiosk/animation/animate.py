@@ -45,6 +45,7 @@ Pure: numpy/scipy only; no clocks.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import replace
@@ -501,12 +502,12 @@ def _solve(
         # Only the frames this round moved are solved again.
         previous = ((step != 0.0).any(axis=1) | (raised != 0.0).any(axis=1), angles)
     plan.angles = angles
-    _land_where_reached(plan, nodes, skeleton, fitted)
+    _land_where_reached(plan, nodes, starts, fitted)
     return nodes
 
 
 def _land_where_reached(
-    plan: MotionPlan, nodes: np.ndarray, skeleton: Skeleton, fitted: np.ndarray | None
+    plan: MotionPlan, nodes: np.ndarray, starts: Sequence[int], fitted: np.ndarray | None
 ) -> None:
     """A foot planned down that its leg, stretched as far as it goes, still holds above its
     goal at the start or the end of its stance has not landed yet, or has lifted already:
@@ -522,8 +523,16 @@ def _land_where_reached(
         down = plan.contacts[:, k]
         if not (away & down).any():
             continue
-        edges = np.flatnonzero(np.diff(np.r_[False, down, False].astype(np.int8)))
-        for start, end in zip(edges[::2], edges[1::2], strict=True):
+        # Stances are taken segment by segment (a frame never depends on a later segment).
+        cut = np.zeros(len(down), dtype=bool)
+        cut[list(starts)] = True
+        edges = np.flatnonzero(
+            np.diff(np.r_[False, down, False].astype(np.int8)) | np.r_[cut, False]
+        )
+        edges = np.unique(np.r_[edges, len(down)])
+        for start, end in itertools.pairwise(edges):
+            if not down[start]:
+                continue
             first, last = start, end
             while first < last and away[first]:
                 first += 1
@@ -531,7 +540,6 @@ def _land_where_reached(
                 last -= 1
             plan.contacts[start:first, k] = False
             plan.contacts[last:end, k] = False
-    del skeleton
 
 
 #: Pixels a planted foot may be below its goal, or a leg joint below the ground line, before
