@@ -494,7 +494,7 @@ def _solve(
         down = _eased(np.maximum(-need, 0.0), starts, width) * ((up <= 0.0) & (lift <= 0.0))
         step = up - down
         lift += step
-        _fit_girdles(skeleton, plan, nodes, lift, body, pitch)
+        _fit_girdles(plan, nodes, lift, body, pitch)
         # A swinging foot lifts clear, easing in and out within its swing.
         raised = _eased(feet, starts, width) * ~plan.contacts
         feet_lift += raised
@@ -514,6 +514,9 @@ def _land_where_reached(
     its contact starts when the foot gets there and ends when it leaves (a horse's forefoot
     reaching for a landing far ahead of its shoulder while the other is still planted
     behind)."""
+    # Stances are taken segment by segment (a frame never depends on a later segment).
+    cut = np.zeros(len(nodes) + 1, dtype=bool)
+    cut[list(starts)] = True
     for k, leg in enumerate(LEG_NAMES):
         toe = nodes[:, NODE_INDEX[LEG_CHAINS[leg][2]]]
         goal = plan.goals[:, k]
@@ -523,12 +526,7 @@ def _land_where_reached(
         down = plan.contacts[:, k]
         if not (away & down).any():
             continue
-        # Stances are taken segment by segment (a frame never depends on a later segment).
-        cut = np.zeros(len(down), dtype=bool)
-        cut[list(starts)] = True
-        edges = np.flatnonzero(
-            np.diff(np.r_[False, down, False].astype(np.int8)) | np.r_[cut, False]
-        )
+        edges = np.flatnonzero(np.diff(np.r_[False, down, False].astype(np.int8)) | cut)
         edges = np.unique(np.r_[edges, len(down)])
         for start, end in itertools.pairwise(edges):
             if not down[start]:
@@ -611,9 +609,9 @@ def _misfit(
 
     A girdle rises where a leg is sunk: a planted toe below its goal, or an elbow or knee,
     wrist or hock, or toe joint below the ground line (or the toes of a planted foot or of
-    one stretched short of its goal). Otherwise
-    it sinks where a planted leg, stretched as far as its joints let it, still falls short
-    of its goal: by as much as brings the goal within that stretch. Sunk wins over short:
+    one stretched short of its goal). Otherwise it sinks where a planted leg, stretched as
+    far as its joints let it, still falls short of its goal: by as much as brings the goal
+    within that stretch. Sunk wins over short:
     nothing goes through the ground. A swinging foot whose toes' tip is below the ground
     line, the toes unable to turn up onto it within their limits, is lifted clear, or its
     girdle is where the leg is stretched short of its goal."""
@@ -669,7 +667,6 @@ def _eased(need: np.ndarray, starts: Sequence[int], width: int) -> np.ndarray:
 
 
 def _fit_girdles(
-    skeleton: Skeleton,
     plan: MotionPlan,
     nodes: np.ndarray,
     lift: np.ndarray,

@@ -135,3 +135,16 @@ def test_random_gait_doodles_on_generated_drawings_are_physically_sane(
             _sane_as_every_body(character, segments)
             played += 1
     assert played >= 6
+
+
+def test_a_swinging_foot_whose_toes_would_scrape_through_the_ground_is_lifted() -> None:
+    """A cat drawing jumping, walking and jumping again as a horse: a swinging forefoot
+    follows its goal so near the ground that its toes, at their joint's limit, could not turn
+    up clear of it; they went 7.5 px below the ground line before the foot was lifted."""
+    character = drawing("cat", 0)
+    segments = fitted(7, character)
+    assert [s.type for s in segments] == ["jump", "walk", "jump", "jump"]
+    body = bodyplans.body_for("horse")
+    animation = animate(character, segments, fps=60.0, body=body)
+    tolerance = max(0.5, TOLERANCE * character.standing_height)
+    _assert_sane(character, animation, body.joint_limits, tolerance)
