@@ -478,6 +478,7 @@ def _solve(
     lift = np.zeros((len(keys), len(_GIRDLES)))
     feet_lift = np.zeros((len(keys), len(LEG_NAMES)))
     width = max(1, round(GIRDLE_EASE * fps))
+    rose = np.zeros(lift.shape, dtype=bool)  # where a girdle has risen for a sunk leg
     previous: tuple[np.ndarray, np.ndarray] | None = None
     for attempt in range(GIRDLE_ROUNDS + 1):
         plan.angles = keys
@@ -489,9 +490,10 @@ def _solve(
         if attempt == GIRDLE_ROUNDS or not (need.any() or feet.any()):
             break
         up = _eased(np.maximum(need, 0.0), starts, width) * GIRDLE_GAIN
-        # A girdle sinks for a short leg only where it never rose for a sunk one (it would
-        # sink that leg again): there the short foot lands late instead.
-        down = _eased(np.maximum(-need, 0.0), starts, width) * ((up <= 0.0) & (lift <= 0.0))
+        # A girdle sinks for a short leg only where it has never risen for a sunk one (it
+        # would sink that leg again, round after round): there the short foot lands late.
+        rose |= up > 0.0
+        down = _eased(np.maximum(-need, 0.0) * ~rose, starts, width) * ~rose
         step = up - down
         lift += step
         _fit_girdles(plan, nodes, lift, body, pitch)

@@ -148,3 +148,18 @@ def test_a_swinging_foot_whose_toes_would_scrape_through_the_ground_is_lifted() 
     animation = animate(character, segments, fps=60.0, body=body)
     tolerance = max(0.5, TOLERANCE * character.standing_height)
     _assert_sane(character, animation, body.joint_limits, tolerance)
+
+
+def test_a_girdle_risen_for_a_sunk_leg_does_not_sink_again_for_a_short_one() -> None:
+    """A dachshund drawing walking off from a sit as a kitten: as it gets up, one forefoot
+    lands far ahead of its pitched-up shoulder while the other, planted, folds under it.
+    Sinking the shoulders for the one sank the other's elbow, rising for that left the first
+    short again, round after round: the elbow ended 16 px (7.5 % of the height) below the
+    ground. A girdle that has risen once stays up, and the short foot lands late."""
+    character = drawing("dachshund", 1)
+    segments = fitted(33, character)
+    assert [s.type for s in segments] == ["gallop", "sit", "walk", "trot"]
+    body = bodyplans.body_for("kitten")
+    animation = animate(character, segments, fps=60.0, body=body)
+    tolerance = max(0.5, TOLERANCE * character.standing_height)
+    _assert_sane(character, animation, body.joint_limits, tolerance)
