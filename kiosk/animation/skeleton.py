@@ -19,7 +19,7 @@ of frames at once.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -117,6 +117,18 @@ def wrap_angle(angle: np.ndarray | float) -> np.ndarray:
     return (np.asarray(angle) + np.pi) % (2.0 * np.pi) - np.pi
 
 
+def _rump(character: Character, rest: np.ndarray, mirror: float) -> np.ndarray:
+    """``(n, 2)`` the torso stroke's points behind the body centre, canonical frame."""
+    index = character.parts.get("torso")
+    if index is None or not 0 <= index < len(character.strokes):
+        return np.zeros((0, 2))
+    points = np.asarray(character.strokes[index].points, dtype=np.float64).reshape(-1, 2).copy()
+    points[:, 0] *= mirror
+    centre = (rest[NODE_INDEX["root"], 0] + rest[NODE_INDEX["spine_3"], 0]) / 2.0
+    ahead = 1.0 if rest[NODE_INDEX["spine_3"], 0] >= centre else -1.0
+    return points[(points[:, 0] - centre) * ahead < 0.0]
+
+
 def two_link(
     base: np.ndarray, target: np.ndarray, first: float, second: float, side: float
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -170,7 +182,11 @@ class Skeleton:
     offsets); ``ancestors`` ``(32, 32) float`` with ``[i, j] = 1`` when node
     ``j`` lies on the path from the root to node ``i`` (itself included).
     ``mirror`` is -1.0 when the drawing faced left (the canonical frame is
-    the drawing mirrored about x = 0), else 1.0.
+    the drawing mirrored about x = 0), else 1.0. ``rump`` is ``(n, 2) float``:
+    the points of the drawn torso stroke behind the body centre, in the
+    canonical frame (empty when the drawing has no torso stroke); they ride
+    with the first spine bone (``root`` to ``spine_1``), as the drawing's skin
+    binds them, so a sit can set the drawn rump on the ground.
     """
 
     rest: np.ndarray
@@ -184,6 +200,7 @@ class Skeleton:
     ground_y: float
     standing_height: float
     torso_length: float
+    rump: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
 
     @classmethod
     def from_character(
@@ -234,6 +251,7 @@ class Skeleton:
             ground_y=float(character.ground_y),
             standing_height=float(character.standing_height),
             torso_length=float(character.torso_length),
+            rump=_rump(character, rest, mirror),
         )
 
     # -- kinematics -------------------------------------------------------------------

@@ -18,9 +18,10 @@ Before the animator fitted the body to what the legs can do
 forefeet through the ground and slid them, and a cat drawing walked as a horse
 sank an elbow 125 px (a fifth of its height) below the ground line.
 
-Sits are left out: a sit sets the haunches on the ground itself, and on some
-drawings its rump or a knee still dips up to 2 % of the height below the line
-(the issue's notes list it).
+A sit sets the haunches on the ground itself (it is not fitted); its seated
+pose is found by forward kinematics of the whole body (before, two of the horse
+drawings failed here: a joint 9 px below the ground line, a planted toe 2 px
+off its height).
 """
 
 from __future__ import annotations
@@ -109,7 +110,7 @@ def _sane_as_every_body(character: Character, segments: list[Segment]) -> None:
 
 @pytest.mark.parametrize("seed", range(4))
 @pytest.mark.parametrize("preset", ["cat", "kitten", "dachshund", "horse"])
-@pytest.mark.parametrize("motion", ["walk", "trot", "gallop", "jump"])
+@pytest.mark.parametrize("motion", ["walk", "trot", "gallop", "jump", "sit"])
 def test_every_motion_on_generated_drawings_is_physically_sane(
     motion: str, preset: str, seed: int
 ) -> None:

@@ -2,15 +2,21 @@
 
 The seated pose (:func:`seated_pose`): the forelegs stay straight and
 planted where they stand, the fore shoulder joints over them; the torso
-pitches nose up about them (34-66 degrees) until the hips are down to
-:data:`PELVIS` of their standing height, or as low as the folded hind legs
-allow. Long legs lower the shoulders a little rather than pitch further (the
-forelegs keep 0.85 of their length); a long body on short legs sits flatter
-rather than put its rump into the ground. Each hind foot steps forward so
-that its metatarsus lies flat on the ground (:attr:`MotionPlan.heel`), the
-thigh forward along the belly and the knee folded beside it. The neck and
-head turn back against the pitch (the head stays level) and the tail turns
-back against it too and lies along the ground.
+pitches nose up about them (at most 66 degrees) until the rump the visitor
+drew (the torso stroke behind the body centre,
+:attr:`~kiosk.animation.skeleton.Skeleton.rump`, with the tail's base) is on
+the ground, and no further than leaves the hind legs room to fold under the
+hips. A drawing without a torso stroke pitches at least 34 degrees, until
+the hips are down to :data:`PELVIS` of their standing height. The pose is
+found by forward kinematics of the whole body, so a deep chest (shoulder
+joints well below the spine) or a low pelvis pitches as far as it really
+takes. Where the pitch alone does not bring the rump down, the shoulders
+lower a little (the forelegs keep 0.85 of their length). Each hind foot
+steps forward so that its metatarsus lies flat on the ground
+(:attr:`MotionPlan.heel`), the thigh forward along the belly and the knee
+folded beside it. The neck and head turn back against the pitch (the head
+stays level) and the tail turns back against it too and lies along the
+ground.
 
 Sitting down takes :func:`sit_down_time` (0.3-0.7 s); the animal then holds
 the pose to the end of the segment, whatever follows. Getting up is the
@@ -25,6 +31,7 @@ Pure: numpy only.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
@@ -41,6 +48,8 @@ PELVIS = 0.2
 PITCH_RANGE = (math.radians(34.0), math.radians(66.0))
 #: Hock height above the ground when seated, in H.
 HOCK = 0.03
+#: Arch of the seated back (radians per spine joint).
+SPINE_BEND = 0.03
 #: Step height of a hind foot moving under the body, in leg lengths.
 STEP_LIFT = 0.08
 
@@ -73,53 +82,75 @@ def _seated(context: SegmentContext, hip_target: float, hip_floor: float) -> dic
     skeleton = context.skeleton
     height = skeleton.standing_height
     ground = skeleton.ground_y
-    root = skeleton.node("root")
-    spine_3 = skeleton.node("spine_3")
-    chord_vector = spine_3 - root
-    chord = float(np.hypot(*chord_vector))
+    chord_vector = skeleton.node("spine_3") - skeleton.node("root")
     rest_angle = math.atan2(chord_vector[1], chord_vector[0])
-    # The shoulders stay over the planted forefeet, a little lower (the forelegs straight).
-    shoulder = spine_3.copy()
-    hip_offset = skeleton.node(LEG_CHAINS["rear_near"][0]) - root
+    hips = [NODE_INDEX[LEG_CHAINS[leg][0]] for leg in LEG_NAMES[2:]]
 
-    def hip_height(lift: np.ndarray, shoulder_y: float) -> np.ndarray:
-        angle = -lift  # nose up is negative (y down)
-        turn = angle - rest_angle
-        root_y = shoulder_y - chord * np.sin(angle)
-        return ground - (root_y + np.sin(turn) * hip_offset[0] + np.cos(turn) * hip_offset[1])
+    root, first = NODE_INDEX["root"], NODE_INDEX["spine_1"]
+    rest_first = float(skeleton.absolute_angles(skeleton.rest_angles[None])[0, first])
+    rump = skeleton.rump - skeleton.rest[root]
 
-    # Nose up as far as it takes to bring the hips down to the target, at least
-    # PITCH_RANGE[0] unless that puts them below the floor (a long body on short legs sits
-    # flatter), at most PITCH_RANGE[1] (long legs lower the shoulders instead).
+    def posed(lift: np.ndarray, drop: float) -> tuple[np.ndarray, np.ndarray]:
+        """The body with the torso pitched ``lift`` ``(n,)`` nose up about the fore shoulder
+        joints and lowered ``drop`` pixels (the legs as drawn): ``(n, 32, 2)`` its nodes
+        and ``(n,)`` the height of the lowest point of the drawn rump above the ground
+        (``inf`` for a drawing without a torso stroke)."""
+        pitch = -lift - rest_angle  # nose up is negative (y down)
+        probe = MotionPlan.standing(replace(context, times=np.zeros(len(lift))))
+        probe.pitch[:] = pitch
+        probe.spine_bend[:] = SPINE_BEND
+        probe.body[:] = body_for(context, pitch, np.full(len(lift), drop))
+        _seat_head_and_tail(probe, pitch, 1.0)
+        angles, roots = posed_angles(skeleton, probe)
+        nodes = skeleton.forward(roots, angles)
+        if len(rump) == 0:
+            return nodes, np.full(len(lift), np.inf)
+        turn = skeleton.absolute_angles(angles)[:, first] - rest_first
+        lowest = nodes[:, root, 1] + (
+            np.sin(turn)[:, None] * rump[:, 0] + np.cos(turn)[:, None] * rump[:, 1]
+        ).max(axis=1)
+        # The tail's base sits on the ground with the rump, not through it.
+        lowest = np.maximum(lowest, nodes[:, NODE_INDEX["tail_1"], 1])
+        return nodes, ground - lowest
+
+    def hip_height(nodes: np.ndarray) -> np.ndarray:
+        return ground - nodes[:, hips, 1].max(axis=1)
+
+    # Nose up until the drawn rump is on the ground, or (a drawing without a torso stroke)
+    # the hips are down to the target: at least PITCH_RANGE[0], unless that puts the hips
+    # below the floor (a long body on short legs sits flatter) or the rump into the ground,
+    # at most PITCH_RANGE[1] (long legs lower the shoulders instead).
     lifts = np.radians(np.arange(0.0, math.degrees(PITCH_RANGE[1]) + 0.25, 0.25))
-    heights = hip_height(lifts, float(shoulder[1]))
-    reaching = np.flatnonzero(heights <= hip_target)
+    nodes, rump_up = posed(lifts, 0.0)
+    heights = hip_height(nodes)
+    seated = rump_up <= 0.0 if len(rump) else heights <= hip_target
+    reaching = np.flatnonzero(seated)
     lifted = float(lifts[reaching[0]] if len(reaching) else lifts[-1])
     above_floor = np.flatnonzero(heights >= hip_floor)
     steepest = float(lifts[above_floor[-1]]) if len(above_floor) else 0.0
-    lifted = max(lifted, min(PITCH_RANGE[0], steepest))
-    excess = float(hip_height(np.array([lifted]), float(shoulder[1]))[0]) - hip_target
+    if len(rump):
+        # The rump never goes further than the ground, nor the hips below the floor.
+        under = np.flatnonzero(heights < hip_floor)
+        lifted = min(lifted, float(lifts[max(under[0] - 1, 0)]) if len(under) else lifted)
+    else:
+        lifted = max(lifted, min(PITCH_RANGE[0], steepest))
+    k = int(np.argmin(np.abs(lifts - lifted)))
+    excess = float(rump_up[k] if len(rump) else heights[k] - hip_target)
+    drop = 0.0
     if excess > 0.0:
-        # ... but the forelegs stay nearly straight (at least 0.85 of their length).
+        # ... but the forelegs stay nearly straight (at least 0.85 of their length), and
+        # the hips above the floor.
         room = min(
             skeleton.leg_height(leg) - 0.85 * skeleton.leg_length(leg) for leg in LEG_NAMES[:2]
         )
-        shoulder[1] += float(np.clip(excess, 0.0, max(room, 0.0)))
-    angle = -lifted
-    pitch = angle - rest_angle
-    lowest = skeleton.lower[NODE_INDEX["root"]]
-    highest = skeleton.upper[NODE_INDEX["root"]]
-    pitch = float(np.clip(rest_angle + pitch, lowest, highest) - rest_angle)
-    angle = rest_angle + pitch
-    drop = float(shoulder[1] - spine_3[1])
+        room = min(room, float(heights[k]) - hip_floor)
+        drop = float(np.clip(excess, 0.0, max(room, 0.0)))
+    lowest = skeleton.lower[root]
+    highest = skeleton.upper[root]
+    pitch = float(np.clip(-lifted, lowest, highest) - rest_angle)
     body = body_for(context, np.array([pitch]), np.array([drop]))[0]
-
     # Where the hips are in that pose.
-    probe = MotionPlan.standing(_one_frame(context))
-    probe.body[:] = body
-    probe.pitch[:] = pitch
-    angles, roots = posed_angles(skeleton, probe)
-    nodes = skeleton.forward(roots, angles)[0]
+    nodes = posed(np.array([-(rest_angle + pitch)]), drop)[0][0]
 
     goals = np.array([[context.foot_offset(leg), context.toe_y(leg)] for leg in LEG_NAMES])
     heel = np.full(len(LEG_NAMES), np.nan)
@@ -152,7 +183,7 @@ def _seated(context: SegmentContext, hip_target: float, hip_floor: float) -> dic
         "body": body,
         "drop": drop,
         "pitch": pitch,
-        "spine_bend": 0.03,
+        "spine_bend": SPINE_BEND,
         "goals": goals,
         "heel": heel,
         "hip_height": seated_hip,
@@ -176,12 +207,6 @@ def body_for(context: SegmentContext, pitch: np.ndarray, drop: np.ndarray) -> np
     body = withers - 0.5 * chord * np.c_[np.cos(angle), np.sin(angle)]
     body[:, 0] -= skeleton.body_centre[0]  # local x: from the standing body centre
     return np.asarray(body)
-
-
-def _one_frame(context: SegmentContext) -> SegmentContext:
-    from dataclasses import replace
-
-    return replace(context, times=np.zeros(1))
 
 
 def _plan(context: SegmentContext, down_time: float) -> MotionPlan:
@@ -223,17 +248,21 @@ def _plan(context: SegmentContext, down_time: float) -> MotionPlan:
         plan.heel[:, k] = heel[k]
         plan.heel_weight[:, k] = amount
 
-    # The head stays level, the tail turns back against the pitch and lies on the ground.
-    lifted = plan.pitch
-    plan.add_angle("neck", -0.6 * lifted)
-    plan.add_angle("head", -0.4 * lifted)
-    plan.add_angle("tail_1", -0.9 * lifted + 0.25 * amount)
-    for i, node in enumerate(("tail_2", "tail_3", "tail_4", "tail_end")):
-        plan.add_angle(node, 0.12 * (i + 1) * amount)
+    _seat_head_and_tail(plan, plan.pitch, amount)
     plan.end_standing = False
     plan.end_body_x = 0.0
     plan.notes.update(down_time=down_time)
     return plan
+
+
+def _seat_head_and_tail(plan: MotionPlan, pitch: np.ndarray, amount: np.ndarray | float) -> None:
+    """The head stays level (against the body's ``pitch``, ``(F,)``); the tail turns back
+    against it too and lies on the ground, ``amount`` (0..1) of the way to seated."""
+    plan.add_angle("neck", -0.6 * pitch)
+    plan.add_angle("head", -0.4 * pitch)
+    plan.add_angle("tail_1", -0.9 * pitch + 0.25 * amount)
+    for i, node in enumerate(("tail_2", "tail_3", "tail_4", "tail_end")):
+        plan.add_angle(node, 0.12 * (i + 1) * amount)
 
 
 @controller("sit")

@@ -1,0 +1,83 @@
+"""The seated pose on drawings of every shape: the drawn rump on the ground, never through it.
+
+The sit controller pitches the body nose up about the fore shoulders until the
+rump the visitor drew (the torso stroke behind the body centre,
+``Skeleton.rump``) comes down onto the ground line, no further than the hind
+legs have room to fold. These tests look at the drawing as the kiosk shows it:
+the torso stroke deformed by the skin (:mod:`kiosk.animation.skinning`, which
+binds the strokes itself), not at the skeleton the controller reasons about.
+
+Before the pose was found by forward kinematics, the controller's own model of
+the hips ignored how far the shoulder joints hang below the spine: the drawn
+torso of a kitten went 17 % of its height through the ground, and the hand-built
+test cat sat with its rump 11 % of its height in the air.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from functools import cache
+
+import numpy as np
+import pytest
+
+from kiosk.animation import animate
+from kiosk.animation.model import Animation
+from kiosk.animation.skinning import Skin
+from kiosk.sketch.model import Character
+from kiosk.sketch.recognize import recognize
+from tests.animation.conftest import MOTIONS
+from tests.animation.test_any_drawing import scaled
+from tests.characters import make_cat
+from tests.sketch.synthetic import STYLES, make_drawing, random_proportions
+
+
+@cache
+def styled(preset: str, seed: int) -> Character:
+    """A generated drawing of ``preset`` in any style: torso and head drawn as lines,
+    ellipses, scribbles or fills, the tail up or the legs in a walking pose, facing
+    either way, with ears and whiskers."""
+    rng = np.random.default_rng(5000 + seed)
+    proportions = random_proportions(rng, preset)
+    case = seed % 4
+    if case == 2:
+        proportions = replace(proportions, tail_angle=float(rng.uniform(75, 105)))
+    if case == 3:
+        proportions = replace(proportions, lean=float(rng.uniform(10, 22)))
+    made = make_drawing(
+        rng,
+        proportions,
+        styles=STYLES,
+        torso_style=None,
+        head_style=None,
+        facing="left" if case == 1 else "right",
+        annotations=("ear", "whisker") if case == 0 else (),
+        scale=float(rng.uniform(0.6, 1.6)),
+    )
+    return recognize(made.strokes)
+
+
+def seated_rump(character: Character, animation: Animation) -> float:
+    """Height of the drawn torso's lowest point above the ground in the last frame, in H."""
+    skin = Skin(character)
+    torso = next(
+        i for i, layer in enumerate(skin.layers) if layer.part == "torso" and layer.layer == "body"
+    )
+    points = skin.deform(animation.frames[-1])[torso]
+    return float((character.ground_y - points[:, 1].max()) / character.standing_height)
+
+
+def test_the_test_cat_sits_with_its_drawn_rump_on_the_ground() -> None:
+    cat = make_cat()
+    animation = animate(cat, MOTIONS["sit"], fps=60.0)
+    assert abs(seated_rump(cat, animation)) <= 0.01
+
+
+@pytest.mark.parametrize("seed", range(12))
+@pytest.mark.parametrize("preset", ["cat", "kitten", "dachshund", "horse"])
+def test_a_seated_rump_never_goes_through_the_ground(preset: str, seed: int) -> None:
+    character = styled(preset, seed)
+    animation = animate(character, scaled(MOTIONS["sit"], character), fps=60.0)
+    # Within 1 % of H: the skin blends the torso between its spine bones, the controller
+    # takes the rump rigid with the first.
+    assert seated_rump(character, animation) >= -0.01
