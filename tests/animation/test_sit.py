@@ -23,6 +23,7 @@ import pytest
 
 from kiosk.animation import animate
 from kiosk.animation.model import Animation
+from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX
 from kiosk.animation.skinning import Skin
 from kiosk.sketch.model import Character
 from kiosk.sketch.recognize import recognize
@@ -81,3 +82,21 @@ def test_a_seated_rump_never_goes_through_the_ground(preset: str, seed: int) -> 
     # Within 1 % of H: the skin blends the torso between its spine bones, the controller
     # takes the rump rigid with the first.
     assert seated_rump(character, animation) >= -0.01
+
+
+@pytest.mark.parametrize("seed", range(12))
+@pytest.mark.parametrize("preset", ["cat", "kitten", "dachshund", "horse"])
+def test_planted_paws_hold_still_as_the_animal_sits(preset: str, seed: int) -> None:
+    """A paw drawn tall (its toe joint high above the ground) sits with its hock raised
+    just enough for the toes to keep lying at their drawn angle; with the hock on the
+    ground the toes stopped at their joint's limit and their tip turned on the ground
+    (2.8 % of the height on a dachshund drawing)."""
+    character = styled(preset, seed)
+    animation = animate(character, scaled(MOTIONS["sit"], character), fps=60.0)
+    nodes = np.array([np.vstack([p.joints, p.ends]) for p in animation.frames])
+    for leg, (_, _, toe, toes_end) in LEG_CHAINS.items():
+        planted = np.array([p.contacts[leg] for p in animation.frames])
+        both = planted[1:] & planted[:-1]
+        for node in (toe, toes_end):
+            steps = np.linalg.norm(np.diff(nodes[:, NODE_INDEX[node]], axis=0), axis=1)
+            assert steps[both].max(initial=0.0) <= 0.02 * character.standing_height, (leg, node)

@@ -13,10 +13,11 @@ joints well below the spine) or a low pelvis pitches as far as it really
 takes. Where the pitch alone does not bring the rump down, the shoulders
 lower a little (the forelegs keep 0.85 of their length). Each hind foot
 steps forward so that its metatarsus lies flat on the ground
-(:attr:`MotionPlan.heel`), the thigh forward along the belly and the knee
-folded beside it. The neck and head turn back against the pitch (the head
-stays level) and the tail turns back against it too and lies along the
-ground.
+(:attr:`MotionPlan.heel`; a paw drawn tall raises its hock just enough for
+the toes to keep their drawn angle within their joint's range), the thigh
+forward along the belly and the knee folded beside it. The neck and head
+turn back against the pitch (the head stays level) and the tail turns back
+against it too and lies along the ground.
 
 Sitting down takes :func:`sit_down_time` (0.3-0.7 s); the animal then holds
 the pose to the end of the segment, whatever follows. Getting up is the
@@ -50,6 +51,8 @@ PITCH_RANGE = (math.radians(34.0), math.radians(66.0))
 HOCK = 0.03
 #: Arch of the seated back (radians per spine joint).
 SPINE_BEND = 0.03
+#: Radians short of the toes joint's limit a seated hind paw's toes are kept.
+TOES_MARGIN = 0.05
 #: Step height of a hind foot moving under the body, in leg lengths.
 STEP_LIFT = 0.08
 
@@ -153,16 +156,27 @@ def _seated(context: SegmentContext, hip_target: float, hip_floor: float) -> dic
     nodes = posed(np.array([-(rest_angle + pitch)]), drop)[0][0]
 
     goals = np.array([[context.foot_offset(leg), context.toe_y(leg)] for leg in LEG_NAMES])
+    rest_absolute = skeleton.absolute_angles(skeleton.rest_angles[None])[0]
     heel = np.full(len(LEG_NAMES), np.nan)
     for k, leg in enumerate(LEG_NAMES):
         if not leg.startswith("rear"):
             continue
-        base, chain, _, _ = LEG_CHAINS[leg]
+        base, chain, _, toes_end = LEG_CHAINS[leg]
         hip = nodes[NODE_INDEX[base]]
         thigh, shin, metatarsus = (float(skeleton.lengths[NODE_INDEX[n]]) for n in chain)
         toe_y = context.toe_y(leg)
         hock_y = ground - HOCK * height
-        rise = min(max(hock_y - toe_y, 0.0), 0.9 * metatarsus)
+        # The metatarsus rises from the hock to the planted toe no steeper than lets the
+        # toes lie at their rest angle within their joint's range (a paw drawn tall sits
+        # with its hock a little higher), else their tip would turn on the ground.
+        toes = NODE_INDEX[toes_end]
+        steepest = float(skeleton.upper[toes] - rest_absolute[toes]) - TOES_MARGIN
+        rise = min(
+            max(hock_y - toe_y, 0.0),
+            0.9 * metatarsus,
+            metatarsus * math.sin(float(np.clip(steepest, 0.0, math.pi / 2.0))),
+        )
+        hock_y = max(min(hock_y, toe_y + rise), toe_y) if hock_y > toe_y else hock_y
         run = math.sqrt(max(metatarsus**2 - rise**2, 0.0))
         # The thigh lies forward along the belly, the knee a little below the hip; the shin
         # comes back down from the knee to the hock.
