@@ -78,7 +78,7 @@ from kiosk.sketch.model import LEG_NAMES, Character
 from kiosk.sketch.recognize import recognize
 from kiosk.strokes import Stroke
 from tests.doodle.synthetic import GROUND_Y, HEIGHT, TORSO, random_doodle
-from tests.sketch.synthetic import STYLES, make_drawing, random_proportions
+from tests.sketch.synthetic import styled_drawing
 
 PRESETS = {"cat": "cat", "kitten": "cat", "dachshund": "dog", "horse": "horse"}
 GAITS = ("walk", "trot", "gallop")
@@ -87,26 +87,7 @@ SHORT = {"fore_near": "LF", "fore_far": "RF", "rear_near": "LH", "rear_far": "RH
 
 def drawing(rng: np.random.Generator, preset: str) -> Character | None:
     """A generated drawing of ``preset`` in a random style, recognised (None if it fails)."""
-    from dataclasses import replace
-
-    proportions = random_proportions(rng, preset)
-    case = int(rng.integers(0, 4))
-    if case == 2:
-        proportions = replace(proportions, tail_angle=float(rng.uniform(75, 105)))
-    if case == 3:
-        proportions = replace(proportions, lean=float(rng.uniform(10, 22)))
-    made = make_drawing(
-        rng,
-        proportions,
-        styles=STYLES,
-        torso_style=None,
-        head_style=None,
-        shuffle=True,
-        reverse=True,
-        facing="left" if case == 1 else "right",
-        annotations=("ear", "whisker") if case == 0 else (),
-        scale=float(rng.uniform(0.6, 1.6)),
-    )
+    made = styled_drawing(rng, preset, shuffle=True, reverse=True)
     try:
         return recognize(made.strokes)
     except (NotInterpretable, ValueError):

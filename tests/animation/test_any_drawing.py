@@ -100,12 +100,16 @@ def fitted(seed: int, character: Character) -> list[Segment]:
     return interpret(strokes, character)
 
 
+def _sane_as(character: Character, segments: list[Segment], name: str) -> None:
+    body = bodyplans.body_for(name)
+    animation = animate(character, segments, fps=60.0, body=body)
+    tolerance = max(0.5, TOLERANCE * character.standing_height)
+    _assert_sane(character, animation, body.joint_limits, tolerance)
+
+
 def _sane_as_every_body(character: Character, segments: list[Segment]) -> None:
     for name in BODIES:
-        body = bodyplans.body_for(name)
-        animation = animate(character, segments, fps=60.0, body=body)
-        tolerance = max(0.5, TOLERANCE * character.standing_height)
-        _assert_sane(character, animation, body.joint_limits, tolerance)
+        _sane_as(character, segments, name)
 
 
 @pytest.mark.parametrize("seed", range(4))
@@ -145,10 +149,7 @@ def test_a_swinging_foot_whose_toes_would_scrape_through_the_ground_is_lifted() 
     character = drawing("cat", 0)
     segments = fitted(7, character)
     assert [s.type for s in segments] == ["jump", "walk", "jump", "jump"]
-    body = bodyplans.body_for("horse")
-    animation = animate(character, segments, fps=60.0, body=body)
-    tolerance = max(0.5, TOLERANCE * character.standing_height)
-    _assert_sane(character, animation, body.joint_limits, tolerance)
+    _sane_as(character, segments, "horse")
 
 
 def test_a_girdle_risen_for_a_sunk_leg_does_not_sink_again_for_a_short_one() -> None:
@@ -160,7 +161,4 @@ def test_a_girdle_risen_for_a_sunk_leg_does_not_sink_again_for_a_short_one() -> 
     character = drawing("dachshund", 1)
     segments = fitted(33, character)
     assert [s.type for s in segments] == ["gallop", "sit", "walk", "trot"]
-    body = bodyplans.body_for("kitten")
-    animation = animate(character, segments, fps=60.0, body=body)
-    tolerance = max(0.5, TOLERANCE * character.standing_height)
-    _assert_sane(character, animation, body.joint_limits, tolerance)
+    _sane_as(character, segments, "kitten")

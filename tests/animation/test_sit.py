@@ -15,7 +15,6 @@ test cat sat with its rump 11 % of its height in the air.
 
 from __future__ import annotations
 
-from dataclasses import replace
 from functools import cache
 
 import numpy as np
@@ -30,32 +29,15 @@ from kiosk.sketch.recognize import recognize
 from tests.animation.conftest import MOTIONS
 from tests.animation.test_any_drawing import scaled
 from tests.characters import make_cat
-from tests.sketch.synthetic import STYLES, make_drawing, random_proportions
+from tests.sketch.synthetic import styled_drawing
 
 
 @cache
 def styled(preset: str, seed: int) -> Character:
-    """A generated drawing of ``preset`` in any style: torso and head drawn as lines,
-    ellipses, scribbles or fills, the tail up or the legs in a walking pose, facing
-    either way, with ears and whiskers."""
+    """A generated drawing of ``preset`` in any style (:func:`styled_drawing`'s four
+    cases in turn)."""
     rng = np.random.default_rng(5000 + seed)
-    proportions = random_proportions(rng, preset)
-    case = seed % 4
-    if case == 2:
-        proportions = replace(proportions, tail_angle=float(rng.uniform(75, 105)))
-    if case == 3:
-        proportions = replace(proportions, lean=float(rng.uniform(10, 22)))
-    made = make_drawing(
-        rng,
-        proportions,
-        styles=STYLES,
-        torso_style=None,
-        head_style=None,
-        facing="left" if case == 1 else "right",
-        annotations=("ear", "whisker") if case == 0 else (),
-        scale=float(rng.uniform(0.6, 1.6)),
-    )
-    return recognize(made.strokes)
+    return recognize(styled_drawing(rng, preset, seed % 4).strokes)
 
 
 def seated_rump(character: Character, animation: Animation) -> float:

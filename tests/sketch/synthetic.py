@@ -36,6 +36,7 @@ __all__ = [
     "SyntheticDrawing",
     "make_drawing",
     "random_proportions",
+    "styled_drawing",
 ]
 
 STYLES: tuple[str, ...] = ("line", "ellipse", "scribble", "fill")
@@ -279,6 +280,46 @@ def random_proportions(rng: np.random.Generator, preset: str = "cat") -> Proport
         head_angle=base.head_angle + rng.uniform(-10, 10),
         tail_length=vary(base.tail_length),
         tail_angle=base.tail_angle + rng.uniform(-10, 10),
+    )
+
+
+def styled_drawing(
+    rng: np.random.Generator,
+    preset: str,
+    case: int | None = None,
+    *,
+    shuffle: bool = False,
+    reverse: bool = False,
+    marks: tuple[str, ...] = ("ear", "whisker"),
+    scales: tuple[float, float] = (0.6, 1.6),
+    sloppy: tuple[float, float] | None = None,
+) -> SyntheticDrawing:
+    """A drawing of ``preset``, its proportions varied, in one of four cases (``None``: at
+    random): 0 with ``marks`` (annotations), 1 facing left, 2 the tail up, 3 the legs in a
+    walking pose; every part drawn as a line, an ellipse, a scribble or a fill, at a scale
+    drawn from ``scales``, as carelessly as drawn from ``sloppy`` (``None``: carefully).
+    ``shuffle`` and ``reverse`` draw the strokes in any order and direction."""
+    proportions = random_proportions(rng, preset)
+    if case is None:
+        case = int(rng.integers(0, 4))
+    if case == 2:
+        proportions = replace(proportions, tail_angle=float(rng.uniform(75, 105)))
+    if case == 3:
+        proportions = replace(proportions, lean=float(rng.uniform(10, 22)))
+    scale = float(rng.uniform(*scales))
+    care = float(rng.uniform(*sloppy)) if sloppy is not None else 0.0
+    return make_drawing(
+        rng,
+        proportions,
+        styles=STYLES,
+        torso_style=None,
+        head_style=None,
+        shuffle=shuffle,
+        reverse=reverse,
+        facing="left" if case == 1 else "right",
+        annotations=marks if case == 0 else (),
+        scale=scale,
+        sloppy=care,
     )
 
 

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import numpy as np
 import pytest
 
@@ -11,29 +9,26 @@ from kiosk import bodyplans
 from kiosk.sketch.recognize import recognize
 from kiosk.sketch.species import Look, classify_measures, proportions
 from tests.sketch.hand_drawn import make_hand_drawn
-from tests.sketch.synthetic import STYLES, make_drawing, random_proportions
+from tests.sketch.synthetic import (
+    SyntheticDrawing,
+    make_drawing,
+    random_proportions,
+    styled_drawing,
+)
 
 SPECIES = {"cat": "cat", "kitten": "cat", "dachshund": "dog", "horse": "horse"}
 
 
-def _styled(rng: np.random.Generator, preset: str, case: int):  # type: ignore[no-untyped-def]
-    proportions_ = random_proportions(rng, preset)
-    if case == 2:
-        proportions_ = replace(proportions_, tail_angle=float(rng.uniform(75, 105)))
-    if case == 3:
-        proportions_ = replace(proportions_, lean=float(rng.uniform(10, 22)))
-    return make_drawing(
+def _styled(rng: np.random.Generator, preset: str, case: int) -> SyntheticDrawing:
+    return styled_drawing(
         rng,
-        proportions_,
-        styles=STYLES,
-        torso_style=None,
-        head_style=None,
+        preset,
+        case,
         shuffle=True,
         reverse=True,
-        facing="left" if case == 1 else "right",
-        annotations=("ear", "whisker", "stripe") if case == 0 else (),
-        scale=float(rng.uniform(0.5, 2.0)),
-        sloppy=float(rng.uniform(0.0, 0.6)),
+        marks=("ear", "whisker", "stripe"),
+        scales=(0.5, 2.0),
+        sloppy=(0.0, 0.6),
     )
 
 
