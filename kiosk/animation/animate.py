@@ -790,11 +790,10 @@ def _locked_seed(
 def _place_toes(skeleton: Skeleton, plan: MotionPlan, angles: np.ndarray) -> None:
     """Planted toes lie at their rest angle to the ground; lifted ones fold by ``toes_flex``."""
     absolute = skeleton.absolute_angles(angles)
-    rest_absolute = skeleton.absolute_angles(skeleton.rest_angles[None])[0]
     for k, (_, chain, toe, toes_end) in enumerate(LEG_CHAINS.values()):
         end = NODE_INDEX[toes_end]
         parent = NODE_INDEX[toe]
-        target = rest_absolute[end] + plan.toes_flex[:, k]
+        target = skeleton.rest_absolute[end] + plan.toes_flex[:, k]
         angles[:, end] = np.clip(
             target - absolute[:, parent], skeleton.lower[end], skeleton.upper[end]
         )

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -125,8 +126,7 @@ def _rump(character: Character, rest: np.ndarray, mirror: float) -> np.ndarray:
     points = np.asarray(character.strokes[index].points, dtype=np.float64).reshape(-1, 2).copy()
     points[:, 0] *= mirror
     centre = (rest[NODE_INDEX["root"], 0] + rest[NODE_INDEX["spine_3"], 0]) / 2.0
-    ahead = 1.0 if rest[NODE_INDEX["spine_3"], 0] >= centre else -1.0
-    return points[(points[:, 0] - centre) * ahead < 0.0]
+    return points[points[:, 0] < centre]
 
 
 def two_link(
@@ -256,6 +256,11 @@ class Skeleton:
 
     # -- kinematics -------------------------------------------------------------------
 
+    @cached_property
+    def rest_absolute(self) -> np.ndarray:
+        """``(32,) float`` the rest pose's absolute bone angles."""
+        return self.absolute_angles(self.rest_angles[None])[0]
+
     def absolute_angles(self, angles: np.ndarray) -> np.ndarray:
         """``(F, 32) float`` absolute bone angles from ``(F, 32)`` pose angles."""
         return angles @ self.ancestors.T
@@ -278,7 +283,7 @@ class Skeleton:
             rest_reach[1], rest_reach[0]
         )
         fold = 0.8 if base_name.startswith("fore") else 0.0
-        rest_heel = self.absolute_angles(self.rest_angles[None])[0][NODE_INDEX[chain[2]]]
+        rest_heel = self.rest_absolute[NODE_INDEX[chain[2]]]
         return rest_heel + np.clip(0.5 * wrap_angle(tilt), -0.5, 0.5) + fold * toes_flex
 
     def forward(self, root_positions: np.ndarray, angles: np.ndarray) -> np.ndarray:

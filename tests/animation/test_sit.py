@@ -82,3 +82,14 @@ def test_planted_paws_hold_still_as_the_animal_sits(preset: str, seed: int) -> N
         for node in (toe, toes_end):
             steps = np.linalg.norm(np.diff(nodes[:, NODE_INDEX[node]], axis=0), axis=1)
             assert steps[both].max(initial=0.0) <= 0.02 * character.standing_height, (leg, node)
+
+
+@pytest.mark.parametrize("seed", [12, 17, 37])
+def test_a_seated_tail_base_rests_on_the_ground_not_through_it(seed: int) -> None:
+    """Horse drawings whose first tail bone hangs below the drawn rump: pitched until the
+    torso stroke alone touched the ground, the tail went 0.9-9 % of the height through it."""
+    character = styled("horse", seed)
+    animation = animate(character, scaled(MOTIONS["sit"], character), fps=60.0)
+    tail = [NODE_INDEX[n] for n in ("tail_1", "tail_2", "tail_3", "tail_4", "tail_end")]
+    lowest = max(float(np.vstack([p.joints, p.ends])[tail, 1].max()) for p in animation.frames)
+    assert lowest <= character.ground_y + 0.003 * character.standing_height

@@ -6,9 +6,7 @@ pitches nose up about them (at most 66 degrees) until the rump the visitor
 drew (the torso stroke behind the body centre,
 :attr:`~kiosk.animation.skeleton.Skeleton.rump`, with the tail's base) is on
 the ground, and no further than leaves the hind legs room to fold under the
-hips. A drawing without a torso stroke pitches at least 34 degrees, until
-the hips are down to :data:`PELVIS` of their standing height. The pose is
-found by forward kinematics of the whole body, so a deep chest (shoulder
+hips. The pose is found by forward kinematics of the whole body, so a deep chest (shoulder
 joints well below the spine) or a low pelvis pitches as far as it really
 takes. Where the pitch alone does not bring the rump down, the shoulders
 lower a little (the forelegs keep 0.85 of their length). Each hind foot
@@ -40,13 +38,10 @@ from kiosk.animation.plan import MotionPlan, SegmentContext, controller, posed_a
 from kiosk.animation.skeleton import LEG_CHAINS, NODE_INDEX
 from kiosk.sketch.model import LEG_NAMES
 
-__all__ = ["PELVIS", "plan_held", "plan_sit", "seated_pose", "sit_down_time"]
+__all__ = ["plan_held", "plan_sit", "seated_pose", "sit_down_time"]
 
-#: Lowest hip height when seated, as a fraction of its standing height (the hind legs must
-#: also have room to fold under it).
-PELVIS = 0.2
-#: Torso pitch range when seated, radians nose up.
-PITCH_RANGE = (math.radians(34.0), math.radians(66.0))
+#: Steepest torso pitch when seated, radians nose up.
+STEEPEST = math.radians(66.0)
 #: Hock height above the ground when seated, in H.
 HOCK = 0.03
 #: Arch of the seated back (radians per spine joint).
@@ -63,41 +58,29 @@ def sit_down_time(duration: float) -> float:
 
 
 def seated_pose(context: SegmentContext) -> dict[str, object]:
-    """The seated pose in the local frame: ``body`` (2,), ``pitch``, ``spine_bend``,
-    ``goals`` (4, 2) toe goals and ``heel`` (4,) absolute heel-link angles (NaN: free).
+    """The seated pose in the local frame: ``body`` (2,), ``drop``, ``pitch``,
+    ``spine_bend``, ``goals`` (4, 2) toe goals and ``heel`` (4,) absolute heel-link angles
+    (NaN: free).
 
-    The pelvis goes as low as :data:`PELVIS` of its standing height, or higher when
-    the hips would then be too low for the hind legs to fold under them.
+    The torso pitches nose up until the drawn rump (or the tail's base) is on the ground,
+    no further than keeps the hips high enough for the hind legs to fold under them.
     """
-    skeleton = context.skeleton
-    shin = min(float(skeleton.lengths[NODE_INDEX[LEG_CHAINS[leg][1][1]]]) for leg in LEG_NAMES[2:])
-    rest_hip = min(
-        skeleton.ground_y - float(skeleton.node(LEG_CHAINS[leg][0])[1]) for leg in LEG_NAMES[2:]
-    )
-    lowest_hip = max(HOCK * skeleton.standing_height + 0.45 * shin, PELVIS * rest_hip)
-    floor = HOCK * skeleton.standing_height + 0.2 * shin
-    return _seated(context, lowest_hip, floor)
-
-
-def _seated(context: SegmentContext, hip_target: float, hip_floor: float) -> dict[str, object]:
-    """The seated pose with the hips ``hip_target`` above the ground, if the pitch range
-    allows it without putting them lower than ``hip_floor``."""
     skeleton = context.skeleton
     height = skeleton.standing_height
     ground = skeleton.ground_y
+    shin = min(float(skeleton.lengths[NODE_INDEX[LEG_CHAINS[leg][1][1]]]) for leg in LEG_NAMES[2:])
+    hip_floor = HOCK * height + 0.2 * shin
     chord_vector = skeleton.node("spine_3") - skeleton.node("root")
     rest_angle = math.atan2(chord_vector[1], chord_vector[0])
     hips = [NODE_INDEX[LEG_CHAINS[leg][0]] for leg in LEG_NAMES[2:]]
-
-    root, first = NODE_INDEX["root"], NODE_INDEX["spine_1"]
-    rest_first = float(skeleton.absolute_angles(skeleton.rest_angles[None])[0, first])
+    root, first, tail = NODE_INDEX["root"], NODE_INDEX["spine_1"], NODE_INDEX["tail_1"]
     rump = skeleton.rump - skeleton.rest[root]
 
     def posed(lift: np.ndarray, drop: float) -> tuple[np.ndarray, np.ndarray]:
         """The body with the torso pitched ``lift`` ``(n,)`` nose up about the fore shoulder
         joints and lowered ``drop`` pixels (the legs as drawn): ``(n, 32, 2)`` its nodes
-        and ``(n,)`` the height of the lowest point of the drawn rump above the ground
-        (``inf`` for a drawing without a torso stroke)."""
+        and ``(n,)`` the height above the ground of the lowest point of the drawn rump and
+        the tail's base."""
         pitch = -lift - rest_angle  # nose up is negative (y down)
         probe = MotionPlan.standing(replace(context, times=np.zeros(len(lift))))
         probe.pitch[:] = pitch
@@ -106,57 +89,39 @@ def _seated(context: SegmentContext, hip_target: float, hip_floor: float) -> dic
         _seat_head_and_tail(probe, pitch, 1.0)
         angles, roots = posed_angles(skeleton, probe)
         nodes = skeleton.forward(roots, angles)
-        if len(rump) == 0:
-            return nodes, np.full(len(lift), np.inf)
-        turn = skeleton.absolute_angles(angles)[:, first] - rest_first
-        lowest = nodes[:, root, 1] + (
-            np.sin(turn)[:, None] * rump[:, 0] + np.cos(turn)[:, None] * rump[:, 1]
-        ).max(axis=1)
-        # The tail's base sits on the ground with the rump, not through it.
-        lowest = np.maximum(lowest, nodes[:, NODE_INDEX["tail_1"], 1])
+        lowest = nodes[:, tail, 1]
+        if len(rump):
+            turn = skeleton.absolute_angles(angles)[:, first] - skeleton.rest_absolute[first]
+            below_root = np.sin(turn)[:, None] * rump[:, 0] + np.cos(turn)[:, None] * rump[:, 1]
+            lowest = np.maximum(lowest, nodes[:, root, 1] + below_root.max(axis=1))
         return nodes, ground - lowest
 
-    def hip_height(nodes: np.ndarray) -> np.ndarray:
-        return ground - nodes[:, hips, 1].max(axis=1)
-
-    # Nose up until the drawn rump is on the ground, or (a drawing without a torso stroke)
-    # the hips are down to the target: at least PITCH_RANGE[0], unless that puts the hips
-    # below the floor (a long body on short legs sits flatter) or the rump into the ground,
-    # at most PITCH_RANGE[1] (long legs lower the shoulders instead).
-    lifts = np.radians(np.arange(0.0, math.degrees(PITCH_RANGE[1]) + 0.25, 0.25))
+    # Nose up until the rump is on the ground (at most STEEPEST: long legs lower the
+    # shoulders instead), but never so far that the hips go below the floor.
+    lifts = np.radians(np.arange(0.0, math.degrees(STEEPEST) + 0.25, 0.25))
     nodes, rump_up = posed(lifts, 0.0)
-    heights = hip_height(nodes)
-    seated = rump_up <= 0.0 if len(rump) else heights <= hip_target
-    reaching = np.flatnonzero(seated)
-    lifted = float(lifts[reaching[0]] if len(reaching) else lifts[-1])
-    above_floor = np.flatnonzero(heights >= hip_floor)
-    steepest = float(lifts[above_floor[-1]]) if len(above_floor) else 0.0
-    if len(rump):
-        # The rump never goes further than the ground, nor the hips below the floor.
-        under = np.flatnonzero(heights < hip_floor)
-        lifted = min(lifted, float(lifts[max(under[0] - 1, 0)]) if len(under) else lifted)
-    else:
-        lifted = max(lifted, min(PITCH_RANGE[0], steepest))
-    k = int(np.argmin(np.abs(lifts - lifted)))
-    excess = float(rump_up[k] if len(rump) else heights[k] - hip_target)
+    heights = ground - nodes[:, hips, 1].max(axis=1)
+    touching = np.flatnonzero(rump_up <= 0.0)
+    k = int(touching[0]) if len(touching) else len(lifts) - 1
+    under = np.flatnonzero(heights < hip_floor)
+    if len(under):
+        k = min(k, max(int(under[0]) - 1, 0))
     drop = 0.0
-    if excess > 0.0:
-        # ... but the forelegs stay nearly straight (at least 0.85 of their length), and
-        # the hips above the floor.
+    if rump_up[k] > 0.0:
+        # ... and the shoulders lower for the rest, but the forelegs stay nearly straight
+        # (at least 0.85 of their length) and the hips above the floor.
         room = min(
             skeleton.leg_height(leg) - 0.85 * skeleton.leg_length(leg) for leg in LEG_NAMES[:2]
         )
         room = min(room, float(heights[k]) - hip_floor)
-        drop = float(np.clip(excess, 0.0, max(room, 0.0)))
-    lowest = skeleton.lower[root]
-    highest = skeleton.upper[root]
-    pitch = float(np.clip(-lifted, lowest, highest) - rest_angle)
+        drop = float(np.clip(rump_up[k], 0.0, max(room, 0.0)))
+    lifted = -float(np.clip(-lifts[k], skeleton.lower[root], skeleton.upper[root]))
+    pitch = -lifted - rest_angle
     body = body_for(context, np.array([pitch]), np.array([drop]))[0]
     # Where the hips are in that pose.
-    nodes = posed(np.array([-(rest_angle + pitch)]), drop)[0][0]
+    nodes = posed(np.array([lifted]), drop)[0][0]
 
     goals = np.array([[context.foot_offset(leg), context.toe_y(leg)] for leg in LEG_NAMES])
-    rest_absolute = skeleton.absolute_angles(skeleton.rest_angles[None])[0]
     heel = np.full(len(LEG_NAMES), np.nan)
     for k, leg in enumerate(LEG_NAMES):
         if not leg.startswith("rear"):
@@ -170,13 +135,14 @@ def _seated(context: SegmentContext, hip_target: float, hip_floor: float) -> dic
         # toes lie at their rest angle within their joint's range (a paw drawn tall sits
         # with its hock a little higher), else their tip would turn on the ground.
         toes = NODE_INDEX[toes_end]
-        steepest = float(skeleton.upper[toes] - rest_absolute[toes]) - TOES_MARGIN
+        steepest = float(skeleton.upper[toes] - skeleton.rest_absolute[toes]) - TOES_MARGIN
         rise = min(
             max(hock_y - toe_y, 0.0),
             0.9 * metatarsus,
             metatarsus * math.sin(float(np.clip(steepest, 0.0, math.pi / 2.0))),
         )
-        hock_y = max(min(hock_y, toe_y + rise), toe_y) if hock_y > toe_y else hock_y
+        if hock_y > toe_y:
+            hock_y = toe_y + rise
         run = math.sqrt(max(metatarsus**2 - rise**2, 0.0))
         # The thigh lies forward along the belly, the knee a little below the hip; the shin
         # comes back down from the knee to the hock.
@@ -190,9 +156,6 @@ def _seated(context: SegmentContext, hip_target: float, hip_floor: float) -> dic
         hock_x = hip[0] + knee_x - shin_run
         goals[k] = [hock_x + run, toe_y]
         heel[k] = math.atan2(toe_y - hock_y, run)
-    seated_hip = ground - max(
-        float(nodes[NODE_INDEX[LEG_CHAINS[leg][0]], 1]) for leg in LEG_NAMES[2:]
-    )
     return {
         "body": body,
         "drop": drop,
@@ -200,7 +163,6 @@ def _seated(context: SegmentContext, hip_target: float, hip_floor: float) -> dic
         "spine_bend": SPINE_BEND,
         "goals": goals,
         "heel": heel,
-        "hip_height": seated_hip,
     }
 
 
