@@ -115,6 +115,12 @@ _BODY_YAW = NODE_INDEX["spine_2"]
 HALF_WIDTH = 0.2
 #: Seconds a sitting animal takes to get up at the start of the next segment.
 GET_UP_TIME = 0.4
+#: A doodle's ground touch nearer a trot's or gallop's start or end than this share of the
+#: hip height is the touch the segment starts or ends on: the animal stands there already, or
+#: comes down there to stand, so it takes no landing of its own. (The doodle's contacts bound
+#: its pieces, give or take a few pixels of smoothing: otherwise a touch a pixel inside the
+#: end asked for one more stride than the same touch a pixel outside.)
+END_TOUCH = 0.1
 #: Seconds each tail joint lags the one before it.
 TAIL_LAG = 0.05
 #: Radians a tail joint turns per standing height per second of body vertical speed.
@@ -337,7 +343,12 @@ def _context(
     moving = motions.travels(segment.type)
     distance = abs(float(segment.x_end - segment.x_start)) if moving else 0.0
     footholds = direction * (np.asarray(segment.footholds, dtype=np.float64) - segment.x_start)
-    footholds = footholds[(footholds > 0.0) & (footholds < distance)] if moving else footholds[:0]
+    # The touches a segment starts and ends on (its pieces are bounded by the doodle's ground
+    # contacts, give or take a few pixels of smoothing) take no landing of their own.
+    hip = float(skeleton.ground_y - skeleton.node(LEG_CHAINS["rear_near"][0])[1])
+    margin = END_TOUCH * max(hip, 0.0)
+    inside = (footholds > margin) & (footholds < distance - margin)
+    footholds = footholds[inside] if moving else footholds[:0]
     apex = None
     if segment.apex_x is not None:
         apex = direction * (float(segment.apex_x) - float(segment.x_start))

@@ -91,6 +91,33 @@ def test_a_trot_of_three_touches_takes_two_and_a_half_cycles_for_a_horse() -> No
     assert math.isclose(plan.notes["cycles"] / G.cycle_step(gait), 5.0)
 
 
+@settings(max_examples=40, deadline=None)
+@given(
+    motion=st.sampled_from(["trot", "gallop"]),
+    species=st.sampled_from(["cat", "horse"]),
+    start=st.floats(-4.0, 4.0),
+    end=st.floats(-4.0, 4.0),
+)
+def test_the_touches_a_segment_starts_and_ends_on_take_no_landing(
+    motion: str, species: str, start: float, end: float
+) -> None:
+    """The doodle's pieces are bounded by its ground contacts, give or take a few pixels of
+    smoothing: a touch a pixel inside the segment's end used to ask for one more landing
+    (half a trot cycle, a whole gallop cycle) than the same touch a pixel outside."""
+    from kiosk.doodle.model import Segment
+
+    inner = (850.0, 1050.0, 1250.0)
+    bare = _segment_context(Segment(motion, 0.0, 2.4, 650.0, 1450.0, footholds=inner), species)
+    touched = _segment_context(
+        Segment(motion, 0.0, 2.4, 650.0, 1450.0, footholds=(650.0 + start, *inner, 1450.0 + end)),
+        species,
+    )
+    assert np.array_equal(touched.footholds, bare.footholds)
+    assert np.allclose(bare.footholds, np.array(inner) - 650.0)
+    gait, _ = G.gait_for(touched, motion)
+    assert G.plan_gait(touched, gait).notes["cycles"] == G.plan_gait(bare, gait).notes["cycles"]
+
+
 def _segment_context(segment, species: str, fps: float = 60.0):  # type: ignore[no-untyped-def]
     """``segment`` of the test cat drawing as ``species``, as ``animate`` sets it up."""
     from kiosk.animation.animate import _context
