@@ -1126,7 +1126,9 @@ def _smooth_legs(context: SegmentContext, plan: MotionPlan) -> None:
     fixes the whole leg. Per frame the candidates are the solver's own seed (the rest
     angle tilted with the leg, folded with a lifted foot) turned by :data:`HEEL_CHOICES`;
     a candidate costs its distance from the seed, more where the knee comes near straight
-    (:data:`NEAR_STRAIGHT`), and is ruled out outside the joint limits; a leg whose carpus is
+    (:data:`NEAR_STRAIGHT`), and is ruled out outside the joint limits (the toes joint's
+    too, for a planted foot: its toes lie at their angle to the ground, and past the joint's
+    range they would stop at the limit and their tip turn on the ground); a leg whose carpus is
     locked (``plan.locked``) has the one candidate the locked leg gives. Dynamic programming
     then picks the sequence with the least total cost plus a price on how far each of the
     three bones turns from one frame to the next (steep above :data:`EASY_TURN`), so a leg
@@ -1183,12 +1185,22 @@ def _smooth_legs(context: SegmentContext, plan: MotionPlan) -> None:
         middle = (low + high) / 2.0
         relative = middle + wrap_angle(relative - middle)
         outside = np.maximum(low - relative, 0.0) + np.maximum(relative - high, 0.0)
+        # The toes joint too: a planted foot's toes lie at their angle to the ground (lifted
+        # ones fold by toes_flex, :func:`~kiosk.animation.animate._place_toes`), and past its
+        # range they would stop at the limit and their tip turn on the ground.
+        end = NODE_INDEX[LEG_CHAINS[leg_name][3]]
+        toes_low, toes_high = float(skeleton.lower[end]), float(skeleton.upper[end])
+        toes_middle = (toes_low + toes_high) / 2.0
+        lie = skeleton.rest_absolute[end] + plan.toes_flex[:, k]
+        toes = toes_middle + wrap_angle(lie[:, None] - heel - toes_middle)
+        toes_out = np.maximum(toes_low - toes, 0.0) + np.maximum(toes - toes_high, 0.0)
+        outside = outside.sum(axis=-1) + np.where(plan.contacts[:, k, None], toes_out, 0.0)
         straightness = np.maximum(distance / (upper + lower) - NEAR_STRAIGHT, 0.0)
         unreachable = np.maximum(distance - longest, 0.0) + np.maximum(shortest - distance, 0.0)
         cost = (
             wrap_angle(heel - seed[:, None]) ** 2
             + 400.0 * straightness**2
-            + 100.0 * outside.sum(axis=-1) ** 2
+            + 100.0 * outside**2
             + 100.0 * (unreachable / upper) ** 2
         )
         # The first and the last frame stand as the solver would put them (the standing

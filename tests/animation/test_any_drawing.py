@@ -162,3 +162,15 @@ def test_a_girdle_risen_for_a_sunk_leg_does_not_sink_again_for_a_short_one() -> 
     segments = fitted(33, character)
     assert [s.type for s in segments] == ["gallop", "sit", "walk", "trot"]
     _sane_as(character, segments, "kitten")
+
+
+def test_a_landing_foreleg_keeps_its_toes_within_their_range() -> None:
+    """A dachshund drawing whose forefeet have toes longer than the cannon and drawn steep,
+    jumping as a cat: the landing folds the forelegs, and the leg smoothing turned a planted
+    cannon back past what the toes joint allows, so the toes stopped at their limit and their
+    tip moved 4 px (2.1 % of the height) on the ground. A candidate cannon that leaves a
+    planted foot's toes outside their range now costs like any joint outside its limits."""
+    character = drawing("dachshund", 0)
+    segments = fitted(21, character)
+    assert [s.type for s in segments] == ["jump", "stand"]
+    _sane_as(character, segments, "cat")
