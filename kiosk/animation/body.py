@@ -91,7 +91,10 @@ class BodyPlan:
     Froude number 1, where the body vaulting over a straight leg would leave
     the ground (Alexander 1989), and quadrupeds change from trot to gallop by
     about 2.5 (Alexander & Jayes 1983): a walk flicked faster than a walk can
-    go, which no leg could carry, runs instead. ``joint_limits`` maps a joint
+    go, which no leg could carry, runs instead. Horses change from walk to trot
+    at Froude number 0.35 whatever their size (Griffin et al. 2004), so a
+    horse's file says 0.35: a walk drawn faster than a horse walks is trotted
+    as a horse, walked as a cat. ``joint_limits`` maps a joint
     key of :mod:`kiosk.animation.skeleton` (``fore_toe``, ``spine_1``, ...)
     to a (low, high) range in degrees about the rest angle.
     """

@@ -146,7 +146,7 @@ def test_a_plan_notes_why_it_stepped_more_often_than_its_timing_asked() -> None:
     cycles than its legs can take (a planted foot would reach too far while the body starts
     or stops), so it takes more, and its notes say so; a long slow walk keeps its timing."""
     short = _walk_context(2.5, 1.2, "horse")
-    gait, _ = G.gait_for(short, "walk")
+    gait = G._at_speed(short, "walk")  # (a horse would trot this: Froude 0.45)
     plan = G.plan_gait(short, gait)
     notes = plan.notes
     assert notes["timed_cycles"] == G.timed_cycles(short, gait)
@@ -239,7 +239,7 @@ def test_a_plans_kept_share_is_the_animations_stance(monkeypatch: pytest.MonkeyP
 
     monkeypatch.setattr(G, "plan_gait", recording)
     shares = {}
-    for species, seconds in (("cat", 1.3), ("horse", 1.9)):
+    for species, seconds in (("cat", 1.3), ("horse", 2.5)):
         kept.clear()
         segment = Segment("walk", 0.0, seconds, 650.0, 1550.0)
         animation = animate(cat, [segment], fps=60.0, body=bodyplans.body_for(species))
@@ -283,9 +283,12 @@ def test_a_walk_faster_than_any_walk_trots_and_a_trot_faster_than_a_trot_gallops
 
 
 def test_the_run_thresholds_are_the_species_files_and_a_mix_blends_them() -> None:
+    # Cats and dogs walk up to where no walk goes (Froude 1); horses trot from 0.35, the
+    # Froude number of their walk-trot transition at every size (Griffin et al. 2004).
+    walks_up_to = {"cat": 1.0, "kitten": 1.0, "dog": 1.0, "dachshund": 1.0, "horse": 0.35}
     for species in bodyplans.names():
         body = bodyplans.body_for(species)
-        assert (body.trot_above_froude, body.gallop_above_froude) == (1.0, 2.5)
+        assert (body.trot_above_froude, body.gallop_above_froude) == (walks_up_to[species], 2.5)
     text = (bodyplans.package_data("kiosk", "species") / "dog.toml").read_text()
     goat = bodyplans.parse_species(
         text.replace('species = "dog"', 'species = "goat"').replace(
@@ -299,6 +302,18 @@ def test_the_run_thresholds_are_the_species_files_and_a_mix_blends_them() -> Non
     mix = blend([(cat, 0.5), (goat_body, 0.5)])
     assert mix.trot_above_froude == pytest.approx(0.8)
     assert mix.gallop_above_froude == pytest.approx(2.5)
+
+
+def test_a_walk_a_horse_would_trot_is_trotted_by_a_horse_and_walked_by_a_cat() -> None:
+    """The test cat drawing walking 900 px in 1.9 s: Froude 0.1 at a cat's size, 0.5 at a
+    horse's, past the horse's walk (0.35) but well inside what any walk could do (1)."""
+    from kiosk.doodle.model import Segment
+
+    segment = Segment("walk", 0.0, 1.9, 650.0, 1550.0)
+    cat, horse = (_segment_context(segment, species) for species in ("cat", "horse"))
+    assert cat.froude < 0.35 < horse.froude < 1.0
+    assert GAIT_NAMES[int(G.plan_drawn(cat, "walk").notes["gait"])] == "walk"
+    assert GAIT_NAMES[int(G.plan_drawn(horse, "walk").notes["gait"])] == "trot"
 
 
 @pytest.mark.parametrize("species", ["cat", "dog", "horse"])

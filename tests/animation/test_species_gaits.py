@@ -264,11 +264,11 @@ def _duty(animation: Animation) -> float:
 def test_the_duty_factor_falls_as_speed_rises(body: str, motion: str) -> None:
     plan = _body(body)
     slow = animate(make_cat(), [Segment(motion, 0.0, 3.0, 650.0, 1250.0)], body=plan)
-    # A fast walk at 2.1 hip heights a second over 2 s (a horse's Froude number 0.58): much
-    # faster or shorter and a horse could walk it only in a scurry, and trots
-    # (kiosk.animation.gait.plan_drawn).
+    # A fast walk at 1.5 hip heights a second over 2.8 s (a horse's Froude number 0.3): a
+    # horse trots from 0.35 (kiosk.animation.gait.gait_for), and much shorter it could walk
+    # it only in a scurry, and trots (kiosk.animation.gait.plan_drawn).
     if motion == "walk":
-        fast = animate(make_cat(), [Segment(motion, 0.0, 2.0, 650.0, 1650.0)], body=plan)
+        fast = animate(make_cat(), [Segment(motion, 0.0, 2.8, 650.0, 1650.0)], body=plan)
     else:
         fast = animate(make_cat(), [Segment(motion, 0.0, 1.2, 650.0, 1850.0)], body=plan)
     assert _duty(fast) < _duty(slow) - 0.02

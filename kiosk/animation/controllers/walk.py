@@ -6,7 +6,8 @@ is the same cycle whichever side is near. How many cycles the segment takes
 follows the body's size at the doodle's speed (dynamic similarity, see
 :func:`kiosk.animation.gait.timed_cycles`), as long as the legs drawn can
 take the stride; the body dips a little at each footfall pair. A walk drawn
-faster than any animal walks (the body plan's ``trot_above_froude``,
+faster than the animal walks (the body plan's ``trot_above_froude``: no walk
+goes above Froude number 1, and a horse trots from 0.35;
 :func:`kiosk.animation.gait.gait_for`), or one the legs could take only in a
 scurry of short quick steps (:data:`kiosk.animation.gait.SCURRY`,
 :func:`kiosk.animation.gait.plan_drawn`), is trotted instead.
