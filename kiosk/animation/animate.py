@@ -522,18 +522,20 @@ def _solve(
 def _land_where_reached(
     plan: MotionPlan, nodes: np.ndarray, starts: Sequence[int], fitted: np.ndarray | None
 ) -> None:
-    """A foot planned down that its leg, stretched as far as it goes, still holds above its
-    goal at the start or the end of its stance has not landed yet, or has lifted already:
-    its contact starts when the foot gets there and ends when it leaves (a horse's forefoot
-    reaching for a landing far ahead of its shoulder while the other is still planted
-    behind)."""
+    """A foot planned down that its leg, stretched as far as it goes, still holds above or
+    short of its goal at the start or the end of its stance has not landed yet, or has
+    lifted already: its contact starts when the foot gets there and ends when it leaves (a
+    horse's forefoot reaching for a landing far ahead of its shoulder while the other is
+    still planted behind; a short-legged galloper's forefoot skimming in at the ground's
+    height a frame behind its landing, which it reached a frame later: planted, it slid 8
+    px). A foot below its goal is sunk, and its girdle lifts instead."""
     # Stances are taken segment by segment (a frame never depends on a later segment).
     cut = np.zeros(len(nodes) + 1, dtype=bool)
     cut[list(starts)] = True
     for k, leg in enumerate(LEG_NAMES):
         toe = nodes[:, NODE_INDEX[LEG_CHAINS[leg][2]]]
         goal = plan.goals[:, k]
-        away = (np.hypot(*(goal - toe).T) > GIRDLE_SLACK) & (toe[:, 1] < goal[:, 1])
+        away = (np.hypot(*(goal - toe).T) > GIRDLE_SLACK) & (toe[:, 1] < goal[:, 1] + GIRDLE_SLACK)
         if fitted is not None:
             away &= fitted
         down = plan.contacts[:, k]

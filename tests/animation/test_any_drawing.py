@@ -174,3 +174,14 @@ def test_a_landing_foreleg_keeps_its_toes_within_their_range() -> None:
     segments = fitted(21, character)
     assert [s.type for s in segments] == ["jump", "stand"]
     _sane_as(character, segments, "cat")
+
+
+def test_a_foot_that_reaches_its_landing_a_frame_late_lands_then() -> None:
+    """The same dachshund drawing getting up from a sit into a gallop, as a dachshund: a
+    forefoot, its leg stretched to the shoulder's limit, came in at the ground's height a
+    frame behind its landing spot and was planted there, then slid 8 px (4 % of the height)
+    onto it. It lands when it gets there."""
+    character = drawing("dachshund", 0)
+    segments = fitted(4, character)
+    assert [s.type for s in segments] == ["sit", "gallop", "walk"]
+    _sane_as(character, segments, "dachshund")
