@@ -185,3 +185,15 @@ def test_a_foot_that_reaches_its_landing_a_frame_late_lands_then() -> None:
     segments = fitted(4, character)
     assert [s.type for s in segments] == ["sit", "gallop", "walk"]
     _sane_as(character, segments, "dachshund")
+
+
+def test_a_long_body_on_short_legs_lands_its_forefeet_side_by_side() -> None:
+    """The same dachshund drawing galloping into a jump, as a dachshund: the far forefoot
+    landed a twenty-fifth of the body's length behind the near one, a fifth of this short
+    leg's length; the shoulder then came down ahead of it past the shoulder joint's reach,
+    the cannon turned back past what the toes allow, and their tip moved 5 px (2.6 % of the
+    height) on the ground. The stagger is at most 0.08 foreleg lengths."""
+    character = drawing("dachshund", 0)
+    segments = fitted(1, character)
+    assert [s.type for s in segments] == ["gallop", "jump"]
+    _sane_as(character, segments, "dachshund")

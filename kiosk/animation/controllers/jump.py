@@ -87,6 +87,11 @@ DEEPEST_FOLD = 0.4
 TOES_RATE = 15.0
 #: How far ahead of its rest spot under the shoulder a forefoot lands, in foreleg lengths.
 FORE_AHEAD = 0.0
+#: How far behind the near forefoot the far one lands: this share of the body's length, but
+#: no more than ``FORE_STAGGER_REACH`` foreleg lengths (a long body on short legs planted it
+#: a fifth of a leg behind, and its shoulder came down ahead of it past the joint's reach).
+FORE_STAGGER = 0.04
+FORE_STAGGER_REACH = 0.08
 #: Height the body centre rises above standing as the legs extend at take-off, in H.
 EXTENSION = 0.08
 #: How far the hind legs reach (fraction of their length) when their feet leave the ground:
@@ -267,6 +272,7 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
     # The forefeet land ahead of the shoulders, reaching: the body then comes forward over
     # them as it goes down, instead of the upper arms swinging back under a falling body.
     ahead = FORE_AHEAD * fore_reach
+    stagger = min(FORE_STAGGER * body_length, FORE_STAGGER_REACH * fore_reach)
 
     def touch_downs(pitch: float) -> dict[str, float]:
         """How far below its shoulder each forefoot is when it touches down on its landing
@@ -275,7 +281,7 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
         out = {}
         for leg, spot in (
             ("fore_near", landing_x + ahead),
-            ("fore_far", landing_x + ahead - 0.04 * body_length),
+            ("fore_far", landing_x + ahead - stagger),
         ):
             base = context.base_offset(leg)
             length = TOUCH_REACH * skeleton.leg_length(leg)
@@ -503,7 +509,7 @@ def plan_jump(context: SegmentContext) -> MotionPlan:
     # Feet: where each lands, and a tuck-and-reach in the body's frame while it flies.
     fore_land = {
         "fore_near": landing_x + ahead + context.foot_offset("fore_near"),
-        "fore_far": landing_x + ahead + context.foot_offset("fore_far") - 0.04 * body_length,
+        "fore_far": landing_x + ahead + context.foot_offset("fore_far") - stagger,
     }
     rear_land = {leg: final_x + context.foot_offset(leg) for leg in ("rear_near", "rear_far")}
     lead = 0.2 * push
