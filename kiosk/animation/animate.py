@@ -535,17 +535,23 @@ def _land_where_reached(
     for k, leg in enumerate(LEG_NAMES):
         toe = nodes[:, NODE_INDEX[LEG_CHAINS[leg][2]]]
         goal = plan.goals[:, k]
-        away = (np.hypot(*(goal - toe).T) > GIRDLE_SLACK) & (toe[:, 1] < goal[:, 1] + GIRDLE_SLACK)
+        missed = np.hypot(*(goal - toe).T) > GIRDLE_SLACK
+        above = missed & (toe[:, 1] < goal[:, 1])
+        short = missed & (toe[:, 1] < goal[:, 1] + GIRDLE_SLACK)
         if fitted is not None:
-            away &= fitted
+            above &= fitted
+            short &= fitted
         down = plan.contacts[:, k]
-        if not (away & down).any():
+        if not (short & down).any():
             continue
         edges = np.flatnonzero(np.diff(np.r_[False, down, False].astype(np.int8)) | cut)
         edges = np.unique(np.r_[edges, len(down)])
         for start, end in itertools.pairwise(edges):
             if not down[start]:
                 continue
+            # A foot on the ground that never quite reaches its goal (a leg at its limits
+            # comes within about a pixel) still stands there; one held above it has not landed.
+            away = above if short[start:end].all() else short
             first, last = start, end
             while first < last and away[first]:
                 first += 1

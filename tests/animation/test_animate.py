@@ -502,3 +502,44 @@ def test_walk_keeps_the_pace_of_the_pen() -> None:
         middles.append(_body_centre(animation)[len(animation.frames) // 2, 0])
         assert _body_centre(animation)[-1, 0] == pytest.approx(1250.0, abs=2.0)
     assert middles[0] < middles[1] - 40.0
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    late=st.integers(0, 5),
+    behind=st.floats(0.6, 12.0),
+    height=st.floats(-0.4, 0.4),
+    miss=st.floats(0.6, 1.5),
+)
+def test_a_foot_lands_when_it_reaches_its_goal_and_stands_when_it_nearly_does(
+    late: int, behind: float, height: float, miss: float
+) -> None:
+    """A planned stance of 20 frames: a foot at the ground's height that comes in ``behind``
+    its goal for the first ``late`` frames lands when it gets there; one that stays ``miss``
+    pixels short of it the whole stance (a leg at its limits comes within about a pixel)
+    stands all along; one held above its goal throughout never lands."""
+    from types import SimpleNamespace
+
+    from kiosk.animation.animate import _land_where_reached
+
+    frames, leg = 30, LEG_NAMES.index("fore_near")
+    toe = NODE_INDEX[LEG_CHAINS["fore_near"][2]]
+
+    def landed(offsets: np.ndarray) -> np.ndarray:
+        contacts = np.zeros((frames, 4), dtype=bool)
+        contacts[5:25] = True
+        goals = np.zeros((frames, 4, 2))
+        goals[..., 1] = 100.0
+        nodes = np.zeros((frames, len(NODE_NAMES), 2))
+        nodes[:, toe] = goals[:, leg] + offsets
+        plan = SimpleNamespace(contacts=contacts, goals=goals)
+        _land_where_reached(plan, nodes, [0], None)  # type: ignore[arg-type]
+        return np.asarray(plan.contacts[:, leg])
+
+    offsets = np.zeros((frames, 2))
+    offsets[5 : 5 + late] = (-behind, height)
+    assert np.flatnonzero(landed(offsets))[[0, -1]].tolist() == [5 + late, 24]
+    short = np.tile([-miss, abs(height)], (frames, 1))  # on the ground, not above its goal
+    assert np.flatnonzero(landed(short))[[0, -1]].tolist() == [5, 24]
+    above = np.tile([0.0, -miss], (frames, 1))
+    assert not landed(above).any()
