@@ -345,8 +345,7 @@ def _context(
     footholds = direction * (np.asarray(segment.footholds, dtype=np.float64) - segment.x_start)
     # The touches a segment starts and ends on (its pieces are bounded by the doodle's ground
     # contacts, give or take a few pixels of smoothing) take no landing of their own.
-    hip = float(skeleton.ground_y - skeleton.node(LEG_CHAINS["rear_near"][0])[1])
-    margin = END_TOUCH * max(hip, 0.0)
+    margin = END_TOUCH * max(skeleton.hip_height, 0.0)
     inside = (footholds > margin) & (footholds < distance - margin)
     footholds = footholds[inside] if moving else footholds[:0]
     apex = None

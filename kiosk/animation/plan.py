@@ -88,8 +88,7 @@ class SegmentContext:
     @property
     def hip_height_m(self) -> float:
         """The drawn hip height (rear hip to ground) in metres at this animal's scale."""
-        hip = self.skeleton.node(LEG_CHAINS["rear_near"][0])
-        return max(float(self.skeleton.ground_y - hip[1]), 1e-6) * self.metres_per_pixel
+        return max(self.skeleton.hip_height, 1e-6) * self.metres_per_pixel
 
     @property
     def speed_m(self) -> float:

@@ -319,6 +319,11 @@ class Skeleton:
         """Sum of the three bones inverse kinematics moves (base to toe joint)."""
         return float(sum(self.lengths[NODE_INDEX[n]] for n in LEG_CHAINS[leg][1]))
 
+    @property
+    def hip_height(self) -> float:
+        """Height of the near hip above the ground line at rest, in pixels."""
+        return float(self.ground_y - self.node(LEG_CHAINS["rear_near"][0])[1])
+
     def leg_height(self, leg: str) -> float:
         """Vertical distance from the leg's base (shoulder or hip) down to its toe joint at rest."""
         base, _, toe, _ = LEG_CHAINS[leg]
